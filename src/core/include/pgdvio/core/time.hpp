@@ -1,0 +1,19 @@
+#pragma once
+// Time inside pgdvio is int64 nanoseconds; seconds appear only at file boundaries.
+#include <cmath>
+#include <cstdint>
+
+namespace pgdvio {
+
+/// A point in time or a duration, in nanoseconds.
+using Timestamp = std::int64_t;
+
+constexpr Timestamp kNanosPerSecond = 1'000'000'000;
+
+/// Seconds (file formats) to nanoseconds, rounded to the nearest nanosecond.
+inline Timestamp seconds_to_ns(double s) { return static_cast<Timestamp>(std::llround(s * 1e9)); }
+
+/// Nanoseconds to seconds.
+constexpr double ns_to_seconds(Timestamp t) { return static_cast<double>(t) * 1e-9; }
+
+}  // namespace pgdvio

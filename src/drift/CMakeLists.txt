@@ -1,0 +1,1 @@
+# pgdvio_drift: sources are added here as the stage is built.

@@ -1,0 +1,1 @@
+# pgdvio_estimator: sources are added here as the stage is built.

@@ -1,0 +1,1 @@
+# pgdvio_points: sources are added here as the stage is built.

@@ -1,0 +1,1 @@
+# pgdvio_report: sources are added here as the stage is built.

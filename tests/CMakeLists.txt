@@ -1,0 +1,19 @@
+# Test helper: one gtest executable per call, discovered into CTest.
+# Tests that read ../shared/data get its path as PGDVIO_SHARED_DATA and skip when it is absent.
+set(PGDVIO_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "real-data fixtures")
+function(pgdvio_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main pgdvio::warnings)
+  target_compile_definitions(${name} PRIVATE
+    PGDVIO_SHARED_DATA="${PGDVIO_SHARED_DATA}"
+    PGDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PGDVIO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(dir core imu state points planes drift estimator io sim eval report app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
