@@ -1,1 +1,6 @@
-# pgdvio_imu: sources are added here as the stage is built.
+add_library(pgdvio_imu
+  imu_state.cpp
+)
+target_include_directories(pgdvio_imu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pgdvio_imu PUBLIC pgdvio::core PRIVATE pgdvio::warnings)
+add_library(pgdvio::imu ALIAS pgdvio_imu)
