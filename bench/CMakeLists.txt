@@ -1,1 +1,9 @@
 # Google Benchmark micro-benchmarks and the end-to-end suite; each stage adds its own.
+
+# Point front end (src/points), on the real fr1/desk frames when present.
+if(NOT DEFINED PGDVIO_SHARED_DATA)
+  set(PGDVIO_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+endif()
+add_executable(bench_points points_tracker.cpp)
+target_link_libraries(bench_points PRIVATE pgdvio::points opencv_imgcodecs benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
+target_compile_definitions(bench_points PRIVATE PGDVIO_SHARED_DATA="${PGDVIO_SHARED_DATA}")

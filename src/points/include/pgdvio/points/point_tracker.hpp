@@ -1,0 +1,123 @@
+#pragma once
+// Front end of Sec. III-B ("Feature Detection and Association"): FAST corners spread over a grid,
+// tracked frame to frame with pyramidal KLT, filtered by a forward-backward check and a RANSAC
+// epipolar test, each with the depth read from the registered depth image.
+//
+//   PointTracker tracker(calibration.camera, options);
+//   FrameObservations obs = tracker.track(frame);   // one call per RGB-D frame, in time order
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core/mat.hpp>
+#include <vector>
+
+#include "pgdvio/core/camera.hpp"
+#include "pgdvio/core/sensor_data.hpp"
+#include "pgdvio/core/time.hpp"
+#include "pgdvio/points/depth_lookup.hpp"
+
+namespace pgdvio {
+
+using FeatureId = std::uint64_t;
+
+/// One feature seen in one frame.
+struct PointObservation {
+  FeatureId id = 0;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();    ///< measured (distorted) pixel
+  Eigen::Vector2d uv_norm = Eigen::Vector2d::Zero();  ///< undistorted normalized coordinates
+  double depth = 0.0;  ///< metres along the optical axis; 0 = no valid depth
+  bool has_depth() const { return depth > 0.0; }
+};
+
+/// What the tracker did on one frame (for counters in the summary).
+struct TrackerStats {
+  int tracked = 0;          ///< features carried over from the previous frame
+  int lost_klt = 0;         ///< KLT failed or left the image
+  int lost_fb = 0;          ///< rejected by the forward-backward check
+  int lost_ransac = 0;      ///< rejected as epipolar outliers
+  int detected = 0;         ///< new corners added
+  int depth_valid = 0;      ///< observations with a valid depth
+  int depth_missing = 0;    ///< no depth (0 / NaN / outside the image)
+  int depth_out_of_range = 0;
+  int depth_discontinuous = 0;
+};
+
+struct FrameObservations {
+  Timestamp t = 0;                        ///< frame time, camera clock
+  std::vector<PointObservation> points;   ///< every feature alive in this frame
+  TrackerStats stats;
+};
+
+struct TrackerOptions {
+  int max_features = 200;        ///< features kept alive, count
+  int grid_cols = 8;             ///< detection grid columns, count
+  int grid_rows = 6;             ///< detection grid rows, count
+  int fast_threshold = 15;       ///< FAST intensity threshold, grey levels
+  double min_distance = 12.0;    ///< new corners keep this far from existing ones, pixels
+  int border = 8;                ///< corners this close to the edge are ignored, pixels
+  int klt_window = 15;           ///< KLT window side, pixels
+  int klt_levels = 3;            ///< KLT pyramid levels above the base, count
+  int klt_iterations = 30;       ///< KLT iterations per level, count
+  double klt_epsilon = 0.01;     ///< KLT convergence threshold, pixels
+  double fb_threshold = 1.0;     ///< forward-backward round-trip error allowed, pixels
+  bool use_ransac = true;        ///< reject epipolar outliers with RANSAC
+  double ransac_threshold = 1.0; ///< epipolar distance allowed, pixels
+  double ransac_confidence = 0.99; ///< RANSAC confidence, probability
+  DepthLookupOptions depth;      ///< per-feature depth look-up
+
+  template <class V>
+  void visit(V& v) {
+    v("max_features", max_features, "features kept alive, count");
+    v("grid_cols", grid_cols, "detection grid columns, count");
+    v("grid_rows", grid_rows, "detection grid rows, count");
+    v("fast_threshold", fast_threshold, "FAST intensity threshold, grey levels");
+    v("min_distance", min_distance, "min distance of a new corner to existing ones, pixels");
+    v("border", border, "image border ignored by detection, pixels");
+    v("klt_window", klt_window, "KLT window side, pixels");
+    v("klt_levels", klt_levels, "KLT pyramid levels above the base, count");
+    v("klt_iterations", klt_iterations, "KLT iterations per level, count");
+    v("klt_epsilon", klt_epsilon, "KLT convergence threshold, pixels");
+    v("fb_threshold", fb_threshold, "forward-backward round-trip error allowed, pixels");
+    v("use_ransac", use_ransac, "reject epipolar outliers with RANSAC");
+    v("ransac_threshold", ransac_threshold, "epipolar distance allowed, pixels");
+    v("ransac_confidence", ransac_confidence, "RANSAC confidence, probability");
+    v.section("depth", depth);
+  }
+};
+
+/// RANSAC on the fundamental matrix of undistorted normalized points (so radtan distortion does
+/// not bend the epipolar lines): true for matches within `threshold_px` of their epipolar line.
+/// Fewer than 8 matches, or no model found, keeps everything.
+std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<Eigen::Vector2d>& prev,
+                                   const std::vector<Eigen::Vector2d>& cur, double threshold_px,
+                                   double confidence);
+
+class PointTracker {
+ public:
+  explicit PointTracker(const CameraModel& camera, const TrackerOptions& options = {});
+
+  /// Tracks the features of the previous frame into `frame`, drops outliers, tops the set up with
+  /// new corners and reads their depth. Frames must come in time order. An empty depth image is
+  /// allowed (every observation then has no depth).
+  FrameObservations track(const RgbdFrame& frame);
+
+  /// The camera used to undistort (update it when intrinsics are estimated online).
+  void set_camera(const CameraModel& camera) { camera_ = camera; }
+  const TrackerOptions& options() const { return options_; }
+
+ private:
+  struct Live {
+    FeatureId id;
+    cv::Point2f pixel;
+  };
+  void track_existing(const std::vector<cv::Mat>& pyramid, TrackerStats& stats);
+  void detect_new(const cv::Mat& gray, TrackerStats& stats);
+  void read_depth(const cv::Mat& depth, FrameObservations& out);
+
+  CameraModel camera_;
+  TrackerOptions options_;
+  std::vector<cv::Mat> prev_pyramid_;
+  std::vector<Live> live_;
+  FeatureId next_id_ = 0;
+};
+
+}  // namespace pgdvio

@@ -1,0 +1,197 @@
+#include "pgdvio/points/point_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include "pgdvio/core/assert.hpp"
+
+namespace pgdvio {
+
+namespace {
+
+cv::Mat to_gray(const cv::Mat& color) {
+  PGDVIO_ASSERT(!color.empty());
+  if (color.channels() == 1) return color;
+  cv::Mat gray;
+  cv::cvtColor(color, gray, color.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  return gray;
+}
+
+Eigen::Vector2d to_eigen(const cv::Point2f& p) { return {p.x, p.y}; }
+
+}  // namespace
+
+PointTracker::PointTracker(const CameraModel& camera, const TrackerOptions& options)
+    : camera_(camera), options_(options) {
+  PGDVIO_ASSERT(options_.grid_cols > 0 && options_.grid_rows > 0 && options_.max_features > 0);
+  PGDVIO_ASSERT(options_.klt_window >= 3 && options_.klt_levels >= 0);
+}
+
+FrameObservations PointTracker::track(const RgbdFrame& frame) {
+  FrameObservations out;
+  out.t = frame.t;
+  const cv::Mat gray = to_gray(frame.color);
+  std::vector<cv::Mat> pyramid;
+  const cv::Size window(options_.klt_window, options_.klt_window);
+  cv::buildOpticalFlowPyramid(gray, pyramid, window, options_.klt_levels, true);
+  if (!prev_pyramid_.empty() && !live_.empty()) track_existing(pyramid, out.stats);
+  out.stats.tracked = static_cast<int>(live_.size());
+  detect_new(gray, out.stats);
+  read_depth(frame.depth, out);
+  prev_pyramid_ = std::move(pyramid);
+  return out;
+}
+
+void PointTracker::track_existing(const std::vector<cv::Mat>& pyramid, TrackerStats& stats) {
+  std::vector<cv::Point2f> prev_pts, cur_pts;
+  prev_pts.reserve(live_.size());
+  for (const Live& l : live_) prev_pts.push_back(l.pixel);
+  const cv::Size window(options_.klt_window, options_.klt_window);
+  const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                              options_.klt_iterations, options_.klt_epsilon);
+  std::vector<uchar> fwd_ok, bwd_ok;
+  std::vector<float> err;
+  cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid, prev_pts, cur_pts, fwd_ok, err, window,
+                           options_.klt_levels, term);
+  // Backward pass from the forward result: a correct track returns to where it started.
+  std::vector<cv::Point2f> back_pts = prev_pts;
+  cv::calcOpticalFlowPyrLK(pyramid, prev_pyramid_, cur_pts, back_pts, bwd_ok, err, window,
+                           options_.klt_levels, term, cv::OPTFLOW_USE_INITIAL_FLOW);
+  std::vector<cv::Point2f> kept_prev;
+  std::vector<Live> kept;
+  for (size_t i = 0; i < live_.size(); ++i) {
+    if (!fwd_ok[i] || !camera_.in_image(to_eigen(cur_pts[i]))) {
+      ++stats.lost_klt;
+      continue;
+    }
+    const double dx = back_pts[i].x - prev_pts[i].x, dy = back_pts[i].y - prev_pts[i].y;
+    if (!bwd_ok[i] || std::hypot(dx, dy) > options_.fb_threshold) {
+      ++stats.lost_fb;
+      continue;
+    }
+    kept_prev.push_back(prev_pts[i]);
+    kept.push_back({live_[i].id, cur_pts[i]});
+  }
+  if (options_.use_ransac) {
+    std::vector<Eigen::Vector2d> a, b;
+    a.reserve(kept.size());
+    b.reserve(kept.size());
+    for (size_t i = 0; i < kept.size(); ++i) {
+      a.push_back(to_eigen(kept_prev[i]));
+      b.push_back(to_eigen(kept[i].pixel));
+    }
+    const std::vector<bool> inlier = epipolar_inliers(camera_, a, b, options_.ransac_threshold,
+                                                      options_.ransac_confidence);
+    std::vector<Live> survivors;
+    survivors.reserve(kept.size());
+    for (size_t i = 0; i < kept.size(); ++i) {
+      if (inlier[i]) survivors.push_back(kept[i]);
+      else ++stats.lost_ransac;
+    }
+    kept = std::move(survivors);
+  }
+  live_ = std::move(kept);
+}
+
+std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<Eigen::Vector2d>& prev,
+                                   const std::vector<Eigen::Vector2d>& cur, double threshold_px,
+                                   double confidence) {
+  PGDVIO_ASSERT(prev.size() == cur.size());
+  constexpr size_t kMinPoints = 8;  // the 8-point fundamental matrix needs at least this many
+  std::vector<bool> inlier(prev.size(), true);
+  if (prev.size() < kMinPoints) return inlier;
+  std::vector<cv::Point2f> a, b;
+  a.reserve(prev.size());
+  b.reserve(cur.size());
+  for (size_t i = 0; i < prev.size(); ++i) {
+    const Eigen::Vector2d na = camera.undistort(prev[i]);
+    const Eigen::Vector2d nb = camera.undistort(cur[i]);
+    a.emplace_back(static_cast<float>(na.x()), static_cast<float>(na.y()));
+    b.emplace_back(static_cast<float>(nb.x()), static_cast<float>(nb.y()));
+  }
+  const double focal = std::max(camera.fx, camera.fy);
+  cv::Mat mask;
+  const cv::Mat F =
+      cv::findFundamentalMat(a, b, cv::FM_RANSAC, threshold_px / focal, confidence, mask);
+  if (F.empty() || mask.empty()) return inlier;
+  for (size_t i = 0; i < prev.size(); ++i) inlier[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
+  return inlier;
+}
+
+void PointTracker::detect_new(const cv::Mat& gray, TrackerStats& stats) {
+  const int wanted = options_.max_features - static_cast<int>(live_.size());
+  if (wanted <= 0) return;
+  // Occupancy mask: existing tracks block a disc of min_distance, the border is never used.
+  cv::Mat free(gray.size(), CV_8UC1, cv::Scalar(0));
+  const int b = options_.border;
+  if (gray.cols > 2 * b && gray.rows > 2 * b)
+    free(cv::Rect(b, b, gray.cols - 2 * b, gray.rows - 2 * b)).setTo(255);
+  const int radius = static_cast<int>(std::ceil(options_.min_distance));
+  const int cols = options_.grid_cols, rows = options_.grid_rows;
+  std::vector<int> per_cell(static_cast<size_t>(cols * rows), 0);
+  auto cell_of = [&](const cv::Point2f& p) {
+    const int cx = std::clamp(static_cast<int>(p.x * cols / gray.cols), 0, cols - 1);
+    const int cy = std::clamp(static_cast<int>(p.y * rows / gray.rows), 0, rows - 1);
+    return cy * cols + cx;
+  };
+  for (const Live& l : live_) {
+    cv::circle(free, l.pixel, radius, cv::Scalar(0), cv::FILLED);
+    ++per_cell[static_cast<size_t>(cell_of(l.pixel))];
+  }
+  std::vector<cv::KeyPoint> corners;
+  cv::FAST(gray, corners, options_.fast_threshold, true);
+  // Strongest first (ties broken by position so the result is deterministic); each cell takes at
+  // most its share, which spreads the features over the image.
+  std::sort(corners.begin(), corners.end(), [](const cv::KeyPoint& x, const cv::KeyPoint& y) {
+    if (x.response != y.response) return x.response > y.response;
+    if (x.pt.y != y.pt.y) return x.pt.y < y.pt.y;
+    return x.pt.x < y.pt.x;
+  });
+  // Pass 0 gives each cell at most its share, which spreads the features over the image; pass 1
+  // fills what is left from the strongest remaining corners (textureless cells give nothing).
+  const int cap = (options_.max_features + cols * rows - 1) / (cols * rows);
+  int added = 0;
+  for (int pass = 0; pass < 2 && added < wanted; ++pass) {
+    for (const cv::KeyPoint& k : corners) {
+      if (added >= wanted) break;
+      const int u = static_cast<int>(k.pt.x), v = static_cast<int>(k.pt.y);
+      if (free.at<uchar>(v, u) == 0) continue;
+      int& in_cell = per_cell[static_cast<size_t>(cell_of(k.pt))];
+      if (pass == 0 && in_cell >= cap) continue;
+      ++in_cell;
+      ++added;
+      live_.push_back({next_id_++, k.pt});
+      cv::circle(free, k.pt, radius, cv::Scalar(0), cv::FILLED);
+    }
+  }
+  stats.detected = added;
+}
+
+void PointTracker::read_depth(const cv::Mat& depth, FrameObservations& out) {
+  out.points.reserve(live_.size());
+  for (const Live& l : live_) {
+    PointObservation o;
+    o.id = l.id;
+    o.pixel = to_eigen(l.pixel);
+    o.uv_norm = camera_.undistort(o.pixel);
+    const DepthSample d = depth.empty() ? DepthSample{DepthStatus::kMissing, 0.0}
+                                        : lookup_depth(depth, o.pixel, options_.depth);
+    switch (d.status) {
+      case DepthStatus::kValid:
+        o.depth = d.depth;
+        ++out.stats.depth_valid;
+        break;
+      case DepthStatus::kOutOfRange: ++out.stats.depth_out_of_range; break;
+      case DepthStatus::kDiscontinuous: ++out.stats.depth_discontinuous; break;
+      default: ++out.stats.depth_missing; break;
+    }
+    out.points.push_back(o);
+  }
+}
+
+}  // namespace pgdvio
