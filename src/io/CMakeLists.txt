@@ -1,2 +1,13 @@
-# pgdvio_io: sources are added here as the stage is built.
+# pgdvio_io: dataset readers, calibration and configuration files.
 add_subdirectory(rosbag)
+
+add_library(pgdvio_io
+  options_yaml.cpp
+  calibration.cpp
+  config.cpp
+)
+target_include_directories(pgdvio_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pgdvio_io
+  PUBLIC pgdvio::core yaml-cpp opencv_core
+  PRIVATE opencv_imgproc opencv_imgcodecs pgdvio::warnings)
+add_library(pgdvio::io ALIAS pgdvio_io)

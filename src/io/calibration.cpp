@@ -1,0 +1,211 @@
+#include "pgdvio/io/calibration.hpp"
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <opencv2/core.hpp>
+
+#include "pgdvio/core/error.hpp"
+#include "pgdvio/core/so3.hpp"
+
+namespace pgdvio {
+namespace {
+
+// FileStorage reports no lines, so messages name the key.
+class Reader {
+ public:
+  Reader(const cv::FileStorage& fs, std::string file) : fs_(fs), file_(std::move(file)) {}
+
+  bool has(const std::string& key) const { return !fs_[key].empty(); }
+
+  double number(const cv::FileNode& node, const std::string& key) const {
+    if (node.empty()) throw InputError(file_, 0, "missing entry '" + key + "'");
+    if (!node.isReal() && !node.isInt()) throw InputError(file_, 0, "'" + key + "' is not a number");
+    return static_cast<double>(node);
+  }
+  double number(const std::string& key) const { return number(fs_[key], key); }
+  double number_or(const std::string& key, double fallback) const {
+    return has(key) ? number(key) : fallback;
+  }
+  double nested(const std::string& map, const std::string& key) const {
+    return number(fs_[map][key], map + "." + key);
+  }
+
+  /// A matrix entry with the given number of elements, row-major.
+  cv::Mat matrix(const std::string& key, int elements) const {
+    cv::Mat m;
+    try {
+      fs_[key] >> m;
+    } catch (const cv::Exception&) {
+      m.release();
+    }
+    if (m.empty()) throw InputError(file_, 0, "missing or malformed matrix '" + key + "'");
+    if (static_cast<int>(m.total()) != elements || m.channels() != 1) {
+      throw InputError(file_, 0, "matrix '" + key + "' has " + std::to_string(m.total()) +
+                                     " elements, expected " + std::to_string(elements));
+    }
+    cv::Mat d;
+    m.reshape(1, 1).convertTo(d, CV_64F);
+    return d;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  const cv::FileStorage& fs_;
+  std::string file_;
+};
+
+void set_transform_ItoC(const Reader& r, const cv::Mat& T, bool camera_to_imu,
+                        const std::string& key, SensorCalibration& c) {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  rigid_from_row_major(T.ptr<double>(), r.file(), key, R, p);
+  if (camera_to_imu) {
+    // body_T_cam0 maps camera points into {I}: R = R_CtoI, p = p_CinI; invert it.
+    c.R_ItoC = R.transpose();
+    c.p_IinC = -R.transpose() * p;
+  } else {
+    c.R_ItoC = R;
+    c.p_IinC = p;
+  }
+}
+
+void check_camera(const Reader& r, const CameraModel& cam) {
+  if (!(cam.fx > 0 && cam.fy > 0)) throw InputError(r.file(), 0, "focal length must be positive");
+  if (cam.width <= 0 || cam.height <= 0) throw InputError(r.file(), 0, "image size must be positive");
+}
+
+CalibrationFile read_cid_sims(const Reader& r) {
+  CalibrationFile out;
+  out.format = CalibrationFormat::kCidSims;
+  SensorCalibration& c = out.calib;
+  c.camera.width = static_cast<int>(r.number("cam_width"));
+  c.camera.height = static_cast<int>(r.number("cam_height"));
+  const cv::Mat k = r.matrix("cam_k", 4);
+  c.camera.fx = k.at<double>(0);
+  c.camera.fy = k.at<double>(1);
+  c.camera.cx = k.at<double>(2);
+  c.camera.cy = k.at<double>(3);
+  if (r.has("cam_d")) {
+    const cv::Mat d = r.matrix("cam_d", 4);
+    c.camera.k1 = d.at<double>(0);
+    c.camera.k2 = d.at<double>(1);
+    c.camera.p1 = d.at<double>(2);
+    c.camera.p2 = d.at<double>(3);
+  }
+  set_transform_ItoC(r, r.matrix("T_ItoC", 16), false, "T_ItoC", c);
+  c.time_offset = seconds_to_ns(r.number_or("timeshift_CtoI", 0.0));
+  c.imu.gyro_noise = r.number_or("gyroscope_noise_density", c.imu.gyro_noise);
+  c.imu.gyro_walk = r.number_or("gyroscope_random_walk", c.imu.gyro_walk);
+  c.imu.accel_noise = r.number_or("accelerometer_noise_density", c.imu.accel_noise);
+  c.imu.accel_walk = r.number_or("accelerometer_random_walk", c.imu.accel_walk);
+  c.imu.rate_hz = r.number_or("imu_rate", c.imu.rate_hz);
+  c.gravity = r.number_or("gravity", c.gravity);
+  out.depth_scale = r.number_or("depth_factor", 0.0);
+  return out;
+}
+
+CalibrationFile read_vcu_rvi(const Reader& r) {
+  CalibrationFile out;
+  out.format = CalibrationFormat::kVcuRvi;
+  SensorCalibration& c = out.calib;
+  c.camera.width = static_cast<int>(r.number("image_width"));
+  c.camera.height = static_cast<int>(r.number("image_height"));
+  c.camera.fx = r.nested("projection_parameters", "fx");
+  c.camera.fy = r.nested("projection_parameters", "fy");
+  c.camera.cx = r.nested("projection_parameters", "cx");
+  c.camera.cy = r.nested("projection_parameters", "cy");
+  if (r.has("distortion_parameters")) {
+    c.camera.k1 = r.nested("distortion_parameters", "k1");
+    c.camera.k2 = r.nested("distortion_parameters", "k2");
+    c.camera.p1 = r.nested("distortion_parameters", "p1");
+    c.camera.p2 = r.nested("distortion_parameters", "p2");
+  }
+  set_transform_ItoC(r, r.matrix("body_T_cam0", 16), true, "body_T_cam0", c);
+  // VINS: "image clock + td = IMU clock", the same sign as our t_imu = t_cam + offset.
+  c.time_offset = seconds_to_ns(r.number_or("td", 0.0));
+  // VINS' acc_n/gyr_n/acc_w/gyr_w are used by it as continuous-time densities (deliberately
+  // inflated); they are taken over as they are.
+  c.imu.accel_noise = r.number_or("acc_n", c.imu.accel_noise);
+  c.imu.gyro_noise = r.number_or("gyr_n", c.imu.gyro_noise);
+  c.imu.accel_walk = r.number_or("acc_w", c.imu.accel_walk);
+  c.imu.gyro_walk = r.number_or("gyr_w", c.imu.gyro_walk);
+  c.gravity = r.number_or("g_norm", c.gravity);
+  return out;
+}
+
+CalibrationFile read_orb_slam(const Reader& r) {
+  CalibrationFile out;
+  out.format = CalibrationFormat::kOrbSlam;
+  CameraModel& cam = out.calib.camera;
+  cam.fx = r.number("Camera.fx");
+  cam.fy = r.number("Camera.fy");
+  cam.cx = r.number("Camera.cx");
+  cam.cy = r.number("Camera.cy");
+  cam.k1 = r.number_or("Camera.k1", 0.0);
+  cam.k2 = r.number_or("Camera.k2", 0.0);
+  cam.p1 = r.number_or("Camera.p1", 0.0);
+  cam.p2 = r.number_or("Camera.p2", 0.0);
+  cam.width = static_cast<int>(r.number_or("Camera.width", 640));
+  cam.height = static_cast<int>(r.number_or("Camera.height", 480));
+  out.depth_scale = r.number_or("DepthMapFactor", 0.0);
+  return out;
+}
+
+}  // namespace
+
+void rigid_from_row_major(const double* m16, const std::string& file, const std::string& what,
+                          Eigen::Matrix3d& R, Eigen::Vector3d& p) {
+  const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> T(m16);
+  if (!T.allFinite()) throw InputError(file, 0, what + " has non-finite entries");
+  const Eigen::Matrix3d R_raw = T.topLeftCorner<3, 3>();
+  const double ortho_err = (R_raw * R_raw.transpose() - Eigen::Matrix3d::Identity()).norm();
+  if (ortho_err > 1e-3 || R_raw.determinant() < 0 ||
+      (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9) {
+    throw InputError(file, 0, what + " is not a rigid transform [R p; 0 0 0 1]");
+  }
+  R = orthonormalize(R_raw);
+  p = T.topRightCorner<3, 1>();
+}
+
+CalibrationFile read_calibration_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "no such file");
+  // CID-SIMS' own file indents matrix rows with tabs, which OpenCV's YAML parser refuses; tabs
+  // carry no meaning in these files, so each is read as four spaces (deeper than any key).
+  std::ifstream in(path, std::ios::binary);
+  std::string text;
+  for (std::istreambuf_iterator<char> it(in), end; it != end; ++it) {
+    if (*it == '\t') {
+      text += "    ";
+    } else {
+      text += *it;
+    }
+  }
+  cv::FileStorage fs;
+  try {
+    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+  } catch (const cv::Exception& e) {
+    throw InputError(path, 0, "cannot parse as an OpenCV YAML file: " + e.err);
+  }
+  if (!fs.isOpened()) throw InputError(path, 0, "cannot parse as an OpenCV YAML file");
+  const Reader r(fs, path);
+  CalibrationFile out;
+  if (r.has("cam_k")) {
+    out = read_cid_sims(r);
+  } else if (r.has("projection_parameters")) {
+    out = read_vcu_rvi(r);
+  } else if (r.has("Camera.fx")) {
+    out = read_orb_slam(r);
+  } else {
+    throw InputError(path, 0,
+                     "unknown calibration format (expected cam_k, projection_parameters or "
+                     "Camera.fx)");
+  }
+  check_camera(r, out.calib.camera);
+  return out;
+}
+
+}  // namespace pgdvio

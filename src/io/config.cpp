@@ -1,0 +1,93 @@
+#include "pgdvio/io/config.hpp"
+
+#include "pgdvio/core/error.hpp"
+#include "pgdvio/io/calibration.hpp"
+
+namespace pgdvio {
+namespace {
+
+void set_if(double value, double& target) {
+  if (is_set(value)) target = value;
+}
+
+void apply_camera(const CameraOptions& o, const std::string& file, CameraModel& cam) {
+  if (o.width < 0 || o.height < 0) throw InputError(file, 0, "sensors.camera: negative image size");
+  if (o.width > 0) cam.width = o.width;
+  if (o.height > 0) cam.height = o.height;
+  set_if(o.fx, cam.fx);
+  set_if(o.fy, cam.fy);
+  set_if(o.cx, cam.cx);
+  set_if(o.cy, cam.cy);
+  set_if(o.k1, cam.k1);
+  set_if(o.k2, cam.k2);
+  set_if(o.p1, cam.p1);
+  set_if(o.p2, cam.p2);
+  if (!(cam.fx > 0 && cam.fy > 0)) {
+    throw InputError(file, 0, "sensors.camera: focal length must be positive (fx, fy)");
+  }
+}
+
+void apply_extrinsics(const SensorOptions& s, const std::string& file, SensorCalibration& c) {
+  if (!s.T_ItoC.empty() && !s.T_CtoI.empty()) {
+    throw InputError(file, 0, "sensors: give T_ItoC or T_CtoI, not both");
+  }
+  const bool inverse = !s.T_CtoI.empty();
+  const std::vector<double>& m = inverse ? s.T_CtoI : s.T_ItoC;
+  if (m.empty()) return;
+  const std::string key = inverse ? "sensors.T_CtoI" : "sensors.T_ItoC";
+  if (m.size() != 16) {
+    throw InputError(file, 0, key + ": expected 16 numbers (4x4 row-major), got " +
+                                  std::to_string(m.size()));
+  }
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  rigid_from_row_major(m.data(), file, key, R, p);
+  c.R_ItoC = inverse ? Eigen::Matrix3d(R.transpose()) : R;
+  c.p_IinC = inverse ? Eigen::Vector3d(-R.transpose() * p) : p;
+}
+
+}  // namespace
+
+Config load_config(const std::string& file) {
+  const YAML::Node root = load_yaml_file(file);
+  Config config;
+  config.file = file;
+  YamlOptionLoader loader(root, file, "");
+  config.visit(loader);
+  loader.allow("estimator");
+  loader.finish();
+  if (root.IsMap() && root["estimator"]) {
+    config.estimator = root["estimator"];
+    require_yaml_map(config.estimator, file, "estimator.");
+  }
+  const std::string& fmt = config.dataset.format;
+  if (fmt != "auto" && fmt != "cid_sims" && fmt != "tum" && fmt != "bag") {
+    throw InputError(file, yaml_line(root["dataset"]["format"]),
+                     "dataset.format: expected auto, cid_sims, tum or bag, got '" + fmt + "'");
+  }
+  if (!(config.dataset.max_pair_dt >= 0)) {
+    throw InputError(file, yaml_line(root["dataset"]["max_pair_dt"]),
+                     "dataset.max_pair_dt: must be >= 0 s");
+  }
+  if (is_set(config.dataset.depth_scale) && !(config.dataset.depth_scale > 0)) {
+    throw InputError(file, yaml_line(root["dataset"]["depth_scale"]),
+                     "dataset.depth_scale: must be > 0 (raw units per metre)");
+  }
+  return config;
+}
+
+void apply_sensor_overrides(const SensorOptions& s, const std::string& config_file,
+                            SensorCalibration& c) {
+  const std::string file = config_file.empty() ? "<config>" : config_file;
+  apply_camera(s.camera, file, c.camera);
+  apply_extrinsics(s, file, c);
+  if (is_set(s.time_offset)) c.time_offset = seconds_to_ns(s.time_offset);
+  set_if(s.imu.gyro_noise, c.imu.gyro_noise);
+  set_if(s.imu.gyro_walk, c.imu.gyro_walk);
+  set_if(s.imu.accel_noise, c.imu.accel_noise);
+  set_if(s.imu.accel_walk, c.imu.accel_walk);
+  set_if(s.imu.rate_hz, c.imu.rate_hz);
+  set_if(s.gravity, c.gravity);
+}
+
+}  // namespace pgdvio

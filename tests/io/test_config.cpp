@@ -1,0 +1,146 @@
+// Config files: every preset loads, unknown keys anywhere are errors naming the key and line,
+// sensor overrides apply to a calibration, the estimator section stays raw for later binding.
+#include <gtest/gtest.h>
+
+#include "pgdvio/core/error.hpp"
+#include "pgdvio/core/so3.hpp"
+#include "pgdvio/io/config.hpp"
+#include "test_util.hpp"
+
+namespace pgdvio {
+namespace {
+
+const std::string kConfigDir = std::string(PGDVIO_SOURCE_DIR) + "/config/";
+
+std::string config_error(const std::string& yaml) {
+  const TempDir dir;
+  const std::string f = dir.file("c.yaml", yaml);
+  try {
+    load_config(f);
+  } catch (const InputError& e) {
+    std::string msg = e.what();
+    return msg.substr(msg.find("c.yaml"));
+  }
+  return "";
+}
+
+TEST(Config, EveryPresetLoads) {
+  for (const char* name : {"cid_sims", "vcu_rvi", "tum_fr1", "tum_fr3", "sim"}) {
+    SCOPED_TRACE(name);
+    const Config c = load_config(kConfigDir + name + ".yaml");
+    SensorCalibration calib;
+    calib.camera.fx = calib.camera.fy = 500.0;
+    EXPECT_NO_THROW(apply_sensor_overrides(c.sensors, c.file, calib));
+  }
+}
+
+TEST(Config, VcuRviPresetInvertsBodyTCam0) {
+  const Config c = load_config(kConfigDir + "vcu_rvi.yaml");
+  EXPECT_EQ(c.bag.accel_scale, -9.81);
+  EXPECT_EQ(c.bag.color_topic, "/cam0/color");
+  SensorCalibration calib;
+  apply_sensor_overrides(c.sensors, c.file, calib);
+  // body_T_cam0's translation is the camera's origin in {I}: p_CinI = -R_ItoC^T p_IinC.
+  const Eigen::Vector3d p_CinI = -calib.R_ItoC.transpose() * calib.p_IinC;
+  EXPECT_NEAR(p_CinI.x(), -0.00817048, 1e-12);
+  EXPECT_NEAR(p_CinI.y(), 0.015075, 1e-12);
+  EXPECT_NEAR(p_CinI.z(), -0.0110795, 1e-12);
+  // The camera's z (optical axis) is the IMU's −z (from the authors' axis sketch).
+  EXPECT_NEAR((calib.R_ItoC.transpose() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1e-5);
+  EXPECT_EQ(calib.camera.fx, 459.357);
+}
+
+TEST(Config, CidSimsPresetMatchesItsCalibration) {
+  const Config c = load_config(kConfigDir + "cid_sims.yaml");
+  EXPECT_EQ(c.dataset.depth_scale, 1000.0);
+  SensorCalibration calib;
+  apply_sensor_overrides(c.sensors, c.file, calib);
+  EXPECT_EQ(calib.camera.cx, 326.5103569741365);
+  EXPECT_EQ(calib.time_offset, -9764878);
+  EXPECT_NEAR(calib.p_IinC.x(), -0.02707507, 1e-12);
+  EXPECT_EQ(calib.imu.rate_hz, 200.0);
+}
+
+TEST(Config, UnknownKeysAreErrorsNamingThem) {
+  EXPECT_EQ(config_error("dataset:\n  format: tum\nbags:\n  x: 1\n"),
+            "c.yaml:3: unknown key 'bags' (known here: bag, dataset, estimator, sensors)");
+  const std::string msg = config_error("sensors:\n  camera:\n    fx: 5\n    fz: 3\n");
+  EXPECT_EQ(msg.rfind("c.yaml:4: unknown key 'sensors.camera.fz'", 0), 0u) << msg;
+}
+
+TEST(Config, BadValuesAreErrors) {
+  EXPECT_EQ(config_error("dataset:\n  format: rosbag\n"),
+            "c.yaml:2: dataset.format: expected auto, cid_sims, tum or bag, got 'rosbag'");
+  EXPECT_EQ(config_error("dataset:\n  depth_scale: -1\n"),
+            "c.yaml:2: dataset.depth_scale: must be > 0 (raw units per metre)");
+  EXPECT_EQ(config_error("estimator: 5\n"), "c.yaml:1: estimator: expected a mapping of keys, got '5'");
+  EXPECT_EQ(config_error("- 1\n- 2\n"), "c.yaml:1: top level: expected a mapping of keys, got a list");
+}
+
+TEST(Config, SensorOverrideErrors) {
+  SensorCalibration calib;
+  calib.camera.fx = calib.camera.fy = 500.0;
+  SensorOptions s;
+  s.T_ItoC = {1, 0, 0};
+  EXPECT_THROW(apply_sensor_overrides(s, "c.yaml", calib), InputError);
+  s.T_ItoC = {2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  EXPECT_THROW(apply_sensor_overrides(s, "c.yaml", calib), InputError);
+  s.T_ItoC = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  s.T_CtoI = s.T_ItoC;
+  EXPECT_THROW(apply_sensor_overrides(s, "c.yaml", calib), InputError);
+  SensorOptions f;
+  f.camera.fx = -3;
+  EXPECT_THROW(apply_sensor_overrides(f, "c.yaml", calib), InputError);
+}
+
+TEST(Config, OverridesLeaveUnsetFieldsAlone) {
+  SensorCalibration calib;
+  calib.camera.fx = 500.0;
+  calib.camera.fy = 501.0;
+  calib.camera.k1 = 0.1;
+  calib.time_offset = 42;
+  SensorOptions s;
+  s.camera.fy = 400.0;
+  apply_sensor_overrides(s, "", calib);
+  EXPECT_EQ(calib.camera.fx, 500.0);
+  EXPECT_EQ(calib.camera.fy, 400.0);
+  EXPECT_EQ(calib.camera.k1, 0.1);
+  EXPECT_EQ(calib.time_offset, 42);
+}
+
+struct FakeEstimatorOptions {
+  int max_features = 150;  ///< count
+  double sigma_px = 1.0;   ///< pixels
+  template <class V>
+  void visit(V& v) {
+    v("max_features", max_features, "features kept per frame");
+    v("sigma_px", sigma_px, "pixel noise, px");
+  }
+};
+
+TEST(Config, EstimatorSectionBindsLater) {
+  const TempDir dir;
+  const std::string f =
+      dir.file("c.yaml", "dataset:\n  format: tum\nestimator:\n  max_features: 90\n  sigmaa: 2\n");
+  const Config c = load_config(f);
+  FakeEstimatorOptions opts;
+  try {
+    load_estimator_options(c, opts);
+    FAIL() << "unknown estimator key accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(f + ":5: unknown key 'estimator.sigmaa'"),
+              std::string::npos)
+        << e.what();
+  }
+  const std::string g = dir.file("d.yaml", "estimator:\n  max_features: 90\n");
+  FakeEstimatorOptions ok;
+  load_estimator_options(load_config(g), ok);
+  EXPECT_EQ(ok.max_features, 90);
+  EXPECT_EQ(ok.sigma_px, 1.0);
+  FakeEstimatorOptions none;
+  load_estimator_options(Config{}, none);
+  EXPECT_EQ(none.max_features, 150);
+}
+
+}  // namespace
+}  // namespace pgdvio

@@ -1,0 +1,49 @@
+#pragma once
+// Helpers for io tests: a temporary folder removed at the end, and text files written into it.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+namespace pgdvio {
+
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ = std::filesystem::temp_directory_path() /
+            ("pgdvio_io_test_" + std::to_string(rd()) + "_" + std::to_string(rd()));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  std::string path() const { return path_.string(); }
+  /// Writes `text` to `name` (sub-folders created) and returns the full path.
+  std::string file(const std::string& name, const std::string& text) const {
+    const std::filesystem::path p = path_ / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline std::string shared_data() { return PGDVIO_SHARED_DATA; }
+inline bool have_shared_data() { return std::filesystem::is_directory(PGDVIO_SHARED_DATA); }
+
+#define PGDVIO_REQUIRE_SHARED_DATA()                                               \
+  do {                                                                             \
+    if (!::pgdvio::have_shared_data())                                             \
+      GTEST_SKIP() << "fixtures folder " << PGDVIO_SHARED_DATA << " absent";       \
+  } while (0)
+
+}  // namespace pgdvio
