@@ -1,0 +1,131 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "pgdvio/core/so3.hpp"
+#include "pgdvio/points/triangulation.hpp"
+
+namespace pgdvio {
+namespace {
+
+constexpr double kFocal = 500.0;
+
+// Cameras on an arc looking roughly at the origin, the feature near it.
+std::vector<TriangulationView> views_of(const Vec3& f, int n, double baseline, double rot_step,
+                                        bool with_depth) {
+  std::vector<TriangulationView> views;
+  for (int i = 0; i < n; ++i) {
+    TriangulationView v;
+    v.R_GtoC = exp_so3(Vec3(0.02 * i, rot_step * i, -0.01 * i)) *
+               exp_so3(Vec3(0.3, -0.2, 0.1));
+    v.p_CinG = Vec3(baseline * i, 0.3 * baseline * i, -3.0) + Vec3(0.1, -0.2, 0.0);
+    const Vec3 p_C = v.R_GtoC * (f - v.p_CinG);
+    v.uv_norm = p_C.head<2>() / p_C.z();
+    v.depth = with_depth ? p_C.z() : 0.0;
+    views.push_back(v);
+  }
+  return views;
+}
+
+class TriangulationNoiseless : public ::testing::TestWithParam<std::tuple<bool, bool>> {};
+
+TEST_P(TriangulationNoiseless, ExactTo1e9) {
+  const auto [with_depth, refine] = GetParam();
+  TriangulationOptions o;
+  o.refine = refine;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Vec3 f(u(rng), u(rng), 1.0 + u(rng));
+    const auto views = views_of(f, 5, 0.2, 0.03, with_depth);
+    const auto lin = triangulate_linear(views, o);
+    ASSERT_TRUE(lin.has_value());
+    EXPECT_LT((*lin - f).norm(), 1e-9);
+    const auto full = triangulate(views, kFocal, o);
+    ASSERT_TRUE(full.has_value());
+    EXPECT_LT((*full - f).norm(), 1e-9);
+  }
+}
+INSTANTIATE_TEST_SUITE_P(DepthAndRefine, TriangulationNoiseless,
+                         ::testing::Combine(::testing::Bool(), ::testing::Bool()));
+
+TEST(Triangulation, MixedDepthIsExact) {
+  const Vec3 f(0.2, -0.1, 1.3);
+  auto views = views_of(f, 4, 0.15, 0.02, true);
+  views[1].depth = 0.0;
+  views[3].depth = 0.0;
+  const auto p = triangulate(views, kFocal, TriangulationOptions{});
+  ASSERT_TRUE(p.has_value());
+  EXPECT_LT((*p - f).norm(), 1e-9);
+}
+
+TEST(Triangulation, SingleViewOnlyWithDepth) {
+  const Vec3 f(0.2, -0.1, 1.3);
+  const TriangulationOptions o;
+  const auto with = views_of(f, 1, 0.0, 0.0, true);
+  const auto p = triangulate(with, kFocal, o);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_LT((*p - f).norm(), 1e-9);
+  EXPECT_FALSE(triangulate(views_of(f, 1, 0.0, 0.0, false), kFocal, o).has_value());
+  EXPECT_FALSE(triangulate_linear(views_of(f, 1, 0.0, 0.0, false), o).has_value());
+  // Mono mode ignores the depth, so one view is degenerate again.
+  TriangulationOptions mono;
+  mono.use_depth = false;
+  EXPECT_FALSE(triangulate(with, kFocal, mono).has_value());
+  EXPECT_FALSE(triangulate({}, kFocal, o).has_value());
+}
+
+TEST(Triangulation, TinyBaselineWithoutDepthIsRejected) {
+  const Vec3 f(0.2, -0.1, 1.3);
+  const TriangulationOptions o;
+  // 10 µm baseline and no rotation at ~4 m: parallax ~3e-6 rad.
+  EXPECT_FALSE(triangulate(views_of(f, 3, 1e-5, 0.0, false), kFocal, o).has_value());
+  // Pure rotation (no baseline at all).
+  EXPECT_FALSE(triangulate(views_of(f, 3, 0.0, 0.05, false), kFocal, o).has_value());
+  // The same geometry with depth is well posed.
+  const auto p = triangulate(views_of(f, 3, 1e-5, 0.0, true), kFocal, o);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_LT((*p - f).norm(), 1e-9);
+}
+
+TEST(Triangulation, RejectsPointsBehindOrOutOfRange) {
+  TriangulationOptions o;
+  o.max_distance = 2.0;
+  const Vec3 f(0.2, -0.1, 1.3);  // about 4.3 m from the cameras
+  EXPECT_FALSE(triangulate(views_of(f, 4, 0.2, 0.02, true), kFocal, o).has_value());
+}
+
+TEST(Triangulation, DepthReducesErrorUnderNoise) {
+  // Short baseline, 1 px noise, 1 cm depth noise: the fused estimate is much closer than mono.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> px(0.0, 1.0 / kFocal), dz(0.0, 0.01);
+  TriangulationOptions mono;
+  mono.use_depth = false;
+  mono.max_reprojection = 1e9;
+  TriangulationOptions fused = mono;
+  fused.use_depth = true;
+  double err_mono = 0.0, err_fused = 0.0;
+  int n_mono = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vec3 f(0.3, 0.1, 1.0);
+    auto views = views_of(f, 4, 0.02, 0.0, true);
+    for (auto& v : views) {
+      v.uv_norm += Eigen::Vector2d(px(rng), px(rng));
+      v.depth += dz(rng);
+    }
+    if (const auto m = triangulate(views, kFocal, mono)) {
+      err_mono += (*m - f).norm();
+      ++n_mono;
+    }
+    const auto d = triangulate(views, kFocal, fused);
+    ASSERT_TRUE(d.has_value());
+    err_fused += (*d - f).norm();
+  }
+  ASSERT_GT(n_mono, 0);
+  EXPECT_LT(err_fused / 200, 0.02);
+  EXPECT_LT(err_fused / 200, 0.25 * err_mono / n_mono);
+}
+
+}  // namespace
+}  // namespace pgdvio
