@@ -13,4 +13,15 @@ ImuState retract(const ImuState& x, const Vec15& dx) {
   return out;
 }
 
+Vec15 local(const ImuState& x, const ImuState& y) {
+  Vec15 d;
+  // Exp(−δθ) = R_GtoI(y) R_GtoI(x)ᵀ.
+  d.segment<3>(ImuState::kTheta) = -log_so3(y.R_GtoI * x.R_GtoI.transpose());
+  d.segment<3>(ImuState::kPos) = y.p_IinG - x.p_IinG;
+  d.segment<3>(ImuState::kVel) = y.v_IinG - x.v_IinG;
+  d.segment<3>(ImuState::kBg) = y.bg - x.bg;
+  d.segment<3>(ImuState::kBa) = y.ba - x.ba;
+  return d;
+}
+
 }  // namespace pgdvio

@@ -30,4 +30,7 @@ using Vec15 = Eigen::Matrix<double, ImuState::kErrorSize, 1>;
 /// The retraction of the IMU error state: x ⊞ δx with the convention above.
 ImuState retract(const ImuState& x, const Vec15& dx);
 
+/// The inverse of retract: the δx with retract(x, δx) == y (rotation part via log).
+Vec15 local(const ImuState& x, const ImuState& y);
+
 }  // namespace pgdvio
