@@ -5,9 +5,13 @@ add_library(pgdvio_io
   options_yaml.cpp
   calibration.cpp
   config.cpp
+  text_table.cpp
+  folder_source.cpp
+  frame_lists.cpp
+  dataset.cpp
 )
 target_include_directories(pgdvio_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_io
   PUBLIC pgdvio::core yaml-cpp opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs pgdvio::warnings)
+  PRIVATE pgdvio::rosbag opencv_imgproc opencv_imgcodecs pgdvio::warnings)
 add_library(pgdvio::io ALIAS pgdvio_io)

@@ -1,0 +1,148 @@
+#include "pgdvio/io/folder_source.hpp"
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "pgdvio/core/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pgdvio {
+namespace {
+
+std::string describe_type(const cv::Mat& m) {
+  const int depth = m.depth();
+  const char* bits = depth == CV_8U    ? "8-bit"
+                     : depth == CV_16U ? "16-bit"
+                     : depth == CV_32F ? "32-bit float"
+                                       : "non-8/16-bit";
+  return std::string(bits) + " " + std::to_string(m.channels()) + "-channel";
+}
+
+std::string resolve(const std::string& root, const std::string& listed,
+                    const std::string& fallback_dir) {
+  const fs::path direct = fs::path(listed).is_absolute() ? fs::path(listed) : fs::path(root) / listed;
+  std::error_code ec;
+  if (fs::exists(direct, ec) || fallback_dir.empty()) return direct.string();
+  const fs::path alt = fs::path(root) / fallback_dir / fs::path(listed).filename();
+  return fs::exists(alt, ec) ? alt.string() : direct.string();
+}
+
+cv::Mat read_image(const std::string& file, const FrameRecord& rec, const char* what) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    throw InputError(rec.list_file, rec.line, std::string(what) + " image " + file + ": no such file");
+  }
+  cv::Mat m;
+  try {
+    m = cv::imread(file, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    m.release();
+  }
+  if (m.empty()) {
+    throw InputError(rec.list_file, rec.line, std::string(what) + " image " + file + ": cannot decode");
+  }
+  return m;
+}
+
+cv::Mat to_color(cv::Mat m, const std::string& file, const FrameRecord& rec) {
+  if (m.depth() != CV_8U) {
+    throw InputError(rec.list_file, rec.line, "colour image " + file + " is " + describe_type(m) +
+                                                   ", expected 8-bit");
+  }
+  if (m.channels() == 4) cv::cvtColor(m, m, cv::COLOR_BGRA2BGR);
+  if (m.channels() != 1 && m.channels() != 3) {
+    throw InputError(rec.list_file, rec.line, "colour image " + file + " is " + describe_type(m));
+  }
+  return m;
+}
+
+cv::Mat to_depth_metres(const cv::Mat& raw, double scale, const std::string& file,
+                        const FrameRecord& rec) {
+  if (raw.type() != CV_16UC1) {
+    throw InputError(rec.list_file, rec.line, "depth image " + file + " is " +
+                                                   describe_type(raw) +
+                                                   ", expected 16-bit single-channel");
+  }
+  cv::Mat metres;
+  raw.convertTo(metres, CV_32FC1, 1.0 / scale);  // 0 (no measurement) stays 0
+  return metres;
+}
+
+}  // namespace
+
+RgbdFrame decode_frame(const FrameRecord& rec, const FrameDecoding& how, const CameraModel& cam) {
+  const std::string color_file = resolve(how.root, rec.color, how.color_fallback_dir);
+  const std::string depth_file = resolve(how.root, rec.depth, how.depth_fallback_dir);
+  RgbdFrame f;
+  f.t = rec.t;
+  f.source = color_file;
+  f.color = to_color(read_image(color_file, rec, "colour"), color_file, rec);
+  f.depth = to_depth_metres(read_image(depth_file, rec, "depth"), how.depth_scale, depth_file, rec);
+  if (f.color.size() != f.depth.size()) {
+    throw InputError(rec.list_file, rec.line,
+                     "colour " + std::to_string(f.color.cols) + "x" + std::to_string(f.color.rows) +
+                         " and depth " + std::to_string(f.depth.cols) + "x" +
+                         std::to_string(f.depth.rows) + " sizes differ");
+  }
+  if (f.color.cols != cam.width || f.color.rows != cam.height) {
+    throw InputError(rec.list_file, rec.line,
+                     "image " + color_file + " is " + std::to_string(f.color.cols) + "x" +
+                         std::to_string(f.color.rows) + " but the calibration says " +
+                         std::to_string(cam.width) + "x" + std::to_string(cam.height));
+  }
+  return f;
+}
+
+std::optional<Timestamp> ImuTextReader::peek_time() {
+  const TextRow* row = rows_.peek();
+  if (!row) return std::nullopt;
+  return row->t;
+}
+
+ImuSample ImuTextReader::pop() {
+  const TextRow row = rows_.pop();
+  ImuSample s;
+  s.t = row.t;
+  for (int i = 0; i < 6; ++i) {
+    const std::optional<double> v = parse_double(row.fields[i]);
+    if (!v) {
+      throw InputError(rows_.path(), row.line,
+                       "column " + std::to_string(i + 2) + ": bad number '" + row.fields[i] + "'");
+    }
+    (i < 3 ? s.gyro : s.accel)(i % 3) = *v;  // gyroscope first: t gx gy gz ax ay az
+  }
+  return s;
+}
+
+FolderSource::FolderSource(SensorCalibration calib, std::unique_ptr<FrameList> frames,
+                           std::unique_ptr<ImuTextReader> imu, FrameDecoding decoding)
+    : calib_(std::move(calib)),
+      frames_(std::move(frames)),
+      imu_(std::move(imu)),
+      decoding_(std::move(decoding)) {
+  frame_count_ = frames_->count();
+}
+
+std::optional<SensorEvent> FolderSource::next() {
+  const FrameRecord* frame = frames_->peek();
+  const std::optional<Timestamp> imu_t = imu_ ? imu_->peek_time() : std::nullopt;
+  if (!frame && !imu_t) return std::nullopt;
+  // Both stamps on the IMU clock: t_imu = t_cam + time_offset.
+  if (frame && (!imu_t || frame->t + calib_.time_offset < *imu_t)) {
+    const FrameRecord rec = frames_->pop();
+    ++stats_.frames;
+    return SensorEvent(decode_frame(rec, decoding_, calib_.camera));
+  }
+  ++stats_.imu_samples;
+  return SensorEvent(imu_->pop());
+}
+
+FolderStats FolderSource::stats() const {
+  FolderStats s = stats_;
+  s.unpaired_color = frames_->unpaired();
+  return s;
+}
+
+}  // namespace pgdvio
