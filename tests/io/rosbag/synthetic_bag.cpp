@@ -139,6 +139,9 @@ int synthetic_imu_count(const SyntheticBagSpec& spec) {
 void write_synthetic_bag(const std::string& path, const SyntheticBagSpec& spec) {
   rosbag::Bag bag;
   bag.open(path, rosbag::bagmode::Write);
+  if (spec.compression == "lz4") bag.setCompression(rosbag::compression::LZ4);
+  else if (spec.compression == "bz2") bag.setCompression(rosbag::compression::BZ2);
+  else if (spec.compression != "none") throw std::invalid_argument("unknown compression " + spec.compression);
   // Record order = stamp order, as a recorder with no latency would write it.
   const int imu_count = synthetic_imu_count(spec);
   int j = 0;

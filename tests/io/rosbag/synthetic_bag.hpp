@@ -26,6 +26,8 @@ struct SyntheticBagSpec {
   std::string depth_topic = "/cam0/depth";
   std::string imu_topic = "/imu";
   bool write_imu = true;
+  /// Chunk compression: none | lz4 | bz2.
+  std::string compression = "none";
 };
 
 /// Color of pixel (x, y) in frame i, as R, G, B.

@@ -169,6 +169,21 @@ TEST_F(BagSourceTest, VcuRviLayoutReadsBackExactly) {
   EXPECT_NE(frames_[3].source.find("/cam0/color #3"), std::string::npos);
 }
 
+TEST_F(BagSourceTest, CompressedChunksReadTheSame) {
+  for (const char* compression : {"lz4", "bz2"}) {
+    SyntheticBagSpec spec;
+    spec.compression = compression;
+    const std::string bag = path(std::string(compression) + ".bag");
+    testing::write_synthetic_bag(bag, spec);
+    frames_.clear();
+    imus_.clear();
+    read_all(bag);
+    SCOPED_TRACE(compression);
+    expect_synthetic_frames(spec);
+    EXPECT_EQ(imus_.size(), static_cast<std::size_t>(testing::synthetic_imu_count(spec)));
+  }
+}
+
 TEST_F(BagSourceTest, TimeOffsetOrdersFramesOnTheImuClock) {
   SyntheticBagSpec spec;
   const std::string bag = path("offset.bag");
