@@ -27,3 +27,6 @@ add_executable(pgdvio_write_synthetic_bag write_synthetic_bag_main.cpp)
 target_link_libraries(pgdvio_write_synthetic_bag PRIVATE pgdvio_synthetic_bag pgdvio::warnings)
 add_executable(pgdvio_read_bag read_bag_main.cpp)
 target_link_libraries(pgdvio_read_bag PRIVATE pgdvio::rosbag pgdvio::warnings)
+
+pgdvio_add_test(test_vcu_rvi_preset SOURCES test_vcu_rvi_preset.cpp
+  LIBS pgdvio::io pgdvio_synthetic_bag)
