@@ -1,1 +1,13 @@
-# pgdvio_sim: sources are added here as the stage is built.
+add_library(pgdvio_sim
+  scene.cpp
+  trajectory.cpp
+  scene_trajectory.cpp
+  geometry.cpp
+  simulation.cpp
+  features.cpp
+)
+target_include_directories(pgdvio_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pgdvio_sim
+  PUBLIC pgdvio::core opencv_core
+  PRIVATE yaml-cpp opencv_imgproc opencv_imgcodecs pgdvio::warnings)
+add_library(pgdvio::sim ALIAS pgdvio_sim)

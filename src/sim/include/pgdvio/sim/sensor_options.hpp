@@ -1,0 +1,122 @@
+#pragma once
+// Sensor defaults of the simulator, modelled on the CID-SIMS rig (RealSense D455 + BMI055,
+// ../shared/data/calibration/cid_sims_calibration.yaml). A scene's `sensors:` block overrides
+// any of them by name (docs/scene-format.md).
+#include <string>
+
+namespace pgdvio::sim {
+
+struct CameraOptions {
+  int width = 640;                 ///< image width, pixels
+  int height = 480;                ///< image height, pixels
+  double rate_hz = 30.0;           ///< frame rate, Hz
+  double fx = 386.52199190267083;  ///< focal length x at 640 px width, pixels
+  double fy = 387.32300428823663;  ///< focal length y at 480 px height, pixels
+  double cx = 326.5103569741365;   ///< principal point x at 640 px width, pixels
+  double cy = 237.40293732598795;  ///< principal point y at 480 px height, pixels
+  bool distortion = false;         ///< render with the CID-SIMS radtan coefficients
+
+  template <class V> void visit(V& v) {
+    v("width", width, "image width, pixels (intrinsics scale with it)");
+    v("height", height, "image height, pixels (intrinsics scale with it)");
+    v("rate_hz", rate_hz, "frame rate, Hz");
+    v("fx", fx, "focal length x for a 640 px wide image, pixels");
+    v("fy", fy, "focal length y for a 480 px high image, pixels");
+    v("cx", cx, "principal point x for a 640 px wide image, pixels");
+    v("cy", cy, "principal point y for a 480 px high image, pixels");
+    v("distortion", distortion, "apply the CID-SIMS radtan distortion (k1 k2 p1 p2)");
+  }
+};
+
+struct ImuOptions {
+  double rate_hz = 200.0;          ///< sample rate, Hz
+  double gyro_noise = 1.829e-4;    ///< gyroscope white noise density, rad/s/√Hz
+  double gyro_walk = 2.841e-5;     ///< gyroscope bias random walk, rad/s²/√Hz
+  double accel_noise = 1.115e-3;   ///< accelerometer white noise density, m/s²/√Hz
+  double accel_walk = 2.764e-4;    ///< accelerometer bias random walk, m/s³/√Hz
+  double gyro_bias_sigma = 2e-3;   ///< std of the random initial gyroscope bias per axis, rad/s
+  double accel_bias_sigma = 3e-2;  ///< std of the random initial accelerometer bias per axis, m/s²
+  bool noise = true;               ///< false: exact readings, zero biases
+
+  template <class V> void visit(V& v) {
+    v("rate_hz", rate_hz, "IMU sample rate, Hz");
+    v("gyro_noise", gyro_noise, "gyroscope white noise density, rad/s/sqrt(Hz)");
+    v("gyro_walk", gyro_walk, "gyroscope bias random walk, rad/s^2/sqrt(Hz)");
+    v("accel_noise", accel_noise, "accelerometer white noise density, m/s^2/sqrt(Hz)");
+    v("accel_walk", accel_walk, "accelerometer bias random walk, m/s^3/sqrt(Hz)");
+    v("gyro_bias_sigma", gyro_bias_sigma, "std of the initial gyroscope bias, rad/s");
+    v("accel_bias_sigma", accel_bias_sigma, "std of the initial accelerometer bias, m/s^2");
+    v("noise", noise, "false gives exact readings with zero biases");
+  }
+};
+
+struct DepthOptions {
+  double min_range = 0.3;          ///< nearest valid depth, m
+  double max_range = 6.0;          ///< farthest valid depth, m
+  bool noise = true;               ///< false: exact depth (still quantized to 1 mm, range-limited)
+  double lateral_sigma_px = 0.8;   ///< lateral jitter at normal incidence, pixels (Nguyen 2012)
+  double edge_threshold = 0.04;    ///< relative depth jump to a neighbour that makes a hole
+  double edge_hole_prob = 0.7;     ///< probability that a depth-edge pixel is a hole
+  double grazing_deg = 80.0;       ///< incidence angle beyond which depth is missing, degrees
+  double dropout = 0.005;          ///< probability of a random missing pixel
+
+  template <class V> void visit(V& v) {
+    v("min_range", min_range, "nearest valid depth, m");
+    v("max_range", max_range, "farthest valid depth, m");
+    v("noise", noise, "false gives exact depth (1 mm quantization and range limits remain)");
+    v("lateral_sigma_px", lateral_sigma_px, "lateral jitter at normal incidence, pixels");
+    v("edge_threshold", edge_threshold, "relative depth jump that marks a depth edge");
+    v("edge_hole_prob", edge_hole_prob, "probability that a depth-edge pixel is missing");
+    v("grazing_deg", grazing_deg, "incidence angle beyond which depth is missing, degrees");
+    v("dropout", dropout, "probability of a random missing pixel");
+  }
+};
+
+struct ColorOptions {
+  double pixel_noise = 2.0;        ///< std of the additive pixel noise, grey levels
+  double exposure_change = 0.04;   ///< std of the slow per-frame exposure gain change (relative)
+  double light_spacing = 4.0;      ///< spacing of the ceiling light grid, m
+  double ambient = 0.45;           ///< share of light that does not fall off with distance
+
+  template <class V> void visit(V& v) {
+    v("pixel_noise", pixel_noise, "std of the additive pixel noise, grey levels");
+    v("exposure_change", exposure_change, "std of the slow exposure gain variation (relative)");
+    v("light_spacing", light_spacing, "spacing of the ceiling light grid, m");
+    v("ambient", ambient, "share of light independent of the distance to the lights (0..1)");
+  }
+};
+
+struct CalibrationOptions {
+  double time_offset = -0.0097648780485;  ///< true t_imu - t_cam (CID-SIMS timeshift_CtoI), s
+  double perturb_rotation_deg = 0.0;      ///< error of the written R_ItoC (random axis), degrees
+  double perturb_translation = 0.0;       ///< error of the written p_IinC (random direction), m
+  double perturb_time_offset = 0.0;       ///< error of the written time offset, s
+  double perturb_focal = 0.0;             ///< relative error of the written fx, fy
+
+  template <class V> void visit(V& v) {
+    v("time_offset", time_offset, "true t_imu - t_cam, s");
+    v("perturb_rotation_deg", perturb_rotation_deg, "error of the written R_ItoC, degrees");
+    v("perturb_translation", perturb_translation, "error of the written p_IinC, m");
+    v("perturb_time_offset", perturb_time_offset, "error of the written time offset, s");
+    v("perturb_focal", perturb_focal, "relative error of the written focal lengths");
+  }
+};
+
+/// All sensor settings of a simulation.
+struct SensorOptions {
+  CameraOptions camera;
+  ImuOptions imu;
+  DepthOptions depth;
+  ColorOptions color;
+  CalibrationOptions calibration;
+
+  template <class V> void visit(V& v) {
+    v.section("camera", camera);
+    v.section("imu", imu);
+    v.section("depth", depth);
+    v.section("color", color);
+    v.section("calibration", calibration);
+  }
+};
+
+}  // namespace pgdvio::sim
