@@ -9,6 +9,7 @@
 
 namespace pgdvio::app {
 Command make_version_command(CLI::App& parent);
+Command make_eval_command(CLI::App& parent);
 }  // namespace pgdvio::app
 
 int main(int argc, char** argv) {
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   app.failure_message(CLI::FailureMessage::simple);
   std::vector<Command> commands;
   commands.push_back(make_version_command(app));
+  commands.push_back(make_eval_command(app));
 
   try {
     app.parse(argc, argv);

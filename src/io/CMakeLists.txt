@@ -9,9 +9,10 @@ add_library(pgdvio_io
   folder_source.cpp
   frame_lists.cpp
   dataset.cpp
+  trajectory.cpp
 )
 target_include_directories(pgdvio_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_io
   PUBLIC pgdvio::core yaml-cpp opencv_core
-  PRIVATE pgdvio::rosbag opencv_imgproc opencv_imgcodecs pgdvio::warnings)
+  PRIVATE pgdvio::rosbag opencv_imgproc opencv_imgcodecs fmt::fmt pgdvio::warnings)
 add_library(pgdvio::io ALIAS pgdvio_io)

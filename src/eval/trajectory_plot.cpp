@@ -1,0 +1,133 @@
+#include "pgdvio/eval/trajectory_plot.hpp"
+
+#include <plplot.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "pgdvio/core/error.hpp"
+
+namespace pgdvio {
+namespace {
+
+/// PLplot exits the process on an unknown device, so the device is checked before it is used.
+bool plplot_has_device(const std::string& name) {
+  int n = 128;
+  std::vector<const char*> menu(n), devs(n);
+  const char** pm = menu.data();
+  const char** pd = devs.data();
+  plgDevs(&pm, &pd, &n);
+  for (int i = 0; i < n; ++i) {
+    if (devs[i] && name == devs[i]) return true;
+  }
+  return false;
+}
+
+std::string device_for(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".png") return "pngcairo";
+  if (ext == ".svg") return "svg";
+  throw InputError(file.string(), 0, "plot file must end in .png or .svg");
+}
+
+/// Padded [lo, hi] of two coordinate lists, with a minimum span so a still trajectory still plots.
+void range_of(const std::vector<double>& a, const std::vector<double>& b, double& lo, double& hi) {
+  lo = std::min(*std::min_element(a.begin(), a.end()), *std::min_element(b.begin(), b.end()));
+  hi = std::max(*std::max_element(a.begin(), a.end()), *std::max_element(b.begin(), b.end()));
+  const double pad = std::max(0.05 * (hi - lo), 0.01);
+  lo -= pad;
+  hi += pad;
+}
+
+void top_view(const TrajectoryEvalResult& r) {
+  std::vector<double> gx, gy, ex, ey;
+  for (std::size_t i = 0; i < r.gt_positions.size(); ++i) {
+    gx.push_back(r.gt_positions[i].x());
+    gy.push_back(r.gt_positions[i].y());
+    ex.push_back(r.est_positions_aligned[i].x());
+    ey.push_back(r.est_positions_aligned[i].y());
+  }
+  double x0, x1, y0, y1;
+  range_of(gx, ex, x0, x1);
+  range_of(gy, ey, y0, y1);
+  plcol0(1);
+  plenv(x0, x1, y0, y1, 1, 0);  // Equal axis scales: a top view must not distort shapes.
+  pllab("x [m]", "y [m]", "top view: ground truth (black), aligned estimate (red)");
+  plcol0(1);
+  plline(static_cast<PLINT>(gx.size()), gx.data(), gy.data());
+  plcol0(2);
+  plline(static_cast<PLINT>(ex.size()), ex.data(), ey.data());
+}
+
+void error_over_time(const TrajectoryEvalResult& r) {
+  const double t0 = ns_to_seconds(r.stamps.front());
+  double tmax = 1e-3, emax = 1e-6;
+  for (std::size_t i = 0; i < r.stamps.size(); ++i) {
+    tmax = std::max(tmax, ns_to_seconds(r.stamps[i]) - t0);
+    if (std::isfinite(r.translation_errors[i])) emax = std::max(emax, r.translation_errors[i]);
+  }
+  plcol0(1);
+  plenv(0, tmax, 0, 1.05 * emax, 0, 0);
+  pllab("time [s]", "ATE [m]", "translation error of the evaluated poses");
+  plcol0(2);
+  // Unevaluated pairs (segments mode) break the curve instead of joining across them.
+  std::vector<double> t, e;
+  auto flush = [&] {
+    if (t.size() > 1) plline(static_cast<PLINT>(t.size()), t.data(), e.data());
+    if (t.size() == 1) plpoin(1, t.data(), e.data(), 1);
+    t.clear();
+    e.clear();
+  };
+  for (std::size_t i = 0; i < r.stamps.size(); ++i) {
+    if (!std::isfinite(r.translation_errors[i])) {
+      flush();
+      continue;
+    }
+    t.push_back(ns_to_seconds(r.stamps[i]) - t0);
+    e.push_back(r.translation_errors[i]);
+  }
+  flush();
+}
+
+}  // namespace
+
+void plot_trajectory_eval(const TrajectoryEvalResult& r, const std::filesystem::path& file) {
+  const std::string device = device_for(file);
+  if (!plplot_has_device(device)) {
+    throw InputError(file.string(), 0, "PLplot device '" + device + "' is not installed (plplot-driver-cairo)");
+  }
+  if (r.stamps.empty()) throw InputError(file.string(), 0, "nothing to plot");
+  std::filesystem::path tmp = file;
+  tmp += ".tmp" + std::to_string(static_cast<long>(::getpid())) + file.extension().string();
+  // PLplot also exits on a file it cannot open: prove the path writable first.
+  if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
+    std::fclose(f);
+  } else {
+    throw InputError(file.string(), 0, "cannot create plot file");
+  }
+  plsdev(device.c_str());
+  plsfnam(tmp.c_str());
+  plspage(0, 0, 1400, 650, 0, 0);
+  plscolbg(255, 255, 255);
+  plscol0(1, 0, 0, 0);
+  plscol0(2, 220, 30, 30);
+  plssub(2, 1);
+  plinit();
+  top_view(r);
+  error_over_time(r);
+  plend();
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(file.string(), 0, "cannot write plot file");
+  }
+}
+
+}  // namespace pgdvio
