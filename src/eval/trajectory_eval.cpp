@@ -103,7 +103,7 @@ TrajectoryEvalOutcome evaluate_trajectory(const Trajectory& gt, const Trajectory
                                           const TrajectoryEvalOptions& opt) {
   if (!known_alignment(opt.align)) return fail("unknown alignment '" + opt.align + "'");
   if (opt.align_first < 0 || opt.rpe_delta < 1 || !(opt.max_dt >= 0)) return fail("invalid options");
-  const auto pairs = associate_stamps(gt.stamps, est.stamps, seconds_to_ns(opt.max_dt));
+  const auto pairs = associate_stamps(gt.stamps, est.stamps, opt.max_dt);
   if (pairs.empty()) return fail(fmt::format("no poses associated within {} s", opt.max_dt));
   const Paired p = gather_pairs(gt, est, pairs);
 

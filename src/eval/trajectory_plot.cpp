@@ -36,33 +36,51 @@ std::string device_for(const std::filesystem::path& file) {
   throw InputError(file.string(), 0, "plot file must end in .png or .svg");
 }
 
-/// Padded [lo, hi] of two coordinate lists, with a minimum span so a still trajectory still plots.
-void range_of(const std::vector<double>& a, const std::vector<double>& b, double& lo, double& hi) {
-  lo = std::min(*std::min_element(a.begin(), a.end()), *std::min_element(b.begin(), b.end()));
-  hi = std::max(*std::max_element(a.begin(), a.end()), *std::max_element(b.begin(), b.end()));
-  const double pad = std::max(0.05 * (hi - lo), 0.01);
-  lo -= pad;
-  hi += pad;
+/// Square, padded bounds of both trajectories, so the equal-scale top view fills its box.
+void square_bounds(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double& x0, double& x1, double& y0,
+                   double& y1) {
+  Vec3 lo = a.front(), hi = a.front();
+  for (const auto* v : {&a, &b}) {
+    for (const Vec3& p : *v) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  const double half = 0.55 * std::max({hi.x() - lo.x(), hi.y() - lo.y(), 0.02});
+  const double cx = 0.5 * (lo.x() + hi.x()), cy = 0.5 * (lo.y() + hi.y());
+  x0 = cx - half;
+  x1 = cx + half;
+  y0 = cy - half;
+  y1 = cy + half;
+}
+
+/// Draws x-y of `pts`, lifting the pen where consecutive stamps are more than a second apart
+/// (ground-truth gaps), so no straight line pretends to be motion.
+void polyline_xy(const std::vector<Vec3>& pts, const std::vector<Timestamp>& stamps) {
+  std::vector<double> x, y;
+  for (std::size_t i = 0; i <= pts.size(); ++i) {
+    const bool gap = i == pts.size() || (i > 0 && stamps[i] - stamps[i - 1] > kNanosPerSecond);
+    if (gap && !x.empty()) {
+      plline(static_cast<PLINT>(x.size()), x.data(), y.data());
+      x.clear();
+      y.clear();
+    }
+    if (i == pts.size()) break;
+    x.push_back(pts[i].x());
+    y.push_back(pts[i].y());
+  }
 }
 
 void top_view(const TrajectoryEvalResult& r) {
-  std::vector<double> gx, gy, ex, ey;
-  for (std::size_t i = 0; i < r.gt_positions.size(); ++i) {
-    gx.push_back(r.gt_positions[i].x());
-    gy.push_back(r.gt_positions[i].y());
-    ex.push_back(r.est_positions_aligned[i].x());
-    ey.push_back(r.est_positions_aligned[i].y());
-  }
   double x0, x1, y0, y1;
-  range_of(gx, ex, x0, x1);
-  range_of(gy, ey, y0, y1);
+  square_bounds(r.gt_positions, r.est_positions_aligned, x0, x1, y0, y1);
   plcol0(1);
   plenv(x0, x1, y0, y1, 1, 0);  // Equal axis scales: a top view must not distort shapes.
-  pllab("x [m]", "y [m]", "top view: ground truth (black), aligned estimate (red)");
+  pllab("x [m]", "y [m]", "top view (black: ground truth, red: estimate)");
   plcol0(1);
-  plline(static_cast<PLINT>(gx.size()), gx.data(), gy.data());
+  polyline_xy(r.gt_positions, r.stamps);
   plcol0(2);
-  plline(static_cast<PLINT>(ex.size()), ex.data(), ey.data());
+  polyline_xy(r.est_positions_aligned, r.stamps);
 }
 
 void error_over_time(const TrajectoryEvalResult& r) {
@@ -74,7 +92,7 @@ void error_over_time(const TrajectoryEvalResult& r) {
   }
   plcol0(1);
   plenv(0, tmax, 0, 1.05 * emax, 0, 0);
-  pllab("time [s]", "ATE [m]", "translation error of the evaluated poses");
+  pllab("time [s]", "ATE [m]", "ATE translation error");
   plcol0(2);
   // Unevaluated pairs (segments mode) break the curve instead of joining across them.
   std::vector<double> t, e;
