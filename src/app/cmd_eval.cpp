@@ -70,7 +70,7 @@ int run_eval(const EvalArgs& a) {
   const Trajectory gt = read_trajectory(a.gt, gt_read, &gt_report);
   const Trajectory est = read_trajectory(a.est);
   const TrajectoryEvalOutcome out = evaluate_trajectory(gt, est, a.opt);
-  if (!out.result) throw InputError(a.est, 0, out.failure);
+  if (!out.result) throw InputError(a.gt + " vs " + a.est + ": " + out.failure);
   OutputGuard guard;
   if (!a.plot.empty()) {
     guard.track(a.plot);
@@ -107,14 +107,17 @@ Command make_eval_command(CLI::App& parent) {
       ->check(CLI::IsMember({"se3", "sim3", "posyaw", "origin", "none"}))->capture_default_str();
   app->add_option("--align-first", args->opt.align_first,
                   "Fit the alignment on the first N associated poses only, apply it to all (0 = all)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::Range(0, 1000000000))->capture_default_str();
   app->add_flag("--segments", args->opt.segments,
-                "Ground truth with a gap (> 1 s): fit on the poses before the first gap, report the error of "
+                "Ground truth with a gap (> --segment-gap): fit on the poses before the first gap, report the error of "
                 "the poses after it");
+  app->add_option("--segment-gap", args->opt.segment_gap,
+                  "With --segments: a ground-truth gap longer than this ends the first segment, seconds")
+      ->check(CLI::Range(1e-6, 1e9))->capture_default_str();
   app->add_option("--max-dt", args->opt.max_dt, "Largest stamp difference of an associated pair, seconds")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::Range(0.0, 1e9))->capture_default_str();
   app->add_option("--rpe-delta", args->opt.rpe_delta, "RPE over pose pairs K associated frames apart")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::Range(1, 1000000000))->capture_default_str();
   app->add_flag("--json", args->json, "Print one JSON object (rmse, mean, median, max, std, pairs, evaluated, "
                                       "scale, align, rotation_deg, rpe, ...) instead of text");
   app->add_option("--plot", args->plot, "Write a figure (top view, error over time); FILE.png or FILE.svg");
