@@ -2,6 +2,7 @@ add_executable(pgdvio
   main.cpp
   cmd_version.cpp
   cmd_eval.cpp
+  cmd_info.cpp
 )
 target_compile_definitions(pgdvio PRIVATE PGDVIO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pgdvio PRIVATE pgdvio::core pgdvio::io pgdvio::eval CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)

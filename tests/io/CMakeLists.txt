@@ -1,4 +1,11 @@
 pgdvio_add_test(test_io
   SOURCES test_options_yaml.cpp test_config.cpp test_calibration.cpp test_cid_sims_source.cpp test_tum_source.cpp
   LIBS pgdvio::io)
+# open_dataset on bags written by the bag tests' writer (tests/io/rosbag).
+pgdvio_add_test(test_io_open_bag SOURCES test_open_dataset_bag.cpp
+  LIBS pgdvio::io pgdvio_synthetic_bag)
 add_subdirectory(rosbag)
+
+# Not a test: writes a long CID-SIMS folder to measure peak memory of reading it.
+add_executable(make_long_cid_sims make_long_cid_sims.cpp)
+target_link_libraries(make_long_cid_sims PRIVATE opencv_core opencv_imgcodecs pgdvio::warnings)

@@ -2,6 +2,9 @@
 // sensor overrides apply to a calibration, the estimator section stays raw for later binding.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include "pgdvio/core/error.hpp"
 #include "pgdvio/core/so3.hpp"
 #include "pgdvio/io/config.hpp"
@@ -140,6 +143,22 @@ TEST(Config, EstimatorSectionBindsLater) {
   FakeEstimatorOptions none;
   load_estimator_options(Config{}, none);
   EXPECT_EQ(none.max_features, 150);
+}
+
+}  // namespace
+}  // namespace pgdvio
+
+namespace pgdvio {
+namespace {
+
+// docs/config.md documents every key the loader accepts.
+TEST(Config, EveryKeyIsDocumented) {
+  std::ifstream in(std::string(PGDVIO_SOURCE_DIR) + "/docs/config.md");
+  ASSERT_TRUE(in) << "docs/config.md missing";
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const OptionField& f : list_options(Config{})) {
+    EXPECT_NE(doc.find("`" + f.path + "`"), std::string::npos) << f.path << " not in docs/config.md";
+  }
 }
 
 }  // namespace
