@@ -1,1 +1,1 @@
-pgdvio_add_test(test_imu SOURCES test_propagator.cpp test_euroc_propagation.cpp LIBS pgdvio::imu)
+pgdvio_add_test(test_imu SOURCES test_propagator.cpp test_euroc_propagation.cpp test_static_initializer.cpp LIBS pgdvio::imu)
