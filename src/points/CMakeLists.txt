@@ -5,6 +5,7 @@ add_library(pgdvio_points
   feature_database.cpp
   triangulation.cpp
   point_projection.cpp
+  point_updater.cpp
 )
 target_include_directories(pgdvio_points PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_points

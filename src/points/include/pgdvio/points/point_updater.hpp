@@ -1,0 +1,99 @@
+#pragma once
+// The point feature update of Sec. III-C (Eq. 12-13), after OpenVINS' MSCKF + SLAM scheme:
+//  - MSCKF features (lost tracks, or tracks reaching the clone about to be marginalized) are
+//    triangulated with depth fusion, their Jacobian H_f is removed by left-nullspace projection,
+//    each is chi²-gated, and the stack is compressed by QR before one EKF update;
+//  - long tracks are promoted into the state as SLAM points (with cross-covariance), updated with
+//    every new observation and marginalized when lost.
+//
+//   PointUpdater updater(options);
+//   // per frame, after the clone for frame.t exists in the state:
+//   PointUpdateStats s = updater.update(state, tracker.track(rgbd), clone_to_marginalize);
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "pgdvio/points/feature_database.hpp"
+#include "pgdvio/points/point_tracker.hpp"
+#include "pgdvio/points/triangulation.hpp"
+#include "pgdvio/state/state.hpp"
+
+namespace pgdvio {
+
+struct PointUpdaterOptions {
+  TriangulationOptions triangulation;  ///< depth-fused (or bearing-only) triangulation
+  double pixel_sigma = 1.0;            ///< reprojection noise of a measurement, pixels
+  double chi2_confidence = 0.95;       ///< chi² gate quantile (0.95 or 0.99), probability
+  double chi2_multiplier = 1.0;        ///< scales the gate threshold, unitless
+  int min_track_length = 3;            ///< clones an MSCKF feature must be seen in, count
+  int max_msckf_features = 60;         ///< MSCKF features used per update (longest first), count
+  bool use_slam = true;                ///< keep long tracks in the state as SLAM points
+  int max_slam_points = 25;            ///< SLAM points in the state at most, count
+  int slam_track_length = 8;           ///< clones a track must span to be promoted, count
+
+  template <class V>
+  void visit(V& v) {
+    v.section("triangulation", triangulation);
+    v("pixel_sigma", pixel_sigma, "reprojection noise of a measurement, pixels");
+    v("chi2_confidence", chi2_confidence, "chi2 gate quantile (0.95 or 0.99)");
+    v("chi2_multiplier", chi2_multiplier, "scales the chi2 gate threshold");
+    v("min_track_length", min_track_length, "clones an MSCKF feature must be seen in, count");
+    v("max_msckf_features", max_msckf_features, "MSCKF features used per update, count");
+    v("use_slam", use_slam, "keep long tracks in the state as SLAM points");
+    v("max_slam_points", max_slam_points, "SLAM points in the state at most, count");
+    v("slam_track_length", slam_track_length, "clones a track must span to be promoted, count");
+  }
+};
+
+/// What one update did (counters for the run summary).
+struct PointUpdateStats {
+  int msckf_candidates = 0;       ///< tracks considered for the MSCKF update
+  int msckf_used = 0;             ///< tracks that passed triangulation and the gate
+  int msckf_too_short = 0;        ///< seen in fewer than min_track_length clones
+  int msckf_no_triangulation = 0; ///< triangulation failed (degenerate / out of range)
+  int msckf_rejected = 0;         ///< failed the chi² gate
+  int slam_updated = 0;           ///< SLAM points updated with this frame
+  int slam_rejected = 0;          ///< SLAM observations that failed the gate
+  int slam_added = 0;             ///< tracks promoted to SLAM points
+  int slam_add_failed = 0;        ///< promotions refused (triangulation or gate)
+  int slam_lost = 0;              ///< SLAM points marginalized because their track ended
+  int rows = 0;                   ///< measurement rows in the EKF updates after compression
+};
+
+class PointUpdater {
+ public:
+  explicit PointUpdater(const PointUpdaterOptions& options = {});
+
+  /// Adds `frame` to the track history and runs the MSCKF and SLAM updates on `state`.
+  /// Observations are used only at times that have a clone in `state`. `marginalizing` names the
+  /// clone the caller will marginalize right after this call: the tracks seen in it are used now.
+  PointUpdateStats update(State& state, const FrameObservations& frame,
+                          std::optional<Timestamp> marginalizing = std::nullopt);
+
+  const FeatureDatabase& database() const { return db_; }
+  /// Ids of the tracks currently held as SLAM points.
+  const std::set<FeatureId>& slam_ids() const { return slam_; }
+  /// The gate threshold for `dof` residual entries (quantile × multiplier), cached.
+  double chi2_threshold(int dof);
+
+ private:
+  struct System;
+  void marginalize_lost_slam(State& state, const FrameObservations& frame, PointUpdateStats& s);
+  /// Returns the ids it linearized (used or rejected); the others were left for later.
+  std::vector<FeatureId> msckf_update(State& state, const std::vector<FeatureId>& ids,
+                                      PointUpdateStats& s);
+  void slam_update(State& state, const FrameObservations& frame, PointUpdateStats& s);
+  void promote(State& state, const std::vector<FeatureId>& ids, PointUpdateStats& s);
+  bool linearize_track(const State& state, const FeatureTrack& track, System& out,
+                       PointUpdateStats& s) const;
+  bool gate(const State& state, const System& sys);
+
+  PointUpdaterOptions options_;
+  FeatureDatabase db_;
+  std::set<FeatureId> slam_;
+  std::map<int, double> chi2_table_;
+};
+
+}  // namespace pgdvio

@@ -1,0 +1,350 @@
+#include "pgdvio/points/point_updater.hpp"
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+
+#include "pgdvio/core/assert.hpp"
+#include "pgdvio/points/point_projection.hpp"
+
+namespace pgdvio {
+
+/// One feature's linearized measurements r ≈ H_x δx + H_f δf + n (Eq. 13), stacked over views.
+struct PointUpdater::System {
+  std::vector<const Variable*> vars;  ///< active variables, in the column order of H_x
+  MatX H_x;
+  MatX H_f;
+  VecX r;
+  Vec3 p_FinG = Vec3::Zero();
+};
+
+namespace {
+
+/// The estimated camera-model variables, in a fixed order after the clone columns.
+std::vector<const Variable*> camera_vars(const State& s) {
+  std::vector<const Variable*> out;
+  for (const Variable* v : {&s.extrinsic_rot_var(), &s.extrinsic_pos_var(), &s.intrinsics_var()})
+    if (v->active()) out.push_back(v);
+  return out;
+}
+
+/// Writes one view's 2-row Jacobian: clone pose at `clone_col`, the camera variables after
+/// `calib_col` (in camera_vars order).
+void fill_rows(const State& s, const PointProjectionJacobians& J, int row, int clone_col,
+               int calib_col, MatX& H) {
+  H.block<2, 6>(row, clone_col) = J.d_pose;
+  int c = calib_col;
+  if (s.extrinsic_rot_var().active()) {
+    H.block<2, 3>(row, c) = J.d_ext_rot;
+    c += 3;
+  }
+  if (s.extrinsic_pos_var().active()) {
+    H.block<2, 3>(row, c) = J.d_ext_pos;
+    c += 3;
+  }
+  if (s.intrinsics_var().active()) H.block<2, CameraModel::kNumIntrinsics>(row, c) = J.d_intrinsics;
+}
+
+/// Removes the feature from r ≈ H_x δx + H_f δf + n by projecting onto the left nullspace of H_f
+/// (the last m − 3 columns of Q in H_f = QR). Q is orthonormal, so the noise stays σ² I.
+void nullspace_project(MatX& H_x, MatX& H_f, VecX& r) {
+  const Eigen::Index m = H_f.rows();
+  const Eigen::HouseholderQR<MatX> qr(H_f);
+  H_x.applyOnTheLeft(qr.householderQ().adjoint());
+  r.applyOnTheLeft(qr.householderQ().adjoint());
+  H_x = H_x.bottomRows(m - 3).eval();
+  r = r.tail(m - 3).eval();
+  H_f.resize(0, 3);
+}
+
+/// Measurement compression: with more rows than columns, H = Q [R1; 0] and only R1, Q1ᵀ r carry
+/// information; the noise stays σ² I.
+void compress(MatX& H, VecX& r) {
+  if (H.rows() <= H.cols()) return;
+  const Eigen::Index n = H.cols();
+  const Eigen::HouseholderQR<MatX> qr(H);
+  r.applyOnTheLeft(qr.householderQ().adjoint());
+  r = r.head(n).eval();
+  H = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
+}
+
+/// Stacks several systems into one over the union of their variables.
+void stack(const std::vector<MatX>& Hs, const std::vector<VecX>& rs,
+           const std::vector<std::vector<const Variable*>>& vars, std::vector<const Variable*>& all,
+           MatX& H, VecX& r) {
+  std::map<const Variable*, int> col;
+  int cols = 0, rows = 0;
+  for (size_t k = 0; k < Hs.size(); ++k) {
+    rows += static_cast<int>(Hs[k].rows());
+    for (const Variable* v : vars[k])
+      if (col.emplace(v, cols).second) {
+        all.push_back(v);
+        cols += v->size;
+      }
+  }
+  H = MatX::Zero(rows, cols);
+  r.resize(rows);
+  int row = 0;
+  for (size_t k = 0; k < Hs.size(); ++k) {
+    int src = 0;
+    for (const Variable* v : vars[k]) {
+      H.block(row, col[v], Hs[k].rows(), v->size) = Hs[k].middleCols(src, v->size);
+      src += v->size;
+    }
+    r.segment(row, Hs[k].rows()) = rs[k];
+    row += static_cast<int>(Hs[k].rows());
+  }
+}
+
+}  // namespace
+
+PointUpdater::PointUpdater(const PointUpdaterOptions& options) : options_(options) {
+  PGDVIO_ASSERT(options_.min_track_length >= 2 && options_.pixel_sigma > 0.0);
+  PGDVIO_ASSERT(options_.chi2_confidence > 0.0 && options_.chi2_confidence < 1.0);
+}
+
+double PointUpdater::chi2_threshold(int dof) {
+  PGDVIO_ASSERT(dof > 0);
+  auto it = chi2_table_.find(dof);
+  if (it == chi2_table_.end()) {
+    const boost::math::chi_squared dist(dof);
+    it = chi2_table_.emplace(dof, boost::math::quantile(dist, options_.chi2_confidence)).first;
+  }
+  return options_.chi2_multiplier * it->second;
+}
+
+bool PointUpdater::gate(const State& state, const System& sys) {
+  const double sigma2 = options_.pixel_sigma * options_.pixel_sigma;
+  const MatX R = sigma2 * MatX::Identity(sys.r.size(), sys.r.size());
+  const UpdateResult res = state.chi2_test(sys.vars, sys.H_x, sys.r, R);
+  return res.chi2 <= chi2_threshold(static_cast<int>(sys.r.size()));
+}
+
+bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track, System& sys,
+                                   PointUpdateStats& s) const {
+  std::vector<const Clone*> clones;
+  std::vector<TriangulationView> views;
+  std::vector<Vec2> pixels;
+  const CameraModel& cam = state.camera();
+  for (size_t i = 0; i < track.size(); ++i) {
+    const Clone* c = state.clone_at(track.times[i]);
+    if (!c) continue;
+    const CameraPose pose = camera_pose(c->R_GtoI, c->p_IinG, state.R_ItoC(), state.p_IinC());
+    const PointObservation& o = track.observations[i];
+    // Undistort with the current intrinsics: they may have been refined since tracking.
+    views.push_back({pose.R_GtoC, pose.p_CinG, cam.undistort(o.pixel), o.depth});
+    clones.push_back(c);
+    pixels.push_back(o.pixel);
+  }
+  if (static_cast<int>(views.size()) < options_.min_track_length) {
+    ++s.msckf_too_short;
+    return false;
+  }
+  const auto f = triangulate(views, cam.fx, options_.triangulation);
+  if (!f) {
+    ++s.msckf_no_triangulation;
+    return false;
+  }
+  sys.p_FinG = *f;
+  sys.vars.clear();
+  for (const Clone* c : clones) sys.vars.push_back(&c->var);
+  const std::vector<const Variable*> calib = camera_vars(state);
+  sys.vars.insert(sys.vars.end(), calib.begin(), calib.end());
+  int cols = 0;
+  for (const Variable* v : sys.vars) cols += v->size;
+  const int m = static_cast<int>(views.size());
+  sys.H_x = MatX::Zero(2 * m, cols);
+  sys.H_f.resize(2 * m, 3);
+  sys.r.resize(2 * m);
+  for (int k = 0; k < m; ++k) {
+    PointProjectionJacobians J;
+    const auto z = project_point(clones[k]->R_GtoI, clones[k]->p_IinG, state.R_ItoC(),
+                                 state.p_IinC(), cam, *f, &J);
+    if (!z) {
+      ++s.msckf_no_triangulation;
+      return false;
+    }
+    sys.r.segment<2>(2 * k) = pixels[k] - *z;
+    fill_rows(state, J, 2 * k, 6 * k, 6 * m, sys.H_x);
+    sys.H_f.block<2, 3>(2 * k, 0) = J.d_feature;
+  }
+  return true;
+}
+
+namespace {
+
+/// Observations of `track` that fall on a clone of the window.
+int clones_seen(const State& state, const FeatureTrack& track) {
+  int n = 0;
+  for (Timestamp t : track.times) n += state.clone_at(t) != nullptr;
+  return n;
+}
+
+}  // namespace
+
+PointUpdateStats PointUpdater::update(State& state, const FrameObservations& frame,
+                                      std::optional<Timestamp> marginalizing) {
+  PointUpdateStats s;
+  db_.add(frame);
+  // Observations older than the window can no longer be linearized.
+  if (const auto oldest = state.oldest_clone()) db_.erase_before(*oldest);
+  marginalize_lost_slam(state, frame, s);
+
+  // MSCKF: lost tracks, and live tracks about to lose their oldest clone unless they qualify as
+  // SLAM points; SLAM candidates: live tracks spanning slam_track_length clones.
+  std::vector<FeatureId> msckf, promote_ids;
+  std::vector<std::pair<int, FeatureId>> promotable;
+  for (const auto& [id, track] : db_.tracks()) {
+    if (slam_.count(id)) continue;
+    if (track.last_seen() < frame.t) {
+      msckf.push_back(id);
+      continue;
+    }
+    const int n = clones_seen(state, track);
+    if (options_.use_slam && n >= options_.slam_track_length) promotable.emplace_back(n, id);
+    else if (marginalizing && track.times.front() <= *marginalizing) msckf.push_back(id);
+  }
+  // Longest tracks first (id breaks ties, so the choice is deterministic).
+  std::sort(promotable.begin(), promotable.end(),
+            [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+  const int free_slots = options_.max_slam_points - static_cast<int>(slam_.size());
+  for (size_t i = 0; i < promotable.size(); ++i) {
+    if (static_cast<int>(i) < free_slots) promote_ids.push_back(promotable[i].second);
+    else if (marginalizing && db_.find(promotable[i].second)->times.front() <= *marginalizing)
+      msckf.push_back(promotable[i].second);
+  }
+  // Tracks left over by the cap stay for a later frame, unless they are already lost.
+  for (FeatureId id : msckf_update(state, msckf, s)) db_.erase(id);
+  for (FeatureId id : db_.lost_at(frame.t))
+    if (!slam_.count(id)) db_.erase(id);
+  slam_update(state, frame, s);
+  promote(state, promote_ids, s);
+  return s;
+}
+
+void PointUpdater::marginalize_lost_slam(State& state, const FrameObservations& frame,
+                                         PointUpdateStats& s) {
+  std::set<FeatureId> seen;
+  for (const PointObservation& o : frame.points) seen.insert(o.id);
+  for (auto it = slam_.begin(); it != slam_.end();) {
+    if (seen.count(*it)) {
+      ++it;
+      continue;
+    }
+    if (state.point(static_cast<long>(*it))) state.marginalize_point(static_cast<long>(*it));
+    db_.erase(*it);
+    ++s.slam_lost;
+    it = slam_.erase(it);
+  }
+}
+
+std::vector<FeatureId> PointUpdater::msckf_update(State& state, const std::vector<FeatureId>& ids,
+                                                  PointUpdateStats& s) {
+  s.msckf_candidates = static_cast<int>(ids.size());
+  // Longest tracks carry the most information: use those first when capped.
+  std::vector<std::pair<size_t, FeatureId>> order;
+  for (FeatureId id : ids) order.emplace_back(db_.find(id)->size(), id);
+  std::sort(order.begin(), order.end(),
+            [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+  std::vector<MatX> Hs;
+  std::vector<VecX> rs;
+  std::vector<std::vector<const Variable*>> vars;
+  std::vector<FeatureId> attempted;
+  for (const auto& [len, id] : order) {
+    if (static_cast<int>(Hs.size()) >= options_.max_msckf_features) break;
+    attempted.push_back(id);
+    System sys;
+    if (!linearize_track(state, *db_.find(id), sys, s)) continue;
+    nullspace_project(sys.H_x, sys.H_f, sys.r);  // Eq. (13) without the feature
+    if (!gate(state, sys)) {
+      ++s.msckf_rejected;
+      continue;
+    }
+    Hs.push_back(std::move(sys.H_x));
+    rs.push_back(std::move(sys.r));
+    vars.push_back(std::move(sys.vars));
+  }
+  s.msckf_used = static_cast<int>(Hs.size());
+  if (Hs.empty()) return attempted;
+  std::vector<const Variable*> all;
+  MatX H;
+  VecX r;
+  stack(Hs, rs, vars, all, H, r);
+  compress(H, r);
+  s.rows += static_cast<int>(r.size());
+  state.update(all, H, r, options_.pixel_sigma * options_.pixel_sigma);
+  return attempted;
+}
+
+void PointUpdater::slam_update(State& state, const FrameObservations& frame, PointUpdateStats& s) {
+  const Clone* clone = state.clone_at(frame.t);
+  if (!clone || slam_.empty()) return;
+  const std::vector<const Variable*> calib = camera_vars(state);
+  std::vector<MatX> Hs;
+  std::vector<VecX> rs;
+  std::vector<std::vector<const Variable*>> vars;
+  for (const PointObservation& o : frame.points) {
+    if (!slam_.count(o.id)) continue;
+    const SlamPoint* p = state.point(static_cast<long>(o.id));
+    if (!p) continue;
+    System sys;
+    sys.vars = {&clone->var};
+    sys.vars.insert(sys.vars.end(), calib.begin(), calib.end());
+    sys.vars.push_back(&p->var);
+    int cols = 0;
+    for (const Variable* v : sys.vars) cols += v->size;
+    PointProjectionJacobians J;
+    const auto z = project_point(clone->R_GtoI, clone->p_IinG, state.R_ItoC(), state.p_IinC(),
+                                 state.camera(), p->p_FinG, &J);
+    if (!z) {
+      ++s.slam_rejected;
+      continue;
+    }
+    sys.H_x = MatX::Zero(2, cols);
+    fill_rows(state, J, 0, 0, 6, sys.H_x);
+    sys.H_x.rightCols<3>() = J.d_feature;
+    sys.r = o.pixel - *z;
+    if (!gate(state, sys)) {
+      ++s.slam_rejected;
+      continue;
+    }
+    Hs.push_back(std::move(sys.H_x));
+    rs.push_back(std::move(sys.r));
+    vars.push_back(std::move(sys.vars));
+  }
+  s.slam_updated = static_cast<int>(Hs.size());
+  if (Hs.empty()) return;
+  std::vector<const Variable*> all;
+  MatX H;
+  VecX r;
+  stack(Hs, rs, vars, all, H, r);
+  compress(H, r);
+  s.rows += static_cast<int>(r.size());
+  state.update(all, H, r, options_.pixel_sigma * options_.pixel_sigma);
+}
+
+void PointUpdater::promote(State& state, const std::vector<FeatureId>& ids, PointUpdateStats& s) {
+  const double sigma2 = options_.pixel_sigma * options_.pixel_sigma;
+  for (FeatureId id : ids) {
+    System sys;
+    PointUpdateStats scratch;  // a failed promotion is not an MSCKF failure
+    if (!linearize_track(state, *db_.find(id), sys, scratch)) {
+      ++s.slam_add_failed;
+      continue;
+    }
+    // State::add_point gates the m − 3 rows independent of the point against its 95% quantile;
+    // the multiplier turns that into this updater's gate.
+    const int dof = static_cast<int>(sys.r.size()) - 3;
+    const double multiplier = dof > 0 ? chi2_threshold(dof) / State::chi2_quantile95(dof) : 1.0;
+    const UpdateResult res = state.add_point(static_cast<long>(id), sys.p_FinG, sys.vars, sys.H_x,
+                                             sys.H_f, sys.r, sigma2, multiplier);
+    if (!res.accepted) {
+      ++s.slam_add_failed;
+      continue;
+    }
+    slam_.insert(id);
+    ++s.slam_added;
+  }
+}
+
+}  // namespace pgdvio

@@ -1,0 +1,238 @@
+// Feature-level check of the MSCKF + SLAM point update: a camera-IMU rig flies past a wall of
+// points; the state is propagated with the project's IMU propagator from synthetic noisy readings
+// of the analytic trajectory, and the point updates must keep it much closer to the truth than
+// IMU-only dead reckoning, with a consistent covariance.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cstdlib>
+#include <random>
+
+#include "pgdvio/core/so3.hpp"
+#include "pgdvio/imu/propagator.hpp"
+#include "pgdvio/points/point_projection.hpp"
+#include "pgdvio/points/point_updater.hpp"
+
+namespace pgdvio {
+namespace {
+
+constexpr double kDt = 0.1;         // frame period, s
+constexpr int kFrames = 40;
+constexpr int kWindow = 8;          // clones kept
+constexpr double kImuRate = 200.0;  // Hz
+constexpr double kNoiseScale = 20.0;  // consumer-grade IMU: 20x the default densities
+constexpr double kGravity = 9.81;
+
+// The analytic trajectory of the camera: position and orientation of {C} in {G}.
+Vec3 cam_position(double t) { return {0.5 * t, 0.2 * std::sin(t), 0.1 * std::cos(1.3 * t)}; }
+Vec3 cam_accel(double t) { return {0.0, -0.2 * std::sin(t), -0.169 * std::cos(1.3 * t)}; }
+Mat3 cam_rotation(double t) {
+  Mat3 base;
+  base << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // camera z along +y in {G}
+  return exp_so3(Vec3(0.05 * std::sin(t), 0.0, 0.1 * std::sin(0.7 * t))) * base;
+}
+
+struct Scene {
+  SensorCalibration calib;
+  std::vector<Vec3> points;
+  std::vector<Mat3> R_GtoI;
+  std::vector<Vec3> p_IinG;
+};
+
+// The IMU follows the trajectory's position; its orientation is the camera's through R_ItoC.
+Mat3 imu_R_GtoI(const SensorCalibration& c, double t) {
+  return (cam_rotation(t) * c.R_ItoC).transpose();
+}
+
+// Noisy gyro and accelerometer readings of the analytic motion (zero biases).
+std::vector<ImuSample> synthesize_imu(const SensorCalibration& c, std::mt19937& rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double sg = c.imu.gyro_noise * std::sqrt(kImuRate), sa = c.imu.accel_noise * std::sqrt(kImuRate);
+  std::vector<ImuSample> out;
+  const int n = static_cast<int>(kFrames * kDt * kImuRate) + 2;
+  for (int i = 0; i < n; ++i) {
+    const double t = i / kImuRate, h = 1e-4;
+    ImuSample s;
+    s.t = static_cast<Timestamp>(std::llround(t * 1e9));
+    const Mat3 R = imu_R_GtoI(c, t);
+    // ω_I from the body-frame rotation increment, a_m = R_GtoI (a_G − g) with g = (0, 0, −9.81).
+    s.gyro = log_so3(imu_R_GtoI(c, t - h) * imu_R_GtoI(c, t + h).transpose()) / (2 * h);
+    s.accel = R * (cam_accel(t) + Vec3(0, 0, kGravity));
+    s.gyro += sg * Vec3(n01(rng), n01(rng), n01(rng));
+    s.accel += sa * Vec3(n01(rng), n01(rng), n01(rng));
+    out.push_back(s);
+  }
+  return out;
+}
+
+Scene make_scene(std::mt19937& rng) {
+  Scene s;
+  s.calib.camera.fx = s.calib.camera.fy = 400.0;
+  s.calib.camera.cx = 320.0;
+  s.calib.camera.cy = 240.0;
+  s.calib.R_ItoC = exp_so3(Vec3(0.02, -0.03, 0.01));
+  s.calib.p_IinC = Vec3(0.02, 0.01, -0.03);
+  std::uniform_real_distribution<double> ux(-2.0, 5.0), uy(3.0, 6.0), uz(-1.5, 1.5);
+  for (int i = 0; i < 400; ++i) s.points.emplace_back(ux(rng), uy(rng), uz(rng));
+  for (int k = 0; k < kFrames; ++k) {
+    s.R_GtoI.push_back(imu_R_GtoI(s.calib, k * kDt));
+    s.p_IinG.push_back(cam_position(k * kDt));
+  }
+  s.calib.imu.gyro_noise *= kNoiseScale;
+  s.calib.imu.accel_noise *= kNoiseScale;
+  s.calib.imu.gyro_walk *= kNoiseScale;
+  s.calib.imu.accel_walk *= kNoiseScale;
+  s.calib.imu.rate_hz = kImuRate;
+  s.calib.gravity = kGravity;
+  return s;
+}
+
+FrameObservations observe(const Scene& s, int k, std::mt19937& rng, bool with_depth) {
+  std::normal_distribution<double> px(0.0, 1.0), unit(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  FrameObservations f;
+  f.t = static_cast<Timestamp>(k) * 100'000'000;
+  for (size_t i = 0; i < s.points.size(); ++i) {
+    const CameraPose cam = camera_pose(s.R_GtoI[k], s.p_IinG[k], s.calib.R_ItoC, s.calib.p_IinC);
+    const Vec3 p_C = cam.R_GtoC * (s.points[i] - cam.p_CinG);
+    const auto z = s.calib.camera.project(p_C);
+    if (!z || !s.calib.camera.in_image(*z)) continue;
+    PointObservation o;
+    o.id = i;
+    o.pixel = *z + Vec2(px(rng), px(rng));
+    o.uv_norm = s.calib.camera.undistort(o.pixel);
+    // A third of the points have no depth; the rest carry Kinect-like noise.
+    if (with_depth && u01(rng) > 0.33) o.depth = p_C.z() + (0.002 * p_C.z() * p_C.z()) * unit(rng);
+    f.points.push_back(o);
+  }
+  return f;
+}
+
+struct RunResult {
+  double rms_pos = 0.0;       // over frames, m
+  double rms_cross = 0.0;     // position error across the direction of travel (y, z), m
+  double rms_theta = 0.0;     // over frames, rad
+  double mean_nees = 0.0;     // 6-dof pose NEES averaged over frames
+  int slam_added = 0, msckf_used = 0;
+};
+
+void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, RunResult& out) {
+  std::mt19937 rng(seed);
+  const Scene s = make_scene(rng);
+  StateOptions so;
+  so.estimate_extrinsics = estimate_extrinsics;
+  so.estimate_time_offset = false;
+  State state(so, s.calib);
+  ImuState imu;
+  imu.R_GtoI = s.R_GtoI[0];
+  imu.p_IinG = s.p_IinG[0];
+  imu.v_IinG = Vec3(0.5, 0.2, 0.0);  // d/dt cam_position at 0
+  state.set_imu(imu);
+  // A tight prior: the point updates must limit the growth of the error, not fix a bad start.
+  Vec15 sd;
+  sd << Vec3::Constant(1e-4), Vec3::Constant(1e-4), Vec3::Constant(1e-3), Vec3::Constant(1e-4),
+      Vec3::Constant(1e-3);
+  state.set_imu_covariance(sd.array().square().matrix().asDiagonal());
+  PointUpdaterOptions po;
+  po.triangulation.use_depth = with_depth;
+  PointUpdater updater(po);
+  Propagator prop(s.calib.imu, s.calib.gravity);
+  for (const ImuSample& m : synthesize_imu(s.calib, rng)) prop.feed(m);
+  for (int k = 0; k < kFrames; ++k) {
+    if (k > 0) {
+      const auto pr = prop.propagate(state.imu(), static_cast<Timestamp>(k) * 100'000'000);
+      ASSERT_TRUE(pr.has_value());
+      state.propagate(pr->x, pr->Phi, pr->Q);
+    }
+    const FrameObservations obs = observe(s, k, rng, with_depth);
+    state.clone(obs.t);
+    std::optional<Timestamp> marg;
+    if (static_cast<int>(state.clones().size()) > kWindow) marg = state.oldest_clone();
+    if (do_update) {
+      const PointUpdateStats st = updater.update(state, obs, marg);
+      out.slam_added += st.slam_added;
+      out.msckf_used += st.msckf_used;
+    }
+    if (marg) state.marginalize_clone(*marg);
+    // Errors in the state's convention: R_ItoG = R̂_ItoG Exp(δθ), p = p̂ + δp.
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = log_so3(state.imu().R_ItoG().transpose() * s.R_GtoI[k].transpose());
+    e.tail<3>() = s.p_IinG[k] - state.imu().p_IinG;
+    const Eigen::Matrix<double, 6, 6> P = state.covariance().topLeftCorner<6, 6>();
+    out.rms_theta += e.head<3>().squaredNorm();
+    out.rms_pos += e.tail<3>().squaredNorm();
+    out.rms_cross += e.tail<2>().squaredNorm();
+    if (k > 0) out.mean_nees += e.dot(P.ldlt().solve(e));
+  }
+  out.rms_theta = std::sqrt(out.rms_theta / kFrames);
+  out.rms_pos = std::sqrt(out.rms_pos / kFrames);
+  out.rms_cross = std::sqrt(out.rms_cross / kFrames);
+  out.mean_nees /= kFrames - 1;
+}
+
+RunResult run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics) {
+  RunResult out;
+  run(seed, do_update, with_depth, estimate_extrinsics, out);
+  return out;
+}
+
+TEST(PointUpdater, UpdatesShrinkTheDriftWithDepth) {
+  double pos_upd = 0, pos_none = 0, th_upd = 0, th_none = 0, nees = 0;
+  constexpr int kSeeds = 5;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    const RunResult u = run(seed, true, true, false);
+    const RunResult n = run(seed, false, true, false);
+    EXPECT_GT(u.msckf_used, 500);
+    EXPECT_GT(u.slam_added, 20);
+    EXPECT_LT(u.rms_pos, 0.5 * n.rms_pos) << "seed " << seed;
+    pos_upd += u.rms_pos;
+    pos_none += n.rms_pos;
+    th_upd += u.rms_theta;
+    th_none += n.rms_theta;
+    nees += u.mean_nees;
+  }
+  // Measured: position 5-30x smaller than dead reckoning, orientation ~2.5x (yaw is unobservable).
+  EXPECT_LT(pos_upd, 0.2 * pos_none);
+  EXPECT_LT(th_upd, 0.6 * th_none);
+  // Consistency: the 6-dof pose NEES averages near 6 (measured 5.9 over these seeds).
+  EXPECT_GT(nees / kSeeds, 3.0);
+  EXPECT_LT(nees / kSeeds, 10.0);
+}
+
+TEST(PointUpdater, DepthFusionBeatsMonoAndBothBeatDeadReckoning) {
+  double depth = 0, mono = 0, none = 0;
+  for (int seed = 10; seed < 13; ++seed) {
+    depth += run(seed, true, true, false).rms_pos;
+    mono += run(seed, true, false, false).rms_pos;
+    none += run(seed, false, false, false).rms_pos;
+  }
+  EXPECT_LT(mono, 0.9 * none);
+  EXPECT_LT(depth, 0.8 * mono);  // measured 0.71: better linearization points from depth
+}
+
+TEST(PointUpdater, OnlineExtrinsicsStillConverge) {
+  const RunResult ext = run(12, true, true, true);
+  const RunResult ext_none = run(12, false, true, true);
+  EXPECT_LT(ext.rms_pos, 0.5 * ext_none.rms_pos);
+  EXPECT_LT(ext.mean_nees, 12.0);
+}
+
+TEST(PointUpdater, IsDeterministic) {
+  const RunResult a = run(4, true, true, true), b = run(4, true, true, true);
+  EXPECT_EQ(a.rms_pos, b.rms_pos);
+  EXPECT_EQ(a.rms_theta, b.rms_theta);
+}
+
+TEST(PointUpdater, Chi2ThresholdsMatchTheTable) {
+  PointUpdater u;
+  EXPECT_NEAR(u.chi2_threshold(1), 3.841459, 1e-5);
+  EXPECT_NEAR(u.chi2_threshold(2), 5.991465, 1e-5);
+  EXPECT_NEAR(u.chi2_threshold(10), 18.307038, 1e-5);
+  PointUpdaterOptions o;
+  o.chi2_confidence = 0.99;
+  PointUpdater v(o);
+  EXPECT_NEAR(v.chi2_threshold(2), 9.210340, 1e-5);
+}
+
+}  // namespace
+}  // namespace pgdvio
