@@ -32,6 +32,8 @@ nlohmann::json result_json(const TrajectoryEvalResult& r, const EvalArgs& a) {
   j["pairs"] = r.pairs;
   j["evaluated"] = r.evaluated;
   j["aligned_on"] = r.aligned_on;
+  j["gt"] = a.gt;
+  j["est"] = a.est;
   j["align"] = a.opt.align;
   j["segments"] = a.opt.segments;
   j["max_dt"] = a.opt.max_dt;

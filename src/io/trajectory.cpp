@@ -154,7 +154,7 @@ Trajectory read_tum_trajectory(const std::filesystem::path& file, const Trajecto
     }
     Timestamp t = 0;
     if (!parse_seconds_ns(tok[0].data(), tok[0].data() + tok[0].size(), t)) {
-      throw InputError(file.string(), line_no, fmt::format("bad timestamp '{}'", tok[0]));
+      throw InputError(file.string(), line_no, fmt::format("bad timestamp '{}' (decimal seconds expected)", tok[0]));
     }
     double v[7];
     for (int i = 0; i < 7; ++i) {

@@ -72,7 +72,10 @@ TEST(TrajectoryIo, RejectsMalformedTumWithFileAndLine) {
   EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1 9\n"), ":1: expected 8 columns 't tx ty tz qx qy qz qw', found 9");
   EXPECT_EQ(tum_error("1 0 0 x 0 0 0 1\n"), ":1: bad number 'x' in column 4");
   EXPECT_EQ(tum_error("1 0 0 nan 0 0 0 1\n"), ":1: bad number 'nan' in column 4");
-  EXPECT_EQ(tum_error("t 0 0 0 0 0 0 1\n"), ":1: bad timestamp 't'");
+  EXPECT_EQ(tum_error("t 0 0 0 0 0 0 1\n"), ":1: bad timestamp 't' (decimal seconds expected)");
+  // Nanoseconds in a TUM file would read as 1.4e18 s: refused rather than misread.
+  EXPECT_EQ(tum_error("1403715524922140000 0 0 0 0 0 0 1\n"),
+            ":1: bad timestamp '1403715524922140000' (decimal seconds expected)");
   EXPECT_EQ(tum_error("1 0 0 0 0 0 0 0\n"), ":1: quaternion has zero norm");
   EXPECT_EQ(tum_error("1 0 0 0 0 0 0 1\n\n1 0 0 0 0 0 0 1\n"), ":3: duplicate timestamp");
   EXPECT_EQ(tum_error("2 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n"), ":2: timestamp earlier than the previous line");
