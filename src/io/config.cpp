@@ -76,6 +76,21 @@ Config load_config(const std::string& file) {
   return config;
 }
 
+std::string config_to_yaml(const Config& config) {
+  Config copy = config;
+  OptionYamlWriter writer;
+  copy.visit(writer);
+  std::string out = writer.text();
+  if (config.estimator && !config.estimator.IsNull() && config.estimator.size() > 0) {
+    YAML::Node wrapped;
+    wrapped["estimator"] = config.estimator;
+    YAML::Emitter emit;
+    emit << wrapped;
+    out += std::string(emit.c_str()) + "\n";
+  }
+  return out;
+}
+
 void apply_sensor_overrides(const SensorOptions& s, const std::string& config_file,
                             SensorCalibration& c) {
   const std::string file = config_file.empty() ? "<config>" : config_file;

@@ -99,9 +99,11 @@ std::unique_ptr<DatasetSource> open_cid_sims(const fs::path& dir, const Config& 
   FrameDecoding how;
   how.root = dir.string();
   how.depth_scale = c.depth_scale;
-  return std::make_unique<FolderSource>(
-      c.calib, make_association_list((dir / "associations.txt").string()),
-      std::make_unique<ImuTextReader>((dir / "imu.txt").string()), how);
+  auto imu = std::make_unique<ImuTextReader>((dir / "imu.txt").string());
+  if (!imu->peek_time()) throw InputError(imu->path(), 0, "no IMU samples");
+  auto frames = make_association_list((dir / "associations.txt").string());
+  if (frames->count() == 0) throw InputError((dir / "associations.txt").string(), 0, "no frames");
+  return std::make_unique<FolderSource>(c.calib, std::move(frames), std::move(imu), how);
 }
 
 std::unique_ptr<DatasetSource> open_tum(const fs::path& dir, const Config& config) {
@@ -114,6 +116,11 @@ std::unique_ptr<DatasetSource> open_tum(const fs::path& dir, const Config& confi
     frames = make_association_list((dir / "associate.txt").string());
   } else {
     throw InputError(dir.string(), 0, "TUM folder without rgb.txt + depth.txt or associate.txt");
+  }
+  if (frames->count() == 0) {
+    throw InputError(dir.string(), 0,
+                     "no colour/depth pairs (dataset.max_pair_dt = " +
+                         std::to_string(config.dataset.max_pair_dt) + " s)");
   }
   std::unique_ptr<ImuTextReader> imu;
   if (is_file(dir / "imu.txt")) imu = std::make_unique<ImuTextReader>((dir / "imu.txt").string());

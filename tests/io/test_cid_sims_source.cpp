@@ -188,6 +188,12 @@ TEST(CidSimsSource, MissingFilesAreReported) {
   EXPECT_NE(error_reading(dir.path()).find("no calibration.yaml in the folder"), std::string::npos);
   EXPECT_NE(error_reading(dir.path() + "/nothing").find("no such file or folder"),
             std::string::npos);
+  write_cid_sims(dir.path(), 1);
+  std::ofstream(dir.path() + "/imu.txt") << "# nothing\n";
+  EXPECT_EQ(error_reading(dir.path()), dir.path() + "/imu.txt: no IMU samples");
+  write_cid_sims(dir.path(), 1);
+  std::ofstream(dir.path() + "/associations.txt") << "\n";
+  EXPECT_EQ(error_reading(dir.path()), dir.path() + "/associations.txt: no frames");
   const TempDir empty;
   EXPECT_NE(error_reading(empty.path()).find("not a dataset folder"), std::string::npos);
 }

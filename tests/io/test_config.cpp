@@ -163,3 +163,27 @@ TEST(Config, EveryKeyIsDocumented) {
 
 }  // namespace
 }  // namespace pgdvio
+
+namespace pgdvio {
+namespace {
+
+TEST(Config, WrittenYamlLoadsBackToTheSameValues) {
+  const TempDir dir;
+  for (const char* name : {"cid_sims", "vcu_rvi", "tum_fr1", "sim"}) {
+    SCOPED_TRACE(name);
+    Config c = load_config(std::string(PGDVIO_SOURCE_DIR) + "/config/" + name + ".yaml");
+    c.estimator = YAML::Load("max_features: 120\nplanes:\n  min_area: 0.25\n");
+    const std::string written = dir.file(std::string(name) + ".yaml", config_to_yaml(c));
+    const Config back = load_config(written);
+    const auto a = list_options(c), b = list_options(back);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].value, b[i].value) << a[i].path;
+    EXPECT_EQ(back.estimator["planes"]["min_area"].as<double>(), 0.25);
+  }
+  EXPECT_EQ(option_value_text(0.02), "0.02");
+  EXPECT_EQ(option_value_text(1000.0), "1000.0");
+  EXPECT_EQ(option_value_text(-9.81), "-9.81");
+}
+
+}  // namespace
+}  // namespace pgdvio

@@ -119,9 +119,14 @@ TEST(TumSource, PairsRgbAndDepthWithin20ms) {
     EXPECT_EQ(frames[k].t, *parse_seconds(stamp(100.0 + expect[k] / 30.0)));
   }
   EXPECT_EQ(dynamic_cast<FolderSource&>(*src).stats().unpaired_color, 1);
-  // A tighter tolerance than the 8 ms offset pairs nothing.
+  // A tighter tolerance than the 8 ms offset pairs nothing, which is an error.
   cfg.dataset.max_pair_dt = 0.005;
-  EXPECT_EQ(open_dataset(dir.path(), cfg)->frame_count(), 0);
+  try {
+    open_dataset(dir.path(), cfg);
+    FAIL() << "opened a folder without pairs";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no colour/depth pairs"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TumSource, PairingPrefersTheNearestOfTwoCandidates) {

@@ -4,9 +4,9 @@
 //   v.section("name", sub_options)      for each nested options struct.
 // Loaders (src/io's YAML binding), printers and documentation generators are visitors. This header
 // holds the visitor contract and the small visitors that need no file format.
+#include <charconv>
 #include <cmath>
 #include <concepts>
-#include <cstdio>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -32,9 +32,11 @@ inline std::string option_value_text(int v) { return std::to_string(v); }
 inline std::string option_value_text(double v) {
   if (std::isnan(v)) return ".nan";
   if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  char buf[40];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back exactly
+  std::string out(buf, res.ptr);
+  if (out.find_first_of(".eE") == std::string::npos) out += ".0";  // stays a double in YAML
+  return out;
 }
 inline std::string option_value_text(const std::string& v) {
   std::string out = "\"";

@@ -133,6 +133,10 @@ struct Config {
 /// missing file or a YAML syntax error (with its line).
 Config load_config(const std::string& file);
 
+/// The configuration as YAML that load_config reads back to the same values (unset numbers as
+/// .nan), each key with its documentation as a comment; for writing next to a run's output.
+std::string config_to_yaml(const Config& config);
+
 /// Binds the raw `estimator:` section to the estimator's options (unknown keys rejected with
 /// paths "estimator.<key>" and the config file's line). Absent section: defaults stay.
 template <class Options>
