@@ -10,7 +10,7 @@ void set_if(double value, double& target) {
   if (is_set(value)) target = value;
 }
 
-void apply_camera(const CameraOptions& o, const std::string& file, CameraModel& cam) {
+void apply_camera(const CameraOverrides& o, const std::string& file, CameraModel& cam) {
   if (o.width < 0 || o.height < 0) throw InputError(file, 0, "sensors.camera: negative image size");
   if (o.width > 0) cam.width = o.width;
   if (o.height > 0) cam.height = o.height;
@@ -27,7 +27,7 @@ void apply_camera(const CameraOptions& o, const std::string& file, CameraModel& 
   }
 }
 
-void apply_extrinsics(const SensorOptions& s, const std::string& file, SensorCalibration& c) {
+void apply_extrinsics(const SensorOverrides& s, const std::string& file, SensorCalibration& c) {
   if (!s.T_ItoC.empty() && !s.T_CtoI.empty()) {
     throw InputError(file, 0, "sensors: give T_ItoC or T_CtoI, not both");
   }
@@ -91,7 +91,7 @@ std::string config_to_yaml(const Config& config) {
   return out;
 }
 
-void apply_sensor_overrides(const SensorOptions& s, const std::string& config_file,
+void apply_sensor_overrides(const SensorOverrides& s, const std::string& config_file,
                             SensorCalibration& c) {
   const std::string file = config_file.empty() ? "<config>" : config_file;
   apply_camera(s.camera, file, c.camera);

@@ -22,7 +22,7 @@ bool is_file(const fs::path& p) {
 
 bool is_bag_path(const fs::path& p) { return p.extension() == ".bag"; }
 
-bool camera_given(const CameraOptions& c) {
+bool camera_given(const CameraOverrides& c) {
   return is_set(c.fx) && is_set(c.fy) && is_set(c.cx) && is_set(c.cy);
 }
 

@@ -83,7 +83,7 @@ TEST(Config, BadValuesAreErrors) {
 TEST(Config, SensorOverrideErrors) {
   SensorCalibration calib;
   calib.camera.fx = calib.camera.fy = 500.0;
-  SensorOptions s;
+  SensorOverrides s;
   s.T_ItoC = {1, 0, 0};
   EXPECT_THROW(apply_sensor_overrides(s, "c.yaml", calib), InputError);
   s.T_ItoC = {2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
@@ -91,7 +91,7 @@ TEST(Config, SensorOverrideErrors) {
   s.T_ItoC = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
   s.T_CtoI = s.T_ItoC;
   EXPECT_THROW(apply_sensor_overrides(s, "c.yaml", calib), InputError);
-  SensorOptions f;
+  SensorOverrides f;
   f.camera.fx = -3;
   EXPECT_THROW(apply_sensor_overrides(f, "c.yaml", calib), InputError);
 }
@@ -102,7 +102,7 @@ TEST(Config, OverridesLeaveUnsetFieldsAlone) {
   calib.camera.fy = 501.0;
   calib.camera.k1 = 0.1;
   calib.time_offset = 42;
-  SensorOptions s;
+  SensorOverrides s;
   s.camera.fy = 400.0;
   apply_sensor_overrides(s, "", calib);
   EXPECT_EQ(calib.camera.fx, 500.0);

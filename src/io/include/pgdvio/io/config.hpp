@@ -20,7 +20,7 @@ inline constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
 inline bool is_set(double v) { return !std::isnan(v); }
 
 /// Camera intrinsics overrides; unset fields keep the dataset's calibration.
-struct CameraOptions {
+struct CameraOverrides {
   int width = 0;         ///< image width, pixels (0 = from the dataset)
   int height = 0;        ///< image height, pixels (0 = from the dataset)
   double fx = kUnset;    ///< focal length x, pixels
@@ -48,7 +48,7 @@ struct CameraOptions {
 };
 
 /// IMU noise overrides (continuous-time densities); unset fields keep the dataset's values.
-struct ImuNoiseOptions {
+struct ImuNoiseOverrides {
   double gyro_noise = kUnset;   ///< gyroscope white noise, rad/s/√Hz
   double gyro_walk = kUnset;    ///< gyroscope bias random walk, rad/s²/√Hz
   double accel_noise = kUnset;  ///< accelerometer white noise, m/s²/√Hz
@@ -66,17 +66,17 @@ struct ImuNoiseOptions {
 };
 
 /// The `sensors:` section: where calibration comes from and what to override.
-struct SensorOptions {
+struct SensorOverrides {
   /// Calibration file replacing the dataset's own (CID-SIMS, VCU-RVI or ORB-SLAM/TUM yaml);
   /// a relative path is relative to the config file.
   std::string calibration;
-  CameraOptions camera;
+  CameraOverrides camera;
   /// IMU -> camera transform, 16 numbers row-major (maps points from {I} to {C}); empty = keep.
   std::vector<double> T_ItoC;
   /// Camera -> IMU transform (VCU-RVI's body_T_cam0), 16 numbers row-major; empty = keep.
   std::vector<double> T_CtoI;
   double time_offset = kUnset;  ///< s, t_imu = t_cam + time_offset
-  ImuNoiseOptions imu;
+  ImuNoiseOverrides imu;
   double gravity = kUnset;      ///< magnitude of gravity, m/s²
 
   template <class V>
@@ -113,7 +113,7 @@ struct DatasetOptions {
 /// A whole configuration file.
 struct Config {
   DatasetOptions dataset;
-  SensorOptions sensors;
+  SensorOverrides sensors;
   BagOptions bag;
   /// The `estimator:` section as written (null when absent); bind it with load_estimator_options.
   YAML::Node estimator;
@@ -148,7 +148,7 @@ void load_estimator_options(const Config& config, Options& opts) {
 /// Applies the `sensors:` overrides to a calibration (the dataset's own or a default one).
 /// Throws InputError for an override that cannot be used (a transform that is not 16 numbers
 /// or not rigid, both T_ItoC and T_CtoI given, non-positive focal length).
-void apply_sensor_overrides(const SensorOptions& sensors, const std::string& config_file,
+void apply_sensor_overrides(const SensorOverrides& sensors, const std::string& config_file,
                             SensorCalibration& calib);
 
 }  // namespace pgdvio
