@@ -78,8 +78,12 @@ void require_yaml_map(const YAML::Node& node, const std::string& file,
 
 void reject_unknown_keys(const YAML::Node& map, const std::set<std::string>& known,
                          const std::string& file, const std::string& prefix) {
+  std::set<std::string> seen;
   for (auto it = map.begin(); it != map.end(); ++it) {
     const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("?");
+    if (!seen.insert(key).second) {  // YAML parsers keep one of the two silently
+      throw InputError(file, yaml_line(it->first), "duplicate key '" + prefix + key + "'");
+    }
     if (known.count(key)) continue;
     std::string expected;
     for (const std::string& k : known) expected += (expected.empty() ? "" : ", ") + k;

@@ -70,6 +70,12 @@ TEST(OptionsYaml, UnknownKeyNamesPathAndLine) {
   EXPECT_NE(msg.find("'estimator.inner.cuont'"), std::string::npos) << msg;
 }
 
+TEST(OptionsYaml, DuplicateKeyIsAnError) {
+  OuterOptions o;
+  const std::string msg = error_of("sigma: 1\ninner:\n  count: 2\n  count: 4\n", o);
+  EXPECT_EQ(msg, "test.yaml:4: duplicate key 'estimator.inner.count'");
+}
+
 TEST(OptionsYaml, WrongTypesAreErrorsWithLine) {
   OuterOptions o;
   std::string msg = error_of("enabled: true\nsigma: fast\n", o);
