@@ -11,6 +11,7 @@ namespace pgdvio::app {
 Command make_version_command(CLI::App& parent);
 Command make_eval_command(CLI::App& parent);
 Command make_info_command(CLI::App& parent);
+Command make_simulate_command(CLI::App& parent);
 }  // namespace pgdvio::app
 
 int main(int argc, char** argv) {
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   commands.push_back(make_version_command(app));
   commands.push_back(make_eval_command(app));
   commands.push_back(make_info_command(app));
+  commands.push_back(make_simulate_command(app));
 
   try {
     app.parse(argc, argv);

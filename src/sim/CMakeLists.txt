@@ -5,9 +5,12 @@ add_library(pgdvio_sim
   geometry.cpp
   simulation.cpp
   features.cpp
+  renderer.cpp
+  source.cpp
+  writer.cpp
 )
 target_include_directories(pgdvio_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_sim
   PUBLIC pgdvio::core opencv_core
-  PRIVATE yaml-cpp opencv_imgproc opencv_imgcodecs pgdvio::warnings)
+  PRIVATE yaml-cpp opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
 add_library(pgdvio::sim ALIAS pgdvio_sim)

@@ -53,6 +53,8 @@ void SceneGeometry::add_rect(Rect r, const std::string& kind, int source) {
 SceneGeometry::SceneGeometry(const Scene& s, const Vec3& shift) {
   const std::uint32_t seed = static_cast<std::uint32_t>(s.seed);
   const double fz = s.floor_z - shift.z(), cz = s.ceiling_z - shift.z(), h = s.ceiling_z - s.floor_z;
+  floor_z_ = fz;
+  ceiling_z_ = cz;
   Eigen::Vector2d lo(1e18, 1e18), hi(-1e18, -1e18);
   for (const Wall& w : s.walls) {
     lo = lo.cwiseMin(w.from).cwiseMin(w.to);

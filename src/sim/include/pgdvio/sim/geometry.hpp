@@ -61,6 +61,8 @@ class SceneGeometry {
   const std::vector<Rect>& rects() const { return rects_; }
   const std::vector<Cyl>& cylinders() const { return cyls_; }
   const std::vector<PlaneGt>& planes() const { return planes_; }
+  double floor_z() const { return floor_z_; }      ///< floor height in {G}, m
+  double ceiling_z() const { return ceiling_z_; }  ///< ceiling height in {G}, m
 
   /// First intersection with t in (t_min, t_max) over all primitives (no acceleration).
   std::optional<Hit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
@@ -71,6 +73,7 @@ class SceneGeometry {
   std::vector<Rect> rects_;
   std::vector<Cyl> cyls_;
   std::vector<PlaneGt> planes_;
+  double floor_z_ = 0.0, ceiling_z_ = 0.0;
 };
 
 /// Ray-rectangle intersection; fills t, p, u, v when the ray hits inside the rectangle.

@@ -1,0 +1,58 @@
+#pragma once
+// RGB-D rendering by ray casting: every pixel's ray (precomputed once, undistorted when the
+// camera has radtan distortion) is intersected analytically with the primitives whose screen
+// bounding box covers it. Colour comes from procedural textures under ceiling lights with
+// distance falloff, a slowly varying exposure and pixel noise; depth goes through the depth
+// camera model (depth_noise.hpp): lateral jitter, axial noise with the incidence term, 1 mm
+// quantization, valid range, holes at depth edges and grazing angles, random dropout. Mirror
+// walls reflect the ray, so their depth is that of the reflected scene (wrong, as on a real
+// sensor).
+#include <opencv2/core/mat.hpp>
+#include <vector>
+
+#include "pgdvio/core/camera.hpp"
+#include "pgdvio/sim/geometry.hpp"
+#include "pgdvio/sim/sensor_options.hpp"
+
+namespace pgdvio::sim {
+
+struct RenderedFrame {
+  cv::Mat color;       ///< CV_8UC3, BGR
+  cv::Mat depth;       ///< CV_32FC1, measured z in metres (noisy, quantized), 0 = no value
+  cv::Mat depth_true;  ///< CV_32FC1, exact z of the first surface, 0 = nothing hit (only with truth)
+  cv::Mat plane_id;    ///< CV_32SC1, PlaneGt id of the first surface, −1 = none/curved (only with truth)
+};
+
+class Renderer {
+ public:
+  /// `geometry` must outlive the renderer; `camera` is the true camera model.
+  Renderer(const SceneGeometry& geometry, const CameraModel& camera, const SensorOptions& sensors,
+           std::uint64_t seed);
+
+  /// Renders the view of a camera at R_CtoG, p_CinG. The noise depends on (seed, frame_index)
+  /// only, so frames can be rendered in any order. `with_truth` adds depth_true and plane_id.
+  RenderedFrame render(const Eigen::Matrix3d& R_CtoG, const Eigen::Vector3d& p_CinG,
+                       std::size_t frame_index, bool with_truth = false) const;
+
+  const CameraModel& camera() const { return cam_; }
+
+ private:
+  struct Buffers;
+  void raster_rects(const Eigen::Matrix3d& R_GtoC, const Eigen::Vector3d& o, Buffers& b) const;
+  void raster_cylinders(const Eigen::Matrix3d& R_CtoG, const Eigen::Vector3d& o, Buffers& b) const;
+  void shade(const Eigen::Matrix3d& R_CtoG, const Eigen::Vector3d& o, std::size_t frame_index,
+             Buffers& b, cv::Mat& color) const;
+  void resolve_mirrors(const Eigen::Matrix3d& R_CtoG, const Eigen::Vector3d& o, Buffers& b) const;
+  void apply_depth_model(const Buffers& b, std::size_t frame_index, cv::Mat& depth) const;
+  bool screen_box(const std::vector<Eigen::Vector3d>& corners_C, int box[4]) const;
+
+  const SceneGeometry& geo_;
+  CameraModel cam_;
+  SensorOptions opt_;
+  std::uint64_t seed_;
+  std::vector<float> ray_x_, ray_y_;  ///< undistorted normalized coordinates per pixel
+  std::vector<float> ray_norm_;       ///< |(x, y, 1)| per pixel
+  std::vector<float> gauss_;          ///< table of standard normal samples
+};
+
+}  // namespace pgdvio::sim

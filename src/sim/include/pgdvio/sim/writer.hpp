@@ -1,0 +1,35 @@
+#pragma once
+// Writes a Simulation as a CID-SIMS folder, so the same reader serves real and simulated data:
+//   color/<t>.png          8-bit BGR        (t = camera-clock stamp, seconds, 6 decimals)
+//   depth/<t>.png          16-bit millimetres (0 = no value)
+//   associations.txt       t color/<t>.png t depth/<t>.png
+//   imu.txt                t gx gy gz ax ay az            (IMU clock, rad/s, m/s²)
+//   groundtruth.txt        t tx ty tz qx qy qz qw         (camera in {G}, TUM, camera clock)
+//   calibration.yaml       OpenCV FileStorage, the keys of cid_sims_calibration.yaml (as written,
+//                          i.e. perturbed when the scene asks; the truth is in calibration_true.yaml)
+//   planes_gt.json         every planar surface: id, kind, normal, d, polygon ({G})
+//   imu_state_gt.txt       t px py pz qx qy qz qw vx vy vz bgx bgy bgz bax bay baz (IMU in {G})
+//   scene.yaml             a copy of the scene file
+#include <functional>
+#include <string>
+
+#include "pgdvio/sim/simulation.hpp"
+
+namespace pgdvio::sim {
+
+/// Called after each frame with (frames done, total frames).
+using Progress = std::function<void(std::size_t, std::size_t)>;
+
+/// Writes the whole sequence into `dir` (created if needed). Throws InputError on I/O failure.
+void write_cid_sims(const Simulation& sim, const std::string& dir, const Progress& progress = {});
+
+/// The CID-SIMS calibration file for `calib` (OpenCV FileStorage YAML text).
+std::string calibration_yaml(const SensorCalibration& calib);
+
+/// planes_gt.json text for a scene geometry.
+std::string planes_json(const Simulation& sim);
+
+/// Stamp in seconds with 6 decimals, as used in file names.
+std::string stamp_name(Timestamp t);
+
+}  // namespace pgdvio::sim

@@ -1,0 +1,154 @@
+#include "pgdvio/sim/writer.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <fstream>
+
+#include "pgdvio/core/error.hpp"
+#include "pgdvio/sim/source.hpp"
+
+namespace pgdvio::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+class TextFile {
+ public:
+  explicit TextFile(const fs::path& p) : path_(p.string()), out_(p) {
+    if (!out_) throw InputError(path_, 0, "cannot create file");
+  }
+  void line(const std::string& s) { out_ << s << '\n'; }
+  void close() {
+    out_.close();
+    if (!out_) throw InputError(path_, 0, "write failed");
+  }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
+
+std::string pose_text(const Eigen::Vector3d& p, const Eigen::Matrix3d& R) {
+  Eigen::Quaterniond q(R);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  return fmt::format("{:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f}", p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w());
+}
+
+void write_imu(const Simulation& sim, const fs::path& dir) {
+  TextFile imu(dir / "imu.txt"), gt(dir / "imu_state_gt.txt");
+  imu.line("# t gx gy gz ax ay az (IMU clock s, rad/s, m/s^2)");
+  gt.line("# t px py pz qx qy qz qw vx vy vz bgx bgy bgz bax bay baz (IMU in G)");
+  for (std::size_t i = 0; i < sim.imu().size(); ++i) {
+    const ImuSample& s = sim.imu()[i];
+    imu.line(fmt::format("{:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f}", ns_to_seconds(s.t), s.gyro.x(),
+                         s.gyro.y(), s.gyro.z(), s.accel.x(), s.accel.y(), s.accel.z()));
+    const ImuStateGt& g = sim.imu_states()[i];
+    gt.line(fmt::format("{:.9f} {} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f}", ns_to_seconds(g.t),
+                        pose_text(g.p_IinG, g.R_ItoG), g.v_IinG.x(), g.v_IinG.y(), g.v_IinG.z(), g.bg.x(), g.bg.y(),
+                        g.bg.z(), g.ba.x(), g.ba.y(), g.ba.z()));
+  }
+  imu.close();
+  gt.close();
+}
+
+void write_png(const fs::path& p, const cv::Mat& m) {
+  if (!cv::imwrite(p.string(), m)) throw InputError(p.string(), 0, "cannot write image");
+}
+
+}  // namespace
+
+std::string stamp_name(Timestamp t) { return fmt::format("{:.6f}", ns_to_seconds(t)); }
+
+std::string calibration_yaml(const SensorCalibration& c) {
+  cv::FileStorage fsw(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  fsw << "gyroscope_noise_density" << c.imu.gyro_noise;
+  fsw << "gyroscope_random_walk" << c.imu.gyro_walk;
+  fsw << "accelerometer_noise_density" << c.imu.accel_noise;
+  fsw << "accelerometer_random_walk" << c.imu.accel_walk;
+  fsw << "imu_rate" << c.imu.rate_hz;
+  fsw << "depth_factor" << 1000;
+  fsw << "cam_width" << c.camera.width;
+  fsw << "cam_height" << c.camera.height;
+  fsw << "cam_k" << cv::Mat((cv::Mat_<double>(4, 1) << c.camera.fx, c.camera.fy, c.camera.cx, c.camera.cy));
+  fsw << "cam_d" << cv::Mat((cv::Mat_<double>(4, 1) << c.camera.k1, c.camera.k2, c.camera.p1, c.camera.p2));
+  cv::Mat T = cv::Mat::eye(4, 4, CV_64F);
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) T.at<double>(r, k) = c.R_ItoC(r, k);
+    T.at<double>(r, 3) = c.p_IinC(r);
+  }
+  fsw << "T_ItoC" << T;
+  fsw << "timeshift_CtoI" << ns_to_seconds(c.time_offset);
+  fsw << "T_DtoC" << cv::Mat(cv::Mat::eye(4, 4, CV_64F));
+  return fsw.releaseAndGetString();
+}
+
+std::string planes_json(const Simulation& sim) {
+  nlohmann::ordered_json j;
+  j["frame"] = "G";
+  j["origin_in_scene"] = {sim.origin_shift().x(), sim.origin_shift().y(), sim.origin_shift().z()};
+  j["convention"] = "n . x = d for x on the plane, d >= 0, closest point n*d";
+  j["planes"] = nlohmann::ordered_json::array();
+  for (const PlaneGt& p : sim.geometry().planes()) {
+    nlohmann::ordered_json e;
+    e["id"] = p.id;
+    e["kind"] = p.kind;
+    e["source"] = p.source;
+    e["normal"] = {p.n.x(), p.n.y(), p.n.z()};
+    e["d"] = p.d;
+    nlohmann::ordered_json poly = nlohmann::ordered_json::array();
+    for (const auto& v : p.polygon) poly.push_back({v.x(), v.y(), v.z()});
+    e["polygon"] = poly;
+    j["planes"].push_back(e);
+  }
+  return j.dump(1) + "\n";
+}
+
+void write_cid_sims(const Simulation& sim, const std::string& dir_str, const Progress& progress) {
+  const fs::path dir(dir_str);
+  std::error_code ec;
+  fs::create_directories(dir / "color", ec);
+  fs::create_directories(dir / "depth", ec);
+  if (!fs::is_directory(dir / "color") || !fs::is_directory(dir / "depth"))
+    throw InputError(dir_str, 0, "cannot create output folders");
+  {
+    TextFile f(dir / "calibration.yaml");
+    f.line(calibration_yaml(sim.written_calibration()));
+    f.close();
+    TextFile t(dir / "calibration_true.yaml");
+    t.line(calibration_yaml(sim.true_calibration()));
+    t.close();
+    TextFile p(dir / "planes_gt.json");
+    p.line(planes_json(sim));
+    p.close();
+    TextFile s(dir / "scene.yaml");
+    s.line(sim.scene().yaml_text);
+    s.close();
+  }
+  write_imu(sim, dir);
+  TextFile assoc(dir / "associations.txt"), gt(dir / "groundtruth.txt");
+  gt.line("# t tx ty tz qx qy qz qw (camera in G, camera clock)");
+  const SimulatedSource source(sim);
+  cv::Mat depth_mm;
+  for (std::size_t k = 0; k < sim.frame_count(); ++k) {
+    const RgbdFrame f = source.render_frame(k);
+    const std::string name = stamp_name(f.t);
+    write_png(dir / "color" / (name + ".png"), f.color);
+    f.depth.convertTo(depth_mm, CV_16UC1, 1000.0);
+    write_png(dir / "depth" / (name + ".png"), depth_mm);
+    assoc.line(name + " color/" + name + ".png " + name + " depth/" + name + ".png");
+    const CameraMotion m = sim.camera_at_frame(k);
+    gt.line(name + " " + pose_text(m.p_CinG, m.R_CtoG));
+    if (progress) progress(k + 1, sim.frame_count());
+  }
+  assoc.close();
+  gt.close();
+}
+
+}  // namespace pgdvio::sim
