@@ -1,3 +1,4 @@
 pgdvio_add_test(test_sim
   SOURCES test_scene_parse.cpp test_imu_consistency.cpp test_features.cpp test_render.cpp
-  LIBS pgdvio::sim opencv_imgcodecs nlohmann_json::nlohmann_json)
+          test_cid_sims_roundtrip.cpp
+  LIBS pgdvio::sim pgdvio::io opencv_imgcodecs nlohmann_json::nlohmann_json)

@@ -1,0 +1,61 @@
+// The CID-SIMS reader of src/io reads what the simulator writes, exactly.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+
+#include "pgdvio/io/config.hpp"
+#include "pgdvio/io/dataset.hpp"
+#include "pgdvio/sim/source.hpp"
+#include "pgdvio/sim/writer.hpp"
+#include "test_scenes.hpp"
+
+namespace pgdvio::sim {
+namespace {
+
+TEST(CidSimsRoundTrip, ReaderSeesWhatTheSimulatorWrote) {
+  Scene scene = parse_scene(testing::room_yaml("wheeled", "sensors: {camera: {distortion: true}, calibration: {perturb_rotation_deg: 0.5}}\n"), "room.yaml");
+  SimulationOverrides o;
+  o.width = 160;
+  o.height = 120;
+  o.duration = 0.5;
+  const Simulation sim(scene, o);
+  const auto dir = std::filesystem::path(PGDVIO_BINARY_DIR) / "test_sim_out" / "roundtrip";
+  std::filesystem::remove_all(dir);
+  write_cid_sims(sim, dir.string());
+
+  const auto src = open_dataset(dir.string(), Config{});
+  const SensorCalibration& c = src->calibration();
+  const SensorCalibration& w = sim.written_calibration();
+  EXPECT_NEAR(c.camera.fx, w.camera.fx, 1e-9);
+  EXPECT_NEAR(c.camera.k1, w.camera.k1, 1e-12);
+  EXPECT_LT((c.R_ItoC - w.R_ItoC).norm(), 1e-9);
+  EXPECT_GT((c.R_ItoC - sim.true_calibration().R_ItoC).norm(), 1e-3);  // the perturbation is written
+  EXPECT_LT((c.p_IinC - w.p_IinC).norm(), 1e-12);
+  EXPECT_EQ(c.time_offset, w.time_offset);
+
+  const SimulatedSource direct(sim);
+  std::size_t frames = 0, imu = 0;
+  while (auto e = src->next()) {
+    if (const auto* f = std::get_if<RgbdFrame>(&*e)) {
+      ASSERT_LT(frames, sim.frame_count());
+      EXPECT_EQ(f->t, sim.frame_stamp(frames));
+      const RgbdFrame g = direct.render_frame(frames);
+      EXPECT_LT(cv::norm(f->depth, g.depth, cv::NORM_INF), 1e-6);  // same mm, float rounding
+      EXPECT_EQ(cv::norm(f->color, g.color, cv::NORM_INF), 0.0);
+      ++frames;
+    } else {
+      const ImuSample& s = std::get<ImuSample>(*e);
+      ASSERT_LT(imu, sim.imu().size());
+      EXPECT_EQ(s.t, sim.imu()[imu].t);
+      EXPECT_LT((s.gyro - sim.imu()[imu].gyro).norm(), 1e-8);
+      EXPECT_LT((s.accel - sim.imu()[imu].accel).norm(), 1e-8);
+      ++imu;
+    }
+  }
+  EXPECT_EQ(frames, sim.frame_count());
+  EXPECT_EQ(imu, sim.imu().size());
+}
+
+}  // namespace
+}  // namespace pgdvio::sim
