@@ -1,6 +1,9 @@
 pgdvio_add_test(test_io
   SOURCES test_options_yaml.cpp test_config.cpp test_calibration.cpp test_cid_sims_source.cpp test_tum_source.cpp
   LIBS pgdvio::io)
+# The built `pgdvio info` command.
+pgdvio_add_test(test_io_cli_info SOURCES test_cli_info.cpp LIBS opencv_core opencv_imgcodecs)
+add_dependencies(test_io_cli_info pgdvio)
 # open_dataset on bags written by the bag tests' writer (tests/io/rosbag).
 pgdvio_add_test(test_io_open_bag SOURCES test_open_dataset_bag.cpp
   LIBS pgdvio::io pgdvio_synthetic_bag)
