@@ -4,6 +4,6 @@
 if(NOT DEFINED PGDVIO_SHARED_DATA)
   set(PGDVIO_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
 endif()
-add_executable(bench_points points_tracker.cpp)
-target_link_libraries(bench_points PRIVATE pgdvio::points opencv_imgcodecs benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
+add_executable(bench_points points_tracker.cpp points_update.cpp)
+target_link_libraries(bench_points PRIVATE pgdvio::points opencv_imgcodecs opencv_imgproc opencv_video opencv_features2d benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
 target_compile_definitions(bench_points PRIVATE PGDVIO_SHARED_DATA="${PGDVIO_SHARED_DATA}")

@@ -5,7 +5,10 @@
 #include <filesystem>
 #include <map>
 #include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include "pgdvio/points/point_tracker.hpp"
 
@@ -60,5 +63,45 @@ void BM_PointTrackerFr1Desk(benchmark::State& state) {
   state.SetLabel("640x480, 200 features");
 }
 BENCHMARK(BM_PointTrackerFr1Desk)->Unit(benchmark::kMillisecond)->Repetitions(3)->ReportAggregatesOnly(true);
+
+}  // namespace
+
+namespace {
+
+// Breakdown of the front end's fixed per-frame costs on the same frames.
+void BM_PyramidWithDerivatives(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto frames = load_frames();
+  if (frames.empty()) {
+    state.SkipWithError("fixture tum_fr1_desk_9frames absent");
+    return;
+  }
+  cv::Mat gray;
+  cv::cvtColor(frames[0].color, gray, cv::COLOR_BGR2GRAY);
+  const int win = pgdvio::TrackerOptions{}.klt_window, levels = pgdvio::TrackerOptions{}.klt_levels;
+  for (auto _ : state) {
+    std::vector<cv::Mat> pyr;
+    cv::buildOpticalFlowPyramid(gray, pyr, cv::Size(win, win), levels, state.range(0) != 0);
+    benchmark::DoNotOptimize(pyr);
+  }
+}
+BENCHMARK(BM_PyramidWithDerivatives)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_FastFullImage(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto frames = load_frames();
+  if (frames.empty()) {
+    state.SkipWithError("fixture tum_fr1_desk_9frames absent");
+    return;
+  }
+  cv::Mat gray;
+  cv::cvtColor(frames[0].color, gray, cv::COLOR_BGR2GRAY);
+  for (auto _ : state) {
+    std::vector<cv::KeyPoint> kps;
+    cv::FAST(gray, kps, pgdvio::TrackerOptions{}.fast_threshold, true);
+    benchmark::DoNotOptimize(kps);
+  }
+}
+BENCHMARK(BM_FastFullImage)->Unit(benchmark::kMillisecond);
 
 }  // namespace

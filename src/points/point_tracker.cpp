@@ -58,10 +58,11 @@ void PointTracker::track_existing(const std::vector<cv::Mat>& pyramid, TrackerSt
   std::vector<float> err;
   cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid, prev_pts, cur_pts, fwd_ok, err, window,
                            options_.klt_levels, term);
-  // Backward pass from the forward result: a correct track returns to where it started.
-  std::vector<cv::Point2f> back_pts = prev_pts;
+  // Backward pass from the forward result, started there (no prior): a correct track returns to
+  // where it started; a wrong one usually does not.
+  std::vector<cv::Point2f> back_pts;
   cv::calcOpticalFlowPyrLK(pyramid, prev_pyramid_, cur_pts, back_pts, bwd_ok, err, window,
-                           options_.klt_levels, term, cv::OPTFLOW_USE_INITIAL_FLOW);
+                           options_.klt_levels, term);
   std::vector<cv::Point2f> kept_prev;
   std::vector<Live> kept;
   for (size_t i = 0; i < live_.size(); ++i) {

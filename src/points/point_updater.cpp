@@ -1,5 +1,6 @@
 #include "pgdvio/points/point_updater.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
@@ -114,10 +115,16 @@ double PointUpdater::chi2_threshold(int dof) {
 }
 
 bool PointUpdater::gate(const State& state, const System& sys) {
+  // S = H P_vv Hᵀ + σ² I over the feature's own variables only: much cheaper than going
+  // through the full covariance, and the gate runs once per feature.
   const double sigma2 = options_.pixel_sigma * options_.pixel_sigma;
-  const MatX R = sigma2 * MatX::Identity(sys.r.size(), sys.r.size());
-  const UpdateResult res = state.chi2_test(sys.vars, sys.H_x, sys.r, R);
-  return res.chi2 <= chi2_threshold(static_cast<int>(sys.r.size()));
+  const MatX P = state.covariance_of(sys.vars);
+  MatX S = sys.H_x * P.selfadjointView<Eigen::Lower>() * sys.H_x.transpose();
+  S.diagonal().array() += sigma2;
+  const Eigen::LLT<MatX> llt(S);
+  if (llt.info() != Eigen::Success) return false;
+  const double chi2 = sys.r.dot(llt.solve(sys.r));
+  return chi2 <= chi2_threshold(static_cast<int>(sys.r.size()));
 }
 
 bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track, System& sys,
