@@ -5,6 +5,7 @@ find_package(sensor_msgs REQUIRED)
 
 add_library(pgdvio_rosbag
   bag_source.cpp
+  bag_structure.cpp
   ros_image_decode.cpp
 )
 set_target_properties(pgdvio_rosbag PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
@@ -13,7 +14,7 @@ target_include_directories(pgdvio_rosbag
   PRIVATE ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS})
 target_link_libraries(pgdvio_rosbag
   PUBLIC pgdvio::core
-  PRIVATE ${rosbag_storage_LIBRARIES} rostime roscpp_serialization cpp_common
+  PRIVATE ${rosbag_storage_LIBRARIES} rostime roscpp_serialization cpp_common console_bridge
           opencv_imgproc opencv_imgcodecs pgdvio::warnings)
 add_library(pgdvio::rosbag ALIAS pgdvio_rosbag)
 

@@ -13,6 +13,9 @@
 #include <map>
 #include <set>
 
+#include <console_bridge/console.h>
+
+#include "bag_structure.hpp"
 #include "pgdvio/core/error.hpp"
 #include "ros_image_decode.hpp"
 
@@ -35,10 +38,12 @@ std::string seconds_text(Timestamp t) {
   return buffer;
 }
 
-/// ROS exception texts may span lines; the command line prints one.
+/// Text from the bag or from ROS exceptions, made fit for a one-line message: ROS texts may span
+/// lines, and names in a damaged bag may hold any byte (ROS names are ASCII).
 std::string one_line(std::string s) {
   for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+    else if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
   return s;
 }
 
@@ -129,14 +134,17 @@ ImageMessage load_image(const rosbag::MessageInstance& m, const MessageRef& ref,
     out.t = to_ns(compressed->header.stamp);
     out.compressed = compressed;
   } else {
-    ref.fail("message type " + m.getDataType() + " is not an image");
+    ref.fail("message type " + one_line(m.getDataType()) +
+             " cannot be read as an image (definition checksum " + one_line(m.getMD5Sum()) + ")");
   }
   return out;
 }
 
 ImuSample load_imu(const rosbag::MessageInstance& m, const MessageRef& ref, double accel_scale) {
   const auto msg = m.instantiate<sensor_msgs::Imu>();
-  if (!msg) ref.fail("message type " + m.getDataType() + " is not " + kImuType);
+  if (!msg)
+    ref.fail("message type " + one_line(m.getDataType()) + " cannot be read as " + kImuType +
+             " (definition checksum " + one_line(m.getMD5Sum()) + ")");
   ImuSample s;
   s.t = to_ns(msg->header.stamp);
   s.gyro = {msg->angular_velocity.x, msg->angular_velocity.y, msg->angular_velocity.z};
@@ -148,6 +156,10 @@ ImuSample load_imu(const rosbag::MessageInstance& m, const MessageRef& ref, doub
 void open_bag(rosbag::Bag& bag, const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "no such bag file");
+  // librosbag would report problems on stderr through console_bridge; here they reach the caller
+  // as InputError only (the library never prints).
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  rosbag_io::check_bag_structure(path);  // librosbag itself reads damaged lengths out of bounds
   try {
     bag.open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagUnindexedException&) {
@@ -163,7 +175,8 @@ std::map<std::string, std::set<std::string>> topic_types(const rosbag::Bag& bag,
   rosbag::View all(bag);
   if (all.size() == 0) throw InputError(path, 0, "empty bag (no messages)");
   std::map<std::string, std::set<std::string>> types;
-  for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic].insert(c->datatype);
+  for (const rosbag::ConnectionInfo* c : all.getConnections())
+    types[one_line(c->topic)].insert(one_line(c->datatype));
   return types;
 }
 

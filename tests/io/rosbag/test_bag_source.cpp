@@ -7,11 +7,14 @@
 #include <sensor_msgs/Imu.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <random>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
@@ -461,6 +464,59 @@ TEST_F(BagSourceTest, CorruptMissingAndTruncatedFiles) {
   const std::string cut_error = error_of(cut);
   EXPECT_EQ(cut_error.rfind(cut + ": ", 0), 0u) << cut_error;
   EXPECT_EQ(cut_error.find('\n'), std::string::npos);
+}
+
+std::vector<char> file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const std::string& path, const std::vector<char>& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+TEST_F(BagSourceTest, DamagedRecordLengthIsReportedNotFollowed) {
+  SyntheticBagSpec spec;
+  const std::string bag = path("damaged.bag");
+  testing::write_synthetic_bag(bag, spec);
+  std::vector<char> bytes = file_bytes(bag);
+  // A message record's header is <u32 len><9>conn=<u32><4>op=\x02<13>time=<u64>: find the first
+  // one and make its length absurd (librosbag alone would read far past its chunk buffer).
+  const std::string op_field("\x04\x00\x00\x00op=\x02", 8);
+  const auto at = std::search(bytes.begin(), bytes.end(), op_field.begin(), op_field.end());
+  ASSERT_NE(at, bytes.end());
+  const std::size_t header_len_pos = static_cast<std::size_t>(at - bytes.begin()) - 13 - 4;
+  const std::uint32_t absurd = 0x7fffffff;
+  std::memcpy(&bytes[header_len_pos], &absurd, 4);
+  write_bytes(bag, bytes);
+  EXPECT_EQ(error_of(bag), bag + ": damaged bag: implausible record header length (at byte " +
+                               std::to_string(header_len_pos) + ")");
+}
+
+TEST_F(BagSourceTest, RandomByteDamageGivesDataOrAnInputErrorNeverACrash) {
+  SyntheticBagSpec spec;
+  spec.frames = 6;
+  const std::string whole = path("whole.bag");
+  testing::write_synthetic_bag(whole, spec);
+  const std::vector<char> original = file_bytes(whole);
+  const std::string bag = path("fuzz.bag");
+  std::mt19937 rng(7);
+  int errors = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<char> bytes = original;
+    const int flips = 1 << (trial % 4);  // 1, 2, 4 or 8 damaged bytes
+    for (int k = 0; k < flips; ++k)
+      bytes[std::uniform_int_distribution<std::size_t>(0, bytes.size() - 1)(rng)] =
+          static_cast<char>(std::uniform_int_distribution<int>(0, 255)(rng));
+    write_bytes(bag, bytes);
+    const std::string error = error_of(bag);
+    if (error == "no error") continue;
+    ++errors;
+    EXPECT_EQ(error.rfind(bag + ": ", 0), 0u) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  }
+  EXPECT_GT(errors, 20);  // the damage is real: many trials must be rejected
 }
 
 TEST_F(BagSourceTest, WrongEncodingsAndTypesNameTheTopic) {
