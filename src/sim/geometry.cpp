@@ -31,6 +31,12 @@ Rect make_rect(const Vec3& o, const Vec3& a, const Vec3& b, Texture tex, std::ui
   return r;
 }
 
+/// Texture seed of the i-th element of a kind: shared by elements with the same pattern.
+std::uint32_t element_seed(std::uint32_t seed, std::uint32_t kind, std::size_t i, int pattern) {
+  return pattern >= 0 ? mix(seed, 900000u + static_cast<std::uint32_t>(pattern) * 8u)
+                      : mix(seed, kind + static_cast<std::uint32_t>(i) * 8u);
+}
+
 }  // namespace
 
 void SceneGeometry::add_rect(Rect r, const std::string& kind, int source) {
@@ -69,7 +75,7 @@ SceneGeometry::SceneGeometry(const Scene& s, const Vec3& shift) {
     const Wall& w = s.walls[i];
     const Vec3 a(w.from.x() - shift.x(), w.from.y() - shift.y(), fz);
     const Vec3 along(w.to.x() - w.from.x(), w.to.y() - w.from.y(), 0.0);
-    Rect r = make_rect(a, along, Vec3(0.0, 0.0, h), w.texture, mix(seed, 100 + static_cast<std::uint32_t>(i)));
+    Rect r = make_rect(a, along, Vec3(0.0, 0.0, h), w.texture, element_seed(seed, 100, i, w.pattern));
     r.mirror = w.mirror;
     add_rect(r, "wall", static_cast<int>(i));
   }
@@ -77,7 +83,7 @@ SceneGeometry::SceneGeometry(const Scene& s, const Vec3& shift) {
     const Box& b = s.boxes[i];
     const Vec3 mn = b.min - shift, mx = b.max - shift, e = mx - mn;
     const Vec3 ex(e.x(), 0, 0), ey(0, e.y(), 0), ez(0, 0, e.z());
-    const std::uint32_t bs = mix(seed, 10000 + static_cast<std::uint32_t>(i));
+    const std::uint32_t bs = element_seed(seed, 100000, i, b.pattern);
     const int src = static_cast<int>(i);
     add_rect(make_rect(mn, ey, ez, b.texture, bs), "box", src);                 // x = min
     add_rect(make_rect(mn + ex, ey, ez, b.texture, bs + 1), "box", src);        // x = max
@@ -94,7 +100,7 @@ SceneGeometry::SceneGeometry(const Scene& s, const Vec3& shift) {
     k.z0 = fz;
     k.z1 = std::min(fz + c.height, cz);
     k.texture = c.texture;
-    k.seed = mix(seed, 20000 + static_cast<std::uint32_t>(i));
+    k.seed = element_seed(seed, 500000, i, c.pattern);
     if (k.z1 < cz - 1e-6) {
       PlaneGt p;
       p.id = static_cast<int>(planes_.size());

@@ -142,13 +142,14 @@ void parse_walls(Reader& r, const YAML::Node& n, Scene& s) {
   if (!n.IsSequence()) r.fail(n, "walls", "expected a list");
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string p = Reader::index("walls", i);
-    r.require_map(n[i], p, {"from", "to", "texture", "mirror"});
+    r.require_map(n[i], p, {"from", "to", "texture", "mirror", "pattern"});
     Wall w;
     if (!n[i]["from"] || !n[i]["to"]) r.fail(n[i], p, "needs 'from' and 'to'");
     w.from = r.vec<2>(n[i]["from"], p + ".from");
     w.to = r.vec<2>(n[i]["to"], p + ".to");
     if (n[i]["texture"]) w.texture = r.texture(n[i]["texture"], p + ".texture");
     if (n[i]["mirror"]) w.mirror = r.scalar<bool>(n[i]["mirror"], p + ".mirror", "true or false");
+    if (n[i]["pattern"]) w.pattern = r.scalar<int>(n[i]["pattern"], p + ".pattern", "an integer");
     s.walls.push_back(w);
   }
 }
@@ -157,12 +158,13 @@ void parse_boxes(Reader& r, const YAML::Node& n, Scene& s) {
   if (!n.IsSequence()) r.fail(n, "boxes", "expected a list");
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string p = Reader::index("boxes", i);
-    r.require_map(n[i], p, {"min", "max", "texture"});
+    r.require_map(n[i], p, {"min", "max", "texture", "pattern"});
     if (!n[i]["min"] || !n[i]["max"]) r.fail(n[i], p, "needs 'min' and 'max'");
     Box b;
     b.min = r.vec<3>(n[i]["min"], p + ".min");
     b.max = r.vec<3>(n[i]["max"], p + ".max");
     if (n[i]["texture"]) b.texture = r.texture(n[i]["texture"], p + ".texture");
+    if (n[i]["pattern"]) b.pattern = r.scalar<int>(n[i]["pattern"], p + ".pattern", "an integer");
     s.boxes.push_back(b);
   }
 }
@@ -171,13 +173,14 @@ void parse_cylinders(Reader& r, const YAML::Node& n, Scene& s) {
   if (!n.IsSequence()) r.fail(n, "cylinders", "expected a list");
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string p = Reader::index("cylinders", i);
-    r.require_map(n[i], p, {"center", "radius", "height", "texture"});
+    r.require_map(n[i], p, {"center", "radius", "height", "texture", "pattern"});
     if (!n[i]["center"]) r.fail(n[i], p, "needs 'center'");
     Cylinder c;
     c.center = r.vec<2>(n[i]["center"], p + ".center");
     if (n[i]["radius"]) c.radius = r.number(n[i]["radius"], p + ".radius");
     if (n[i]["height"]) c.height = r.number(n[i]["height"], p + ".height");
     if (n[i]["texture"]) c.texture = r.texture(n[i]["texture"], p + ".texture");
+    if (n[i]["pattern"]) c.pattern = r.scalar<int>(n[i]["pattern"], p + ".pattern", "an integer");
     s.cylinders.push_back(c);
   }
 }

@@ -23,6 +23,7 @@ struct Wall {
   Eigen::Vector2d to = Eigen::Vector2d::Zero();    ///< end point, m
   Texture texture = Texture::kPlain;
   bool mirror = false;  ///< a mirror: the depth camera sees the reflection (wrong depth)
+  int pattern = -1;     ///< texture variant; equal values look identical (-1: unique)
 };
 
 /// Solid axis-aligned box.
@@ -30,6 +31,7 @@ struct Box {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();  ///< lower corner, m
   Eigen::Vector3d max = Eigen::Vector3d::Zero();  ///< upper corner, m
   Texture texture = Texture::kWood;
+  int pattern = -1;  ///< texture variant; equal values look identical (-1: unique)
 };
 
 /// Vertical solid cylinder standing on the floor.
@@ -38,6 +40,7 @@ struct Cylinder {
   double radius = 0.2;   ///< m
   double height = 1.0;   ///< m above the floor
   Texture texture = Texture::kNoise;
+  int pattern = -1;  ///< texture variant; equal values look identical (-1: unique)
 };
 
 enum class TrajectoryKind { kWheeled, kHandheld };
