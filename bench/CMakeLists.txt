@@ -7,3 +7,8 @@ endif()
 add_executable(bench_points points_tracker.cpp points_update.cpp)
 target_link_libraries(bench_points PRIVATE pgdvio::points opencv_imgcodecs opencv_imgproc opencv_video opencv_features2d benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
 target_compile_definitions(bench_points PRIVATE PGDVIO_SHARED_DATA="${PGDVIO_SHARED_DATA}")
+
+# Simulator rendering speed (src/sim).
+add_executable(bench_sim sim_render.cpp)
+target_link_libraries(bench_sim PRIVATE pgdvio::sim benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
+target_compile_definitions(bench_sim PRIVATE PGDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

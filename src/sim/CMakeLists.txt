@@ -14,3 +14,5 @@ target_link_libraries(pgdvio_sim
   PUBLIC pgdvio::core opencv_core
   PRIVATE yaml-cpp opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
 add_library(pgdvio::sim ALIAS pgdvio_sim)
+# The renderer's per-pixel loops: sqrt and friends need not set errno (IEEE results unchanged).
+target_compile_options(pgdvio_sim PRIVATE -fno-math-errno)

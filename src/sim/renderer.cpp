@@ -19,7 +19,7 @@ using Mat3 = Eigen::Matrix3d;
 
 constexpr float kNear = 0.05f;  // m: nothing nearer than this is rendered
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr int kGaussTable = 1 << 14;
+constexpr int kGaussTable = 1 << 12;  // 16 KB: stays in L1 under random access
 
 /// Small fast generator for per-pixel noise (xorshift64*).
 struct FastRng {
@@ -41,7 +41,10 @@ inline float fast_acos(float x) {
   return std::sqrt(std::max(0.0f, 1.0f - x)) * (1.5707288f + x * (-0.2121144f + x * (0.0742610f - 0.0187293f * x)));
 }
 
-inline std::uint8_t to_u8(float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 255.0f) + 0.5f); }
+inline std::uint8_t to_u8(float v) { return static_cast<std::uint8_t>(std::min(255.0f, std::max(0.0f, v)) + 0.5f); }
+
+/// Nearest integer without a library call (|x| < 2^30).
+inline int fround(float x) { return detail::ffloor(x + 0.5f); }
 
 }  // namespace
 
@@ -237,6 +240,7 @@ void Renderer::shade(const Mat3& R_CtoG, const Vec3& o, std::size_t k, Buffers& 
   const ColorOptions& c = opt_.color;
   const float gain = static_cast<float>(255.0 * exposure_gain(seed_, k, c.exposure_change));
   const float ambient = static_cast<float>(c.ambient), spacing = static_cast<float>(c.light_spacing);
+  const float inv_spacing = 1.0f / spacing;
   const float ceiling = static_cast<float>(geo_.ceiling_z()) - 0.05f;
   const float inv_f = 1.0f / static_cast<float>(cam_.fx), sigma = static_cast<float>(c.pixel_noise);
   const Eigen::Matrix3f R = R_CtoG.cast<float>();
@@ -274,8 +278,8 @@ void Renderer::shade(const Mat3& R_CtoG, const Vec3& o, std::size_t k, Buffers& 
     const float footprint = z * ray_norm_[i] * inv_f / std::max(b.cosi[i], 0.25f);
     const detail::Rgb a = detail::albedo(tex, u, v, tseed, footprint);
     // Ceiling lights on a grid: inverse-square-like falloff from the nearest one.
-    const float lx = p.x() - (std::floor(p.x() / spacing) + 0.5f) * spacing;
-    const float ly = p.y() - (std::floor(p.y() / spacing) + 0.5f) * spacing;
+    const float lx = p.x() - (static_cast<float>(detail::ffloor(p.x() * inv_spacing)) + 0.5f) * spacing;
+    const float ly = p.y() - (static_cast<float>(detail::ffloor(p.y() * inv_spacing)) + 0.5f) * spacing;
     const float lz = ceiling - p.z();
     const float light = ambient + (1.0f - ambient) / (1.0f + (lx * lx + ly * ly + lz * lz) * 0.16f);
     const float s = gain * light;
@@ -291,7 +295,7 @@ void Renderer::apply_depth_model(const Buffers& b, std::size_t k, cv::Mat& depth
   const float zmin = static_cast<float>(d.min_range), zmax = static_cast<float>(d.max_range);
   if (!d.noise) {
     for (int i = 0; i < b.n; ++i) {
-      const float z = std::round(b.zd[i] * 1000.0f) / 1000.0f;
+      const float z = static_cast<float>(fround(b.zd[i] * 1000.0f)) * 0.001f;
       out[i] = z >= zmin && z <= zmax ? z : 0.0f;
     }
     return;
@@ -313,8 +317,8 @@ void Renderer::apply_depth_model(const Buffers& b, std::size_t k, cv::Mat& depth
       const float ratio = std::min(theta, 1.5f) / (0.5f * std::numbers::pi_v<float> - std::min(theta, 1.5f));
       // Lateral noise: the value comes from a jittered neighbouring pixel (Nguyen 2012).
       const float sl = base + 0.035f * ratio;
-      const int sx = std::clamp(x + static_cast<int>(std::lround(sl * gauss_[r1 & kGaussMask])), 0, w - 1);
-      const int sy = std::clamp(y + static_cast<int>(std::lround(sl * gauss_[(r1 >> 14) & kGaussMask])), 0, h - 1);
+      const int sx = std::clamp(x + fround(sl * gauss_[r1 & kGaussMask]), 0, w - 1);
+      const int sy = std::clamp(y + fround(sl * gauss_[(r1 >> 16) & kGaussMask]), 0, h - 1);
       const int j = sy * w + sx;
       const float z = b.zd[j];
       if (z <= 0.0f) continue;
@@ -324,7 +328,7 @@ void Renderer::apply_depth_model(const Buffers& b, std::size_t k, cv::Mat& depth
                            (sy > 0 && std::abs(b.zd[j - w] - z) > lim) || (sy < h - 1 && std::abs(b.zd[j + w] - z) > lim);
       if (at_edge && r2 < hole) continue;
       const float sz = 0.0012f + 0.0019f * (z - 0.4f) * (z - 0.4f) + 0.0001f / std::sqrt(z) * ratio * ratio;
-      const float zn = std::round((z + sz * gauss_[(r2 >> 4) & kGaussMask]) * 1000.0f) / 1000.0f;
+      const float zn = static_cast<float>(fround((z + sz * gauss_[(r2 >> 4) & kGaussMask]) * 1000.0f)) * 0.001f;
       if (zn >= zmin && zn <= zmax) out[i] = zn;
     }
 }

@@ -2,6 +2,7 @@
 // Procedural surface textures, evaluated per pixel from surface coordinates (u, v) in metres.
 // Cell patterns have sharp corners (FAST finds them) where a surface is textured; cells smaller
 // than a pixel's footprint fade to their mean so distant surfaces do not shimmer.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -16,13 +17,18 @@ inline std::uint32_t hash3(std::int32_t i, std::int32_t j, std::uint32_t seed) {
   h ^= h >> 15;
   return h;
 }
+/// floor() for |x| < 2^30 without a library call (baseline x86-64 has no roundss).
+inline std::int32_t ffloor(float x) {
+  return static_cast<std::int32_t>(static_cast<double>(x) + 1073741824.0) - 1073741824;
+}
+
 inline float unit(std::uint32_t h) { return static_cast<float>(h >> 8) * (1.0f / 16777216.0f); }
 
 /// Cell noise in [0, 1) at cell size `cell`, faded to 0.5 when a cell spans < 2 pixels.
 inline float cells(float u, float v, float cell, float footprint, std::uint32_t seed) {
-  const float value = unit(hash3(static_cast<std::int32_t>(std::floor(u / cell)),
-                                 static_cast<std::int32_t>(std::floor(v / cell)), seed));
-  const float w = std::fmin(1.0f, std::fmax(0.0f, cell / footprint - 1.0f));
+  const float inv = 1.0f / cell;
+  const float value = unit(hash3(ffloor(u * inv), ffloor(v * inv), seed));
+  const float w = std::min(1.0f, std::max(0.0f, cell / footprint - 1.0f));
   return 0.5f + w * (value - 0.5f);
 }
 
@@ -34,9 +40,9 @@ inline Rgb tint(float a, float tb, float tg, float tr) { return {a * tb, a * tg,
 
 inline Rgb brick(float u, float v, float fp, std::uint32_t seed) {
   const float row_h = 0.075f, len = 0.22f, mortar = 0.012f;
-  const float row = std::floor(v / row_h);
+  const float row = static_cast<float>(ffloor(v * (1.0f / row_h)));
   const float shifted = u + (static_cast<std::int32_t>(row) & 1) * 0.5f * len;
-  const float col = std::floor(shifted / len);
+  const float col = static_cast<float>(ffloor(shifted * (1.0f / len)));
   const float fu = shifted - col * len, fv = v - row * row_h;
   const bool is_mortar = (fu < mortar || fv < mortar) && fp < 2.0f * mortar;
   if (is_mortar) return tint(0.82f, 0.9f, 0.95f, 1.0f);
@@ -46,9 +52,9 @@ inline Rgb brick(float u, float v, float fp, std::uint32_t seed) {
 
 inline Rgb wood(float u, float v, float fp, std::uint32_t seed) {
   const float width = 0.14f, length = 1.1f;
-  const float plank = std::floor(v / width);
+  const float plank = static_cast<float>(ffloor(v * (1.0f / width)));
   const float shifted = u + unit(hash3(0, static_cast<std::int32_t>(plank), seed)) * length;
-  const float seg = std::floor(shifted / length);
+  const float seg = static_cast<float>(ffloor(shifted * (1.0f / length)));
   const std::uint32_t h = hash3(static_cast<std::int32_t>(seg), static_cast<std::int32_t>(plank), seed ^ 0xA5A5u);
   const float grain = cells(shifted, v, 0.05f, fp, h);
   const float a = 0.4f + 0.25f * unit(h) + 0.12f * (grain - 0.5f);
@@ -58,7 +64,7 @@ inline Rgb wood(float u, float v, float fp, std::uint32_t seed) {
 inline Rgb poster(float u, float v, float fp, std::uint32_t seed) {
   // Posters on a 1.3 m grid over a light wall; each poster is a mosaic of 4 cm blocks.
   const float grid = 1.3f;
-  const std::int32_t gi = static_cast<std::int32_t>(std::floor(u / grid)), gj = static_cast<std::int32_t>(std::floor(v / grid));
+  const std::int32_t gi = ffloor(u * (1.0f / grid)), gj = ffloor(v * (1.0f / grid));
   const std::uint32_t h = hash3(gi, gj, seed);
   const float fu = u - gi * grid, fv = v - gj * grid;
   const float w = 0.5f + 0.4f * unit(h), hgt = 0.5f + 0.4f * unit(h * 747796405u);
