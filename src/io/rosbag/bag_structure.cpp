@@ -80,6 +80,13 @@ class BagFile {
     return r;
   }
 
+  /// A connection record's data is a header of fields too (librosbag parses it unchecked).
+  void check_connection_data(const Record& r, std::uint64_t limit) {
+    if (r.data_len > kMaxRecordHeaderBytes) fail(r.pos, "implausible connection header length");
+    std::map<std::string, std::string> fields;
+    parse_fields(read(r.data_pos, r.data_len, limit), r.data_pos, fields);
+  }
+
   std::uint8_t op(const Record& r) const { return static_cast<std::uint8_t>(r.fields.at("op")[0]); }
 
   template <class T>
@@ -124,6 +131,7 @@ std::set<std::uint32_t> message_offsets(BagFile& file, const Record& chunk) {
     const std::uint8_t op = file.op(r);
     if (op != kOpMessage && op != kOpConnection) file.fail(pos, "unexpected record inside a chunk");
     if (op == kOpMessage) starts.insert(static_cast<std::uint32_t>(pos - chunk.data_pos));
+    if (op == kOpConnection) file.check_connection_data(r, chunk.end());
     pos = r.end();
   }
   return starts;
@@ -177,6 +185,7 @@ void check_bag_structure(const std::string& path) {
   for (std::uint32_t c = 0; c < conn_count; ++c) {
     const Record conn = file.record(pos, file.size());
     if (file.op(conn) != kOpConnection) file.fail(pos, "expected a connection record");
+    file.check_connection_data(conn, file.size());
     pos = conn.end();
   }
   for (std::uint32_t k = 0; k < chunk_count; ++k) {
