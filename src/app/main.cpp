@@ -12,6 +12,7 @@ Command make_version_command(CLI::App& parent);
 Command make_eval_command(CLI::App& parent);
 Command make_info_command(CLI::App& parent);
 Command make_simulate_command(CLI::App& parent);
+Command make_run_command(CLI::App& parent);
 }  // namespace pgdvio::app
 
 int main(int argc, char** argv) {
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   app.failure_message(CLI::FailureMessage::simple);
   std::vector<Command> commands;
   commands.push_back(make_version_command(app));
+  commands.push_back(make_run_command(app));
   commands.push_back(make_eval_command(app));
   commands.push_back(make_info_command(app));
   commands.push_back(make_simulate_command(app));

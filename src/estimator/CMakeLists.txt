@@ -1,1 +1,9 @@
-# pgdvio_estimator: sources are added here as the stage is built.
+add_library(pgdvio_estimator
+  estimator.cpp
+  dynamic_initializer.cpp
+)
+target_include_directories(pgdvio_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pgdvio_estimator
+  PUBLIC pgdvio::core pgdvio::imu pgdvio::state pgdvio::points
+  PRIVATE pgdvio::warnings)
+add_library(pgdvio::estimator ALIAS pgdvio_estimator)

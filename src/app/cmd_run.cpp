@@ -1,0 +1,210 @@
+// `pgdvio run`: streams a dataset through the Estimator and writes trajectory.tum (in the ground
+// truth's frame) and summary.json. Progress with the real-time factor goes to stderr.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "output_guard.hpp"
+#include "pgdvio/core/error.hpp"
+#include "pgdvio/estimator/estimator.hpp"
+#include "pgdvio/io/config.hpp"
+#include "pgdvio/io/dataset.hpp"
+#include "pgdvio/io/trajectory.hpp"
+
+namespace pgdvio::app {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct RunArgs {
+  std::string dataset;
+  std::string config;
+  std::string mode;
+  std::string out;
+  std::string output_frame = "auto";
+  bool quiet = false;
+};
+
+/// Log lines on stderr; a pending progress line is ended first so they do not interleave.
+class StderrLogger final : public Logger {
+ public:
+  void log(LogLevel level, const std::string& message) override {
+    if (level == LogLevel::kDebug) return;
+    end_progress();
+    const char* tag = level == LogLevel::kInfo ? "info" : level == LogLevel::kWarn ? "warn" : "error";
+    std::fprintf(stderr, "[%s] %s\n", tag, message.c_str());
+  }
+  void progress(const std::string& line) {
+    std::fprintf(stderr, "\r%s", line.c_str());
+    std::fflush(stderr);
+    open_ = true;
+  }
+  void end_progress() {
+    if (open_) std::fprintf(stderr, "\n");
+    open_ = false;
+  }
+
+ private:
+  bool open_ = false;
+};
+
+nlohmann::json stats_of(std::vector<double> v) {
+  nlohmann::json j;
+  if (v.empty()) return nlohmann::json{{"mean", 0.0}, {"p50", 0.0}, {"p99", 0.0}, {"max", 0.0}};
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  std::sort(v.begin(), v.end());
+  auto q = [&](double p) { return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))]; };
+  return nlohmann::json{{"mean", sum / v.size()}, {"p50", q(0.5)}, {"p99", q(0.99)}, {"max", v.back()}};
+}
+
+nlohmann::json timings_json(const std::vector<FrameTimings>& t) {
+  std::vector<double> prop, track, upd, marg, total;
+  for (const FrameTimings& f : t) {
+    prop.push_back(f.propagation);
+    track.push_back(f.tracking);
+    upd.push_back(f.update);
+    marg.push_back(f.marginalization);
+    total.push_back(f.total);
+  }
+  return nlohmann::json{{"propagation", stats_of(prop)}, {"tracking", stats_of(track)},
+                        {"update", stats_of(upd)},       {"marginalization", stats_of(marg)},
+                        {"total", stats_of(total)}};
+}
+
+std::string progress_line(long frames, long total, double data_s, double wall_s) {
+  char buf[160];
+  const double rtf = wall_s > 0 ? data_s / wall_s : 0.0;
+  if (total > 0) {
+    const int width = 30;
+    const int filled = static_cast<int>(width * std::min(1.0, static_cast<double>(frames) / total));
+    std::snprintf(buf, sizeof buf, "[%s%s] %ld/%ld frames  %.1f s data  %.2fx real time",
+                  std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), frames,
+                  total, data_s, rtf);
+  } else {
+    std::snprintf(buf, sizeof buf, "%ld frames  %.1f s data  %.2fx real time", frames, data_s, rtf);
+  }
+  return buf;
+}
+
+/// Checks the mode and the options the command line cannot leave to the library's asserts.
+void validate(const RunArgs& args, EstimatorOptions& opts) {
+  if (!args.mode.empty()) opts.mode = args.mode;
+  if (opts.mode == "planes" || opts.mode == "full")
+    throw InputError("--mode " + opts.mode +
+                     ": the plane and drift-suppression stages are not part of this build yet; "
+                     "use --mode points or --mode mono");
+  if (opts.mode != "points" && opts.mode != "mono")
+    throw InputError("--mode " + opts.mode + ": expected points, planes, full or mono");
+  if (opts.max_clones < 2) throw InputError("estimator.max_clones must be at least 2");
+  if (args.output_frame != "auto" && args.output_frame != "imu" && args.output_frame != "camera")
+    throw InputError("--output-frame " + args.output_frame + ": expected imu or camera");
+}
+
+int run(const RunArgs& args) {
+  const Config config = args.config.empty() ? Config{} : load_config(args.config);
+  EstimatorOptions opts;
+  load_estimator_options(config, opts);
+  validate(args, opts);
+  const DatasetKind kind = detect_dataset(args.dataset, config.dataset.format);
+  // The ground truth's frame: VCU-RVI bags give the IMU (body) pose, the folders the camera's.
+  const bool imu_frame = args.output_frame == "auto" ? kind == DatasetKind::kBag : args.output_frame == "imu";
+  std::unique_ptr<DatasetSource> source = open_dataset(args.dataset, config);
+
+  OutputGuard guard;
+  const fs::path out(args.out);
+  guard.track(out);
+  fs::create_directories(out);
+
+  StderrLogger logger;
+  Estimator est(opts, source->calibration(), &logger);
+  Trajectory traj;
+  const long total = source->frame_count();
+  const auto wall0 = Clock::now();
+  auto last_print = wall0;
+  Timestamp first_t = -1, last_t = 0;
+  while (auto ev = source->next()) {
+    if (const auto* f = std::get_if<RgbdFrame>(&*ev)) {
+      if (first_t < 0) first_t = f->t;
+      last_t = f->t;
+    }
+    for (const PoseEstimate& p : est.process(*ev)) {
+      const Mat3 R_BtoW = imu_frame ? p.R_GtoI.transpose() : p.R_GtoC.transpose();
+      traj.push_back(p.t, imu_frame ? p.p_IinG : p.p_CinG, Eigen::Quaterniond(R_BtoW).normalized());
+    }
+    const auto now = Clock::now();
+    if (!args.quiet && now - last_print > std::chrono::milliseconds(250)) {
+      last_print = now;
+      logger.progress(progress_line(est.stats().frames, total,
+                                    first_t < 0 ? 0.0 : ns_to_seconds(last_t - first_t),
+                                    std::chrono::duration<double>(now - wall0).count()));
+    }
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+  const double data = first_t < 0 ? 0.0 : ns_to_seconds(last_t - first_t);
+  if (!args.quiet) logger.progress(progress_line(est.stats().frames, total, data, wall));
+  logger.end_progress();
+  if (!est.initialized())
+    throw InputError(args.dataset, 0, "the filter never initialized: " + est.init_status());
+
+  write_tum_trajectory(out / "trajectory.tum", traj);
+  const EstimatorStats& s = est.stats();
+  nlohmann::json summary = {
+      {"dataset", args.dataset},
+      {"dataset_kind", dataset_kind_name(kind)},
+      {"mode", opts.mode},
+      {"output_frame", imu_frame ? "imu" : "camera"},
+      {"frames", s.frames},
+      {"frames_processed", s.frames_processed},
+      {"frames_before_init", s.frames_before_init},
+      {"imu_samples", s.imu_samples},
+      {"poses", traj.size()},
+      {"data_duration_s", data},
+      {"wall_time_s", wall},
+      {"real_time_factor", wall > 0 ? data / wall : 0.0},
+      {"timings_ms", timings_json(est.timings())},
+      {"landmarks",
+       {{"msckf_features", s.points_msckf},
+        {"slam_points_added", s.points_slam},
+        {"slam_points_final", est.state()->points().size()},
+        {"slam_updates", s.slam_updates},
+        {"updates_rejected", s.updates_rejected},
+        {"no_triangulation", s.no_triangulation}}},
+      {"observations", {{"total", s.observations}, {"with_depth", s.depth_valid}}},
+      {"warnings", s.warnings},
+  };
+  std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+  guard.commit();
+  std::fprintf(stderr, "wrote %s (%zu poses) and summary.json; %.1f s of data in %.1f s (%.2fx real time)\n",
+               (out / "trajectory.tum").c_str(), traj.size(), data, wall, wall > 0 ? data / wall : 0.0);
+  return 0;
+}
+
+}  // namespace
+
+Command make_run_command(CLI::App& parent) {
+  auto args = std::make_shared<RunArgs>();
+  Command c;
+  c.app = parent.add_subcommand("run", "Run the estimator on a dataset");
+  c.app->add_option("--dataset", args->dataset, "CID-SIMS folder, TUM RGB-D folder, simulator output or ROS1 .bag")
+      ->required();
+  c.app->add_option("--config", args->config, "YAML configuration (docs/config.md)");
+  c.app->add_option("--mode", args->mode, "points | planes | full | mono (default: the config's, else points)");
+  c.app->add_option("--out", args->out, "output folder")->required();
+  c.app->add_option("--output-frame", args->output_frame,
+                    "frame of trajectory.tum: imu or camera (default: the ground truth's)");
+  c.app->add_flag("--quiet", args->quiet, "no progress bar");
+  c.run = [args] { return run(*args); };
+  return c;
+}
+
+}  // namespace pgdvio::app

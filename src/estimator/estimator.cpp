@@ -1,0 +1,223 @@
+#include "pgdvio/estimator/estimator.hpp"
+
+#include "pgdvio/estimator/dynamic_initializer.hpp"
+
+#include <chrono>
+
+#include "pgdvio/core/assert.hpp"
+#include "pgdvio/points/point_projection.hpp"
+#include "pgdvio/points/point_tracker.hpp"
+#include "pgdvio/points/point_updater.hpp"
+
+namespace pgdvio {
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+Estimator::Estimator(const EstimatorOptions& options, const SensorCalibration& calib, Logger* logger)
+    : options_(options),
+      calib_(calib),
+      logger_(logger ? logger : &null_logger_),
+      propagator_(calib.imu, calib.gravity),
+      tracker_(std::make_unique<PointTracker>(calib.camera, options.tracker)),
+      updater_(nullptr) {
+  PGDVIO_ASSERT(options_.max_clones >= 2);
+  options_.points.triangulation.use_depth = options_.use_depth();
+  updater_ = std::make_unique<PointUpdater>(options_.points);
+}
+
+Estimator::~Estimator() = default;
+
+void Estimator::warn(const std::string& kind, const std::string& message) {
+  ++stats_.warnings[kind];
+  // Every warning kind is logged the first time and then every 100th time, not per frame.
+  const long n = stats_.warnings[kind];
+  if (n == 1 || n % 100 == 0)
+    logger_->log(LogLevel::kWarn, message + (n > 1 ? " (" + std::to_string(n) + " times)" : ""));
+}
+
+std::vector<PoseEstimate> Estimator::process(const SensorEvent& event) {
+  if (const auto* imu = std::get_if<ImuSample>(&event)) {
+    on_imu(*imu);
+  } else {
+    ++stats_.frames;
+    pending_.push_back(std::get<RgbdFrame>(event));
+  }
+  return drain_frames();
+}
+
+void Estimator::on_imu(const ImuSample& s) {
+  const auto newest = propagator_.newest();
+  if (newest && s.t <= *newest) {
+    ++stats_.imu_out_of_order;
+    warn("imu_out_of_order", "IMU reading with a non-increasing stamp dropped");
+    return;
+  }
+  ++stats_.imu_samples;
+  propagator_.feed(s);
+  // Before initialization the initializer needs its window; after, propagation needs only the
+  // readings from the current state on.
+  const Timestamp keep_from = state_ ? state_->imu().t
+                                     : s.t - seconds_to_ns(options_.init.window + 0.5);
+  propagator_.discard_before(keep_from);
+}
+
+std::vector<PoseEstimate> Estimator::drain_frames() {
+  std::vector<PoseEstimate> out;
+  const auto newest = propagator_.newest();
+  while (!pending_.empty() && newest) {
+    const RgbdFrame& f = pending_.front();
+    const double td = state_ ? state_->time_offset() : ns_to_seconds(calib_.time_offset);
+    const Timestamp t_imu = f.t + seconds_to_ns(td);
+    if (t_imu > *newest) {
+      // Wait for the IMU, unless the frame has waited too long (then the IMU has a gap).
+      if (pending_.size() < 2 ||
+          pending_.back().t - f.t < seconds_to_ns(options_.max_frame_wait))
+        break;
+      ++stats_.propagation_gaps;
+      warn("imu_gap", "frame dropped: no IMU readings cover its time");
+      pending_.pop_front();
+      continue;
+    }
+    RgbdFrame frame = std::move(pending_.front());
+    pending_.pop_front();
+    if (auto pose = process_frame(frame)) out.push_back(*pose);
+  }
+  return out;
+}
+
+bool Estimator::try_initialize(const RgbdFrame& frame, const FrameObservations& obs) {
+  const Timestamp t_imu = frame.t + calib_.time_offset;
+  init_frames_.push_back(obs);
+  while (static_cast<int>(init_frames_.size()) > std::max(1, options_.init_dynamic.frames))
+    init_frames_.pop_front();
+  InitAttempt a =
+      try_static_init(propagator_.buffer(), t_imu, calib_.gravity, calib_.imu, options_.init);
+  const char* how = "static";
+  if (!a.init && a.moving && options_.dynamic_init && options_.use_depth()) {
+    a = try_dynamic_init(init_frames_, propagator_.buffer(), calib_, options_.init, options_.init_dynamic);
+    how = "moving start, depth + IMU";
+  }
+  if (!a.init) {
+    if (a.reason != last_init_reason_) {
+      logger_->log(LogLevel::kInfo, "initialization: cannot start yet: " + a.reason);
+      last_init_reason_ = a.reason;
+    }
+    return false;
+  }
+  state_ = std::make_unique<State>(options_.state, calib_);
+  state_->set_imu(a.init->x);
+  state_->set_imu_covariance(a.init->P);
+  init_frames_.clear();
+  logger_->log(LogLevel::kInfo, std::string("initialized (") + how + ") at t = " +
+                                    std::to_string(ns_to_seconds(frame.t)) + " s");
+  return true;
+}
+
+std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
+  const auto t_start = std::chrono::steady_clock::now();
+  FrameTimings tm;
+  // Tracking needs no state (only the intrinsics), so it runs first: before initialization it
+  // keeps the front end warm and feeds the moving-start initializer its depth matches.
+  auto t0 = std::chrono::steady_clock::now();
+  if (state_ && options_.state.estimate_intrinsics) tracker_->set_camera(state_->camera());
+  FrameObservations obs = tracker_->track(frame);
+  if (!options_.use_depth())
+    for (PointObservation& p : obs.points) p.depth = 0.0;
+  tm.tracking = ms_since(t0);
+  if (!state_ && !try_initialize(frame, obs)) {
+    ++stats_.frames_before_init;
+    return std::nullopt;
+  }
+  stats_.observations += static_cast<long>(obs.points.size());
+  stats_.depth_valid += obs.stats.depth_valid;
+
+  t0 = std::chrono::steady_clock::now();
+  if (!propagate_and_clone(frame.t)) return std::nullopt;
+  tm.propagation = ms_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  update_points(obs);
+  tm.update = ms_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  marginalize();
+  tm.marginalization = ms_since(t0);
+  tm.total = ms_since(t_start);
+  timings_.push_back(tm);
+  ++stats_.frames_processed;
+  return pose_at(frame.t);
+}
+
+bool Estimator::propagate_and_clone(Timestamp t_cam) {
+  const Timestamp t_imu = t_cam + seconds_to_ns(state_->time_offset());
+  if (t_imu <= state_->imu().t && !state_->clones().empty()) {
+    warn("frame_out_of_order", "frame not after the current state dropped");
+    return false;
+  }
+  const auto prop = propagator_.propagate(state_->imu(), std::max(t_imu, state_->imu().t));
+  if (!prop) {
+    ++stats_.propagation_gaps;
+    warn("imu_gap", "frame dropped: no IMU readings cover its time");
+    return false;
+  }
+  state_->propagate(prop->x, prop->Phi, prop->Q);
+  // The clone is the pose at IMU time t_cam + t_d: d[δθ, δp]/dt_d = [ω, ^G v] at that time.
+  Vec6 d_pose_d_td;
+  d_pose_d_td << prop->omega, prop->x.v_IinG;
+  state_->clone(t_cam, d_pose_d_td);
+  propagator_.discard_before(state_->imu().t);
+  return true;
+}
+
+void Estimator::update_points(const FrameObservations& obs) {
+  // Tracks seen in the clone that leaves the window next are used now (Sec. III-C, MSCKF).
+  std::optional<Timestamp> leaving;
+  if (static_cast<int>(state_->clones().size()) > options_.max_clones) leaving = state_->oldest_clone();
+  const PointUpdateStats s = updater_->update(*state_, obs, leaving);
+  stats_.points_msckf += s.msckf_used;
+  stats_.points_slam += s.slam_added;
+  stats_.slam_updates += s.slam_updated;
+  stats_.updates_rejected += s.msckf_rejected + s.slam_rejected;
+  stats_.no_triangulation += s.msckf_no_triangulation;
+  if (s.msckf_used == 0 && s.slam_updated == 0 && state_->clones().size() > 2)
+    warn("no_visual_update", "frame without any point update (too few tracked features?)");
+}
+
+void Estimator::marginalize() {
+  while (static_cast<int>(state_->clones().size()) > options_.max_clones)
+    state_->marginalize_clone(*state_->oldest_clone());
+}
+
+std::string Estimator::init_status() const {
+  if (state_) return "";
+  if (stats_.imu_samples == 0) return "no IMU readings received (the filter needs an IMU)";
+  if (last_init_reason_.empty()) return "waiting for a frame covered by IMU readings";
+  return last_init_reason_;
+}
+
+PoseEstimate Estimator::pose_at(Timestamp t_cam) const {
+  const Clone* c = state_->clone_at(t_cam);
+  PGDVIO_ASSERT(c != nullptr);
+  PoseEstimate p;
+  p.t = t_cam;
+  p.R_GtoI = c->R_GtoI;
+  p.p_IinG = c->p_IinG;
+  p.v_IinG = state_->imu().v_IinG;
+  const CameraPose cp = camera_pose(c->R_GtoI, c->p_IinG, state_->R_ItoC(), state_->p_IinC());
+  p.R_GtoC = cp.R_GtoC;
+  p.p_CinG = cp.p_CinG;
+  return p;
+}
+
+std::optional<ImuState> Estimator::fast_pose() const {
+  if (!state_ || !propagator_.newest()) return std::nullopt;
+  return propagator_.predict(state_->imu(), *propagator_.newest());
+}
+
+}  // namespace pgdvio

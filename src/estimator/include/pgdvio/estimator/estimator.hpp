@@ -1,0 +1,114 @@
+#pragma once
+// The estimator: the pipeline of Fig. 2 for the point modes. Per RGB-D frame, in order:
+//   initialize (once), propagate the IMU state to the frame (Sec. III-B), clone the pose (Eq. 4),
+//   track points (Sec. III-B front end), point updates (Sec. III-C), marginalize the oldest clone.
+// No file I/O, no globals, no printing: messages go to the injected Logger. Two Estimators can
+// run side by side in one process.
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pgdvio/core/dataset_source.hpp"
+#include "pgdvio/core/logger.hpp"
+#include "pgdvio/core/sensor_data.hpp"
+#include "pgdvio/estimator/estimator_options.hpp"
+#include "pgdvio/imu/propagator.hpp"
+#include "pgdvio/points/point_tracker.hpp"
+#include "pgdvio/state/state.hpp"
+
+namespace pgdvio {
+
+class PointTracker;
+class PointUpdater;
+
+/// The pose estimated for one frame (after its update).
+struct PoseEstimate {
+  Timestamp t = 0;  ///< frame time, camera clock, ns
+  Mat3 R_GtoI = Mat3::Identity();
+  Vec3 p_IinG = Vec3::Zero();
+  Vec3 v_IinG = Vec3::Zero();
+  Mat3 R_GtoC = Mat3::Identity();
+  Vec3 p_CinG = Vec3::Zero();
+};
+
+/// Per-stage wall times of one frame, ms.
+struct FrameTimings {
+  double propagation = 0.0;
+  double tracking = 0.0;
+  double update = 0.0;
+  double marginalization = 0.0;
+  double total = 0.0;
+};
+
+/// Counters for the summary.
+struct EstimatorStats {
+  long frames = 0;                ///< frames received
+  long frames_processed = 0;      ///< frames that produced a pose
+  long frames_before_init = 0;    ///< frames seen before the filter started
+  long imu_samples = 0;
+  long imu_out_of_order = 0;      ///< readings dropped for a non-increasing stamp
+  long propagation_gaps = 0;      ///< frames dropped: IMU did not cover the interval
+  long points_msckf = 0;          ///< features used in MSCKF updates
+  long points_slam = 0;           ///< SLAM points added to the state
+  long slam_updates = 0;          ///< SLAM point observations used
+  long updates_rejected = 0;      ///< MSCKF features and SLAM observations rejected by the chi² gate
+  long no_triangulation = 0;      ///< MSCKF features whose triangulation failed
+  long depth_valid = 0;           ///< observations with valid depth
+  long observations = 0;          ///< all observations
+  std::map<std::string, long> warnings;  ///< warnings by kind
+};
+
+class Estimator {
+ public:
+  Estimator(const EstimatorOptions& options, const SensorCalibration& calib,
+            Logger* logger = nullptr);
+  ~Estimator();
+  Estimator(const Estimator&) = delete;
+  Estimator& operator=(const Estimator&) = delete;
+
+  /// Feeds one measurement; returns the poses of the frames that became ready (a frame waits
+  /// until the IMU covers its time plus the time offset, so several may come out at once).
+  std::vector<PoseEstimate> process(const SensorEvent& event);
+
+  bool initialized() const { return state_ != nullptr; }
+  /// The filter state (nullptr before initialization).
+  const State* state() const { return state_.get(); }
+  /// High-rate pose: the last updated state propagated (mean only) to the newest IMU reading.
+  std::optional<ImuState> fast_pose() const;
+  const EstimatorStats& stats() const { return stats_; }
+  /// Timings of every processed frame, in order.
+  const std::vector<FrameTimings>& timings() const { return timings_; }
+  const EstimatorOptions& options() const { return options_; }
+  /// Why the filter has not started yet (empty once initialized).
+  std::string init_status() const;
+
+ private:
+  void on_imu(const ImuSample& s);
+  std::vector<PoseEstimate> drain_frames();
+  bool try_initialize(const RgbdFrame& frame, const FrameObservations& obs);
+  std::optional<PoseEstimate> process_frame(const RgbdFrame& frame);
+  bool propagate_and_clone(Timestamp t_cam);
+  void update_points(const FrameObservations& obs);
+  void marginalize();
+  PoseEstimate pose_at(Timestamp t_cam) const;
+  void warn(const std::string& kind, const std::string& message);
+
+  EstimatorOptions options_;
+  SensorCalibration calib_;
+  NullLogger null_logger_;
+  Logger* logger_;
+  Propagator propagator_;
+  std::unique_ptr<State> state_;
+  std::unique_ptr<PointTracker> tracker_;
+  std::unique_ptr<PointUpdater> updater_;
+  std::deque<RgbdFrame> pending_;
+  std::deque<FrameObservations> init_frames_;  // tracked frames before initialization
+  std::string last_init_reason_;
+  EstimatorStats stats_;
+  std::vector<FrameTimings> timings_;
+};
+
+}  // namespace pgdvio

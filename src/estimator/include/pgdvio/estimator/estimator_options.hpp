@@ -1,0 +1,41 @@
+#pragma once
+// Options of the estimator pipeline, loaded from the `estimator:` section of a config file.
+#include <string>
+
+#include "pgdvio/estimator/dynamic_initializer.hpp"
+#include "pgdvio/imu/static_initializer.hpp"
+#include "pgdvio/points/point_tracker.hpp"
+#include "pgdvio/points/point_updater.hpp"
+#include "pgdvio/state/state.hpp"
+
+namespace pgdvio {
+
+struct EstimatorOptions {
+  std::string mode = "points";     ///< "points" (depth-fused points) or "mono" (no depth in triangulation)
+  int max_clones = 11;             ///< sliding-window size, clones
+  double max_frame_wait = 0.1;     ///< longest a frame waits for IMU coverage before it is dropped, s
+  StateOptions state;              ///< calibration estimated online, priors
+  StaticInitOptions init;          ///< static initializer (still start)
+  bool dynamic_init = true;        ///< when the start is not still, initialize from depth + IMU
+  DynamicInitOptions init_dynamic; ///< moving-start initializer
+  TrackerOptions tracker;          ///< point front end
+  PointUpdaterOptions points;      ///< MSCKF / SLAM point updates and their triangulation
+
+  /// `points` fuses depth in triangulation (Sec. III-C); `mono` is the same filter without it.
+  bool use_depth() const { return mode != "mono"; }
+
+  template <class V>
+  void visit(V& v) {
+    v("mode", mode, "points | mono (mono: no depth in triangulation)");
+    v("max_clones", max_clones, "sliding-window size, clones");
+    v("max_frame_wait", max_frame_wait, "longest a frame waits for IMU coverage, s");
+    v.section("state", state);
+    v.section("init", init);
+    v("dynamic_init", dynamic_init, "initialize a moving start from depth + IMU");
+    v.section("init_dynamic", init_dynamic);
+    v.section("tracker", tracker);
+    v.section("points", points);
+  }
+};
+
+}  // namespace pgdvio
