@@ -9,6 +9,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include "command.hpp"
@@ -129,6 +130,8 @@ int run(const RunArgs& args) {
   Estimator est(opts, source->calibration(), &logger);
   Trajectory traj;
   const long total = source->frame_count();
+  // The bar redraws one line: only on a terminal (a log file would get every redraw).
+  const bool show_progress = !args.quiet && isatty(fileno(stderr));
   const auto wall0 = Clock::now();
   auto last_print = wall0;
   Timestamp first_t = -1, last_t = 0;
@@ -142,7 +145,7 @@ int run(const RunArgs& args) {
       traj.push_back(p.t, imu_frame ? p.p_IinG : p.p_CinG, Eigen::Quaterniond(R_BtoW).normalized());
     }
     const auto now = Clock::now();
-    if (!args.quiet && now - last_print > std::chrono::milliseconds(250)) {
+    if (show_progress && now - last_print > std::chrono::milliseconds(250)) {
       last_print = now;
       logger.progress(progress_line(est.stats().frames, total,
                                     first_t < 0 ? 0.0 : ns_to_seconds(last_t - first_t),
@@ -151,7 +154,7 @@ int run(const RunArgs& args) {
   }
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   const double data = first_t < 0 ? 0.0 : ns_to_seconds(last_t - first_t);
-  if (!args.quiet) logger.progress(progress_line(est.stats().frames, total, data, wall));
+  if (show_progress) logger.progress(progress_line(est.stats().frames, total, data, wall));
   logger.end_progress();
   if (!est.initialized())
     throw InputError(args.dataset, 0, "the filter never initialized: " + est.init_status());

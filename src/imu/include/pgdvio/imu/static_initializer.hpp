@@ -14,7 +14,7 @@
 namespace pgdvio {
 
 struct StaticInitOptions {
-  double window = 1.0;               ///< still interval used, s
+  double window = 0.5;               ///< still interval used, s
   double max_accel_std = 0.15;       ///< largest accelerometer std over the window to call it still, m/s²
   double max_gyro_std = 0.05;        ///< largest gyroscope std over the window, rad/s
   double sigma_tilt = 0.02;          ///< prior std of roll/pitch, rad
