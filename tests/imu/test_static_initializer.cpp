@@ -52,8 +52,8 @@ TEST(StaticInitializer, SaysWhyItCannotStart) {
   EXPECT_TRUE(a.moving);
   EXPECT_NE(a.reason.find("not still"), std::string::npos) << a.reason;
 
-  const auto shortw = still_window(Mat3::Identity(), Vec3::Zero(), 0.5, 0.0, 3);
-  const InitAttempt b = try_static_init(shortw, seconds_to_ns(0.5), 9.81, ImuNoise{}, StaticInitOptions{});
+  const auto shortw = still_window(Mat3::Identity(), Vec3::Zero(), 0.3, 0.0, 3);
+  const InitAttempt b = try_static_init(shortw, seconds_to_ns(0.3), 9.81, ImuNoise{}, StaticInitOptions{});
   EXPECT_FALSE(b.init.has_value());
   EXPECT_FALSE(b.moving);
   EXPECT_NE(b.reason.find("waiting"), std::string::npos) << b.reason;
