@@ -39,4 +39,20 @@ std::optional<Vec2> project_point(const Mat3& R_GtoI, const Vec3& p_IinG, const 
   return pixel;
 }
 
+double predict_depth(const Mat3& R_GtoI, const Vec3& p_IinG, const Mat3& R_ItoC,
+                     const Vec3& p_IinC, const Vec3& p_FinG, PointDepthJacobians* J) {
+  const Vec3 p_FinI = R_GtoI * (p_FinG - p_IinG);
+  const double z = R_ItoC.row(2).dot(p_FinI) + p_IinC.z();
+  if (J) {
+    // Row 2 of the p_FinC Jacobians used by project_point.
+    const Eigen::RowVector3d e3_R = R_ItoC.row(2);
+    J->d_pose.leftCols<3>() = e3_R * skew(p_FinI);
+    J->d_pose.rightCols<3>() = -e3_R * R_GtoI;
+    J->d_ext_rot = skew(R_ItoC * p_FinI).row(2);
+    J->d_ext_pos = Eigen::RowVector3d(0.0, 0.0, 1.0);
+    J->d_feature = e3_R * R_GtoI;
+  }
+  return z;
+}
+
 }  // namespace pgdvio

@@ -160,9 +160,14 @@ bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track
   int cols = 0;
   for (const Variable* v : sys.vars) cols += v->size;
   const int m = static_cast<int>(views.size());
-  sys.H_x = MatX::Zero(2 * m, cols);
-  sys.H_f.resize(2 * m, 3);
-  sys.r.resize(2 * m);
+  std::vector<int> depth_views;
+  if (use_depth_rows())
+    for (int k = 0; k < m; ++k)
+      if (views[k].depth > 0.0) depth_views.push_back(k);
+  const int rows = 2 * m + static_cast<int>(depth_views.size());
+  sys.H_x = MatX::Zero(rows, cols);
+  sys.H_f.resize(rows, 3);
+  sys.r.resize(rows);
   for (int k = 0; k < m; ++k) {
     PointProjectionJacobians J;
     const auto z = project_point(clones[k]->R_GtoI, clones[k]->p_IinG, state.R_ItoC(),
@@ -175,7 +180,32 @@ bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track
     fill_rows(state, J, 2 * k, 6 * k, 6 * m, sys.H_x);
     sys.H_f.block<2, 3>(2 * k, 0) = J.d_feature;
   }
+  for (size_t i = 0; i < depth_views.size(); ++i) {
+    const int k = depth_views[i];
+    add_depth_row(state, *clones[k], *f, views[k].depth, 2 * m + static_cast<int>(i), 6 * k,
+                  6 * m, sys);
+  }
   return true;
+}
+
+void PointUpdater::add_depth_row(const State& state, const Clone& clone, const Vec3& p_FinG,
+                                 double depth, int row, int clone_col, int calib_col,
+                                 System& sys) const {
+  // Whitened so that every row of the system has the pixel noise σ².
+  const TriangulationOptions& t = options_.triangulation;
+  const double w = options_.pixel_sigma / (t.depth_sigma_base + t.depth_sigma_quadratic * depth * depth);
+  PointDepthJacobians J;
+  const double z = predict_depth(clone.R_GtoI, clone.p_IinG, state.R_ItoC(), state.p_IinC(),
+                                 p_FinG, &J);
+  sys.r(row) = w * (depth - z);
+  sys.H_x.block<1, 6>(row, clone_col) = w * J.d_pose;
+  int c = calib_col;
+  if (state.extrinsic_rot_var().active()) {
+    sys.H_x.block<1, 3>(row, c) = w * J.d_ext_rot;
+    c += 3;
+  }
+  if (state.extrinsic_pos_var().active()) sys.H_x.block<1, 3>(row, c) = w * J.d_ext_pos;
+  sys.H_f.row(row) = w * J.d_feature;
 }
 
 namespace {
@@ -307,10 +337,17 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
       ++s.slam_rejected;
       continue;
     }
-    sys.H_x = MatX::Zero(2, cols);
+    const bool depth_row = use_depth_rows() && o.has_depth();
+    sys.H_x = MatX::Zero(depth_row ? 3 : 2, cols);
     fill_rows(state, J, 0, 0, 6, sys.H_x);
-    sys.H_x.rightCols<3>() = J.d_feature;
-    sys.r = o.pixel - *z;
+    sys.H_x.topRightCorner<2, 3>() = J.d_feature;
+    sys.r.resize(sys.H_x.rows());
+    sys.r.head<2>() = o.pixel - *z;
+    if (depth_row) {
+      sys.H_f.resize(3, 3);
+      add_depth_row(state, *clone, p->p_FinG, o.depth, 2, 0, 6, sys);
+      sys.H_x.bottomRightCorner<1, 3>() = sys.H_f.row(2);
+    }
     if (!gate(state, sys)) {
       ++s.slam_rejected;
       continue;

@@ -116,6 +116,48 @@ TEST(PointProjection, JacobiansMatchNumericalDifferentiation) {
   }
 }
 
+double predict_z(const State& s, const Vec3& f) {
+  const Clone& cl = s.clones().begin()->second;
+  return predict_depth(cl.R_GtoI, cl.p_IinG, s.R_ItoC(), s.p_IinC(), f);
+}
+
+MatX numeric_depth(const State& s, const Variable& var, const Vec3& f, double h) {
+  MatX J(1, var.size);
+  for (int k = 0; k < var.size; ++k) {
+    VecX dx = VecX::Zero(s.dim());
+    dx(var.offset + k) = h;
+    State plus = s, minus = s;
+    plus.apply_correction(dx);
+    minus.apply_correction(-dx);
+    J(0, k) = (predict_z(plus, f) - predict_z(minus, f)) / (2 * h);
+  }
+  return J;
+}
+
+TEST(PointProjection, DepthJacobiansMatchNumericalDifferentiation) {
+  for (const Config& c : configs()) {
+    SCOPED_TRACE(c.name);
+    const State s = make_state(c, 100);
+    const Vec3 f = feature_in_G(s, c);
+    const Clone& cl = s.clones().begin()->second;
+    PointDepthJacobians J;
+    EXPECT_NEAR(predict_depth(cl.R_GtoI, cl.p_IinG, s.R_ItoC(), s.p_IinC(), f, &J), c.p_FinC.z(),
+                1e-9);
+    auto check = [&](const MatX& analytic, const MatX& num, const char* what) {
+      EXPECT_LT((analytic - num).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, c.p_FinC.norm()))
+          << what << "\nanalytic\n" << analytic << "\nnumeric\n" << num;
+    };
+    const double h = 1e-6;
+    check(J.d_pose, numeric_depth(s, cl.var, f, h), "clone pose");
+    check(J.d_ext_rot, numeric_depth(s, s.extrinsic_rot_var(), f, h), "extrinsic rotation");
+    check(J.d_ext_pos, numeric_depth(s, s.extrinsic_pos_var(), f, h), "extrinsic position");
+    MatX Jf(1, 3);
+    for (int k = 0; k < 3; ++k)
+      Jf(0, k) = (predict_z(s, f + Vec3::Unit(k) * h) - predict_z(s, f - Vec3::Unit(k) * h)) / (2 * h);
+    check(J.d_feature, Jf, "feature");
+  }
+}
+
 TEST(PointProjection, TimeOffsetColumnMatchesMovingAlongTheMotion) {
   // The pose at IMU time t_cam + t_d on a trajectory with body rate ω and velocity v: a change of
   // t_d moves the observing pose by R_ItoG Exp(ω δ), p + v δ (+ ½ a δ², second order).

@@ -206,8 +206,10 @@ TEST(PointUpdater, DepthFusionBeatsMonoAndBothBeatDeadReckoning) {
     mono += run(seed, true, false, false).rms_pos;
     none += run(seed, false, false, false).rms_pos;
   }
+  std::printf("rms position summed over 3 seeds: depth %.4f  mono %.4f  IMU only %.4f m\n", depth,
+              mono, none);
   EXPECT_LT(mono, 0.9 * none);
-  EXPECT_LT(depth, 0.8 * mono);  // measured 0.71: better linearization points from depth
+  EXPECT_LT(depth, 0.3 * mono);  // measured 0.16 with depth rows (0.71 with the 2D-only model)
 }
 
 TEST(PointUpdater, OnlineExtrinsicsStillConverge) {

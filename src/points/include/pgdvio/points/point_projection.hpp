@@ -39,6 +39,19 @@ std::optional<Eigen::Vector2d> project_point(const Eigen::Matrix3d& R_GtoI,
                                              PointProjectionJacobians* J = nullptr,
                                              double min_depth = 1e-6);
 
+struct PointDepthJacobians {
+  Eigen::Matrix<double, 1, 6> d_pose;     ///< w.r.t. the clone [δθ, δp]
+  Eigen::Matrix<double, 1, 3> d_ext_rot;  ///< w.r.t. δφ of R_ItoC
+  Eigen::Matrix<double, 1, 3> d_ext_pos;  ///< w.r.t. δp_IinC
+  Eigen::Matrix<double, 1, 3> d_feature;  ///< w.r.t. δ ^G f
+};
+
+/// Predicted depth z of p_FinC along the optical axis (what a registered depth image measures),
+/// with its Jacobians (same conventions as project_point; intrinsics do not enter).
+double predict_depth(const Eigen::Matrix3d& R_GtoI, const Eigen::Vector3d& p_IinG,
+                     const Eigen::Matrix3d& R_ItoC, const Eigen::Vector3d& p_IinC,
+                     const Eigen::Vector3d& p_FinG, PointDepthJacobians* J = nullptr);
+
 /// Jacobian column w.r.t. the camera-IMU time offset, through the clone: the image was taken at
 /// IMU time t_cam + t_d, so a change δt_d moves the observing pose along its motion by
 /// d[δθ, δp]/dt_d = [ω_I, ^G v] (body rate, velocity at the clone). The state adds this

@@ -1,5 +1,6 @@
 #pragma once
-// The point feature update of Sec. III-C (Eq. 12-13), after OpenVINS' MSCKF + SLAM scheme:
+// The point feature update of Sec. III-C (Eq. 12-13), after OpenVINS' MSCKF + SLAM scheme
+// (plus, by default, the measured depth as an extra measurement row; see depth_measurements):
 //  - MSCKF features (lost tracks, or tracks reaching the clone about to be marginalized) are
 //    triangulated with depth fusion, their Jacobian H_f is removed by left-nullspace projection,
 //    each is chi²-gated, and the stack is compressed by QR before one EKF update;
@@ -32,6 +33,12 @@ struct PointUpdaterOptions {
   bool use_slam = true;                ///< keep long tracks in the state as SLAM points
   int max_slam_points = 25;            ///< SLAM points in the state at most, count
   int slam_track_length = 8;           ///< clones a track must span to be promoted, count
+  /// Also use each valid depth as a measurement row (z − ẑ, noise from the triangulation's depth
+  /// model) in the MSCKF, SLAM initialization and SLAM updates; ignored when the triangulation
+  /// does not use depth (mono). Off = the paper's 2D-only model h(x) of Eq. (12), where depth
+  /// only sets the linearization point: on the simulator that is hardly better than mono, while
+  /// the depth rows cut the position error 3-8x (tests/points/test_point_updater_sim.cpp).
+  bool depth_measurements = true;
 
   template <class V>
   void visit(V& v) {
@@ -44,6 +51,7 @@ struct PointUpdaterOptions {
     v("use_slam", use_slam, "keep long tracks in the state as SLAM points");
     v("max_slam_points", max_slam_points, "SLAM points in the state at most, count");
     v("slam_track_length", slam_track_length, "clones a track must span to be promoted, count");
+    v("depth_measurements", depth_measurements, "use valid depth as a measurement row too");
   }
 };
 
@@ -89,6 +97,9 @@ class PointUpdater {
   bool linearize_track(const State& state, const FeatureTrack& track, System& out,
                        PointUpdateStats& s) const;
   bool gate(const State& state, const System& sys);
+  bool use_depth_rows() const { return options_.depth_measurements && options_.triangulation.use_depth; }
+  void add_depth_row(const State& state, const Clone& clone, const Vec3& p_FinG, double depth,
+                     int row, int clone_col, int calib_col, System& sys) const;
 
   PointUpdaterOptions options_;
   FeatureDatabase db_;

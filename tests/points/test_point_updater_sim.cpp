@@ -1,0 +1,143 @@
+// The point updates on the project's simulator (feature level): a handheld rig with the CID-SIMS
+// calibration (radtan distortion, extrinsics, time offset, all three estimated online) walks
+// through a room; the state is propagated with the real IMU propagator from the simulated
+// readings. The updates must beat dead reckoning by a wide margin and stay consistent.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+
+#include "pgdvio/core/so3.hpp"
+#include "pgdvio/imu/propagator.hpp"
+#include "pgdvio/points/point_updater.hpp"
+#include "pgdvio/sim/features.hpp"
+#include "pgdvio/sim/simulation.hpp"
+
+namespace pgdvio {
+namespace {
+
+std::string room_scene() {
+  return "name: points_room\n"
+         "seed: 3\n"
+         "floor_z: 0.0\n"
+         "ceiling_z: 2.6\n"
+         "walls:\n"
+         "  - {from: [0, 0], to: [8, 0], texture: brick}\n"
+         "  - {from: [8, 0], to: [8, 6], texture: poster}\n"
+         "  - {from: [8, 6], to: [0, 6], texture: wood}\n"
+         "  - {from: [0, 6], to: [0, 0], texture: noise}\n"
+         "boxes:\n"
+         "  - {min: [3.5, 2.5, 0.0], max: [4.5, 3.5, 1.2], texture: wood}\n"
+         "trajectory:\n"
+         "  kind: handheld\n"
+         "  waypoints: [[1.5, 1.5, 1.3], [6.5, 1.5, 1.5], [6.5, 4.5, 1.4], [1.5, 4.5, 1.2]]\n"
+         "  speed: 0.6\n"
+         "  start_still: 0.5\n"
+         "  look_around_deg: 20\n";
+}
+
+struct Result {
+  double rms_pos = 0.0, rms_theta = 0.0, nees_pos = 0.0, nees_theta = 0.0;
+  int frames = 0, msckf = 0, slam = 0;
+};
+
+Result run(const sim::Simulation& sim, const sim::FeatureSimulator& feats, bool update,
+           bool use_depth, bool depth_rows = true) {
+  const SensorCalibration& calib = sim.true_calibration();
+  StateOptions so;  // extrinsics and time offset online (started at their true values)
+  State state(so, calib);
+  const Timestamp t0 = sim.frame_capture_time(0);
+  const sim::ImuStateGt gt0 = sim.imu_state_at(t0);
+  ImuState imu;
+  imu.t = t0;
+  imu.R_GtoI = gt0.R_ItoG.transpose();
+  imu.p_IinG = gt0.p_IinG;
+  imu.v_IinG = gt0.v_IinG;
+  imu.bg = gt0.bg;
+  imu.ba = gt0.ba;
+  state.set_imu(imu);
+  Vec15 sd;
+  sd << Vec3::Constant(1e-3), Vec3::Constant(1e-3), Vec3::Constant(1e-2), Vec3::Constant(1e-4),
+      Vec3::Constant(1e-3);
+  state.set_imu_covariance(sd.array().square().matrix().asDiagonal());
+  Propagator prop(calib.imu, calib.gravity);
+  for (const ImuSample& s : sim.imu()) prop.feed(s);
+  PointUpdaterOptions po;
+  po.triangulation.use_depth = use_depth;
+  po.depth_measurements = depth_rows;
+  PointUpdater updater(po);
+  Result out;
+  // Only every third frame (10 Hz), as a window of 11 clones then spans about a second.
+  for (std::size_t k = 0; k < feats.frame_count(); k += 3) {
+    const sim::FeatureFrame f = feats.frame(k);
+    const Timestamp t_imu = f.t + seconds_to_ns(state.time_offset());
+    std::optional<Propagation> pr;
+    if (k > 0) {
+      pr = prop.propagate(state.imu(), t_imu);
+      if (!pr) break;
+      state.propagate(pr->x, pr->Phi, pr->Q);
+    }
+    Vec6 d_pose_d_td;
+    d_pose_d_td << (pr ? pr->omega : Vec3::Zero()), state.imu().v_IinG;
+    state.clone(f.t, d_pose_d_td);
+    FrameObservations obs;
+    obs.t = f.t;
+    for (const sim::PointMeasurement& m : f.points)
+      obs.points.push_back({static_cast<FeatureId>(m.id), m.pixel, calib.camera.undistort(m.pixel),
+                            m.depth});
+    std::optional<Timestamp> leaving;
+    if (state.clones().size() > 11) leaving = state.oldest_clone();
+    if (update) {
+      const PointUpdateStats st = updater.update(state, obs, leaving);
+      out.msckf += st.msckf_used;
+      out.slam += st.slam_added;
+    }
+    if (leaving) state.marginalize_clone(*leaving);
+    const sim::ImuStateGt gt = sim.imu_state_at(t_imu);
+    const Vec3 e_th = log_so3(state.imu().R_ItoG().transpose() * gt.R_ItoG);
+    const Vec3 e_p = gt.p_IinG - state.imu().p_IinG;
+    const Mat3 P_th = state.covariance().block<3, 3>(0, 0), P_p = state.covariance().block<3, 3>(3, 3);
+    out.rms_theta += e_th.squaredNorm();
+    out.rms_pos += e_p.squaredNorm();
+    out.nees_theta += e_th.dot(P_th.ldlt().solve(e_th));
+    out.nees_pos += e_p.dot(P_p.ldlt().solve(e_p));
+    ++out.frames;
+  }
+  out.rms_theta = std::sqrt(out.rms_theta / out.frames);
+  out.rms_pos = std::sqrt(out.rms_pos / out.frames);
+  out.nees_theta /= out.frames;
+  out.nees_pos /= out.frames;
+  return out;
+}
+
+TEST(PointUpdaterSim, HandheldRoomWithOnlineCalibration) {
+  sim::SimulationOverrides ov;
+  ov.duration = 12.0;
+  const sim::Simulation simulation(sim::parse_scene(room_scene(), "points_room.yaml"), ov);
+  const sim::FeatureSimulator feats(simulation);
+  const Result with = run(simulation, feats, true, true);
+  const Result paper = run(simulation, feats, true, true, false);
+  const Result mono = run(simulation, feats, true, false);
+  const Result none = run(simulation, feats, false, true);
+  auto show = [](const char* name, const Result& r) {
+    std::printf("%-22s pos %.4f m  theta %.5f rad  NEES pos %.2f theta %.2f  msckf %d slam %d\n",
+                name, r.rms_pos, r.rms_theta, r.nees_pos, r.nees_theta, r.msckf, r.slam);
+  };
+  show("points (depth rows)", with);
+  show("points (paper, 2D)", paper);
+  show("mono", mono);
+  show("IMU only", none);
+  EXPECT_GT(with.frames, 100);
+  EXPECT_GT(with.msckf, 500);
+  EXPECT_GT(with.slam, 50);
+  // Measured on this scene: 2.4 mm, 17.8 mm (2D only), 8.0 mm (mono), 78 mm (IMU only).
+  EXPECT_LT(with.rms_pos, 0.1 * none.rms_pos);
+  EXPECT_LT(with.rms_pos, 0.5 * mono.rms_pos);
+  EXPECT_LT(paper.rms_pos, 0.4 * none.rms_pos);
+  EXPECT_LT(mono.rms_pos, 0.4 * none.rms_pos);
+  // Not overconfident (3 is perfect for 3 dof; the updater assumes 1 px, the scene has 0.5 px).
+  EXPECT_LT(with.nees_pos, 6.0);
+  EXPECT_LT(with.nees_theta, 6.0);
+}
+
+}  // namespace
+}  // namespace pgdvio
