@@ -13,6 +13,7 @@ Command make_eval_command(CLI::App& parent);
 Command make_info_command(CLI::App& parent);
 Command make_simulate_command(CLI::App& parent);
 Command make_run_command(CLI::App& parent);
+Command make_simulate_imu_command(CLI::App& parent);
 }  // namespace pgdvio::app
 
 int main(int argc, char** argv) {
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   commands.push_back(make_eval_command(app));
   commands.push_back(make_info_command(app));
   commands.push_back(make_simulate_command(app));
+  commands.push_back(make_simulate_imu_command(app));
 
   try {
     app.parse(argc, argv);

@@ -8,6 +8,7 @@ add_library(pgdvio_sim
   renderer.cpp
   source.cpp
   writer.cpp
+  imu_synthesis.cpp
 )
 target_include_directories(pgdvio_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_sim

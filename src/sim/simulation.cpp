@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "pgdvio/core/so3.hpp"
+#include "pgdvio/sim/imu_synthesis.hpp"
 
 namespace pgdvio::sim {
 
@@ -94,34 +95,11 @@ Simulation::Simulation(Scene scene, const SimulationOverrides& o)
 }
 
 void Simulation::synthesize_imu() {
-  const ImuOptions& o = scene_.sensors.imu;
-  const double dt = 1.0 / o.rate_hz;
-  std::mt19937_64 rng(stream_seed(scene_.seed, "imu"));
-  std::normal_distribution<double> n01(0.0, 1.0);
-  auto gauss3 = [&] { return Eigen::Vector3d(n01(rng), n01(rng), n01(rng)); };
-  Eigen::Vector3d bg = Eigen::Vector3d::Zero(), ba = Eigen::Vector3d::Zero();
-  if (o.noise) {
-    bg = o.gyro_bias_sigma * gauss3();
-    ba = o.accel_bias_sigma * gauss3();
-  }
   const SensorCalibration& c = true_calib_;
-  for (long i = 0;; ++i) {
-    const Timestamp t = t_begin_ + seconds_to_ns(i * dt);
-    if (t > t_end_) break;
-    const ImuKinematics k = trajectory_.imu_at(t, c.R_ItoC, c.p_IinC, c.gravity);
-    ImuSample s{t, k.gyro + bg, k.accel + ba};
-    if (o.noise) {
-      // Discrete white noise σ/√dt; bias random walk σ·√dt per step (Kalibr convention).
-      s.gyro += (o.gyro_noise / std::sqrt(dt)) * gauss3();
-      s.accel += (o.accel_noise / std::sqrt(dt)) * gauss3();
-    }
-    imu_.push_back(s);
-    states_.push_back({t, k.R_ItoG, k.p_IinG, k.v_IinG, bg, ba});
-    if (o.noise) {
-      bg += o.gyro_walk * std::sqrt(dt) * gauss3();
-      ba += o.accel_walk * std::sqrt(dt) * gauss3();
-    }
-  }
+  SyntheticImu imu = sim::synthesize_imu(trajectory_, t_begin_, t_end_, scene_.sensors.imu, c.R_ItoC, c.p_IinC,
+                                         c.gravity, stream_seed(scene_.seed, "imu"));
+  imu_ = std::move(imu.samples);
+  states_ = std::move(imu.states);
 }
 
 void Simulation::make_frame_times() {

@@ -47,10 +47,10 @@ void write_imu(const Simulation& sim, const fs::path& dir) {
   gt.line("# t px py pz qx qy qz qw vx vy vz bgx bgy bgz bax bay baz (IMU in G)");
   for (std::size_t i = 0; i < sim.imu().size(); ++i) {
     const ImuSample& s = sim.imu()[i];
-    imu.line(fmt::format("{:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f}", ns_to_seconds(s.t), s.gyro.x(),
+    imu.line(fmt::format("{} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f}", seconds_text(s.t), s.gyro.x(),
                          s.gyro.y(), s.gyro.z(), s.accel.x(), s.accel.y(), s.accel.z()));
     const ImuStateGt& g = sim.imu_states()[i];
-    gt.line(fmt::format("{:.9f} {} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f}", ns_to_seconds(g.t),
+    gt.line(fmt::format("{} {} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f}", seconds_text(g.t),
                         pose_text(g.p_IinG, g.R_ItoG), g.v_IinG.x(), g.v_IinG.y(), g.v_IinG.z(), g.bg.x(), g.bg.y(),
                         g.bg.z(), g.ba.x(), g.ba.y(), g.ba.z()));
   }
@@ -64,7 +64,16 @@ void write_png(const fs::path& p, const cv::Mat& m) {
 
 }  // namespace
 
-std::string stamp_name(Timestamp t) { return fmt::format("{:.6f}", ns_to_seconds(t)); }
+std::string seconds_text(Timestamp t) {
+  const char* sign = t < 0 ? "-" : "";
+  const Timestamp a = t < 0 ? -t : t;
+  return fmt::format("{}{}.{:09d}", sign, a / kNanosPerSecond, a % kNanosPerSecond);
+}
+
+std::string stamp_name(Timestamp t) {
+  const std::string s = seconds_text(t);
+  return s.substr(0, s.size() - 3);  // whole microseconds: drop the last three digits
+}
 
 std::string calibration_yaml(const SensorCalibration& c) {
   cv::FileStorage fsw(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
