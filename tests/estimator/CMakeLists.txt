@@ -1,2 +1,2 @@
 pgdvio_add_test(test_filter_consistency SOURCES test_nees.cpp LIBS pgdvio::state pgdvio::imu pgdvio::points)
-pgdvio_add_test(test_estimator SOURCES test_dynamic_initializer.cpp LIBS pgdvio::estimator)
+pgdvio_add_test(test_estimator SOURCES test_dynamic_initializer.cpp test_estimator_sim.cpp LIBS pgdvio::estimator pgdvio::sim)
