@@ -182,7 +182,12 @@ int run(const RunArgs& args) {
         {"slam_updates", s.slam_updates},
         {"updates_rejected", s.updates_rejected},
         {"no_triangulation", s.no_triangulation}}},
-      {"observations", {{"total", s.observations}, {"with_depth", s.depth_valid}}},
+      {"observations",
+       {{"total", s.observations},
+        {"with_depth", s.depth_valid},
+        {"depth_missing", s.depth_missing},
+        {"depth_out_of_range", s.depth_out_of_range},
+        {"depth_discontinuous", s.depth_discontinuous}}},
       {"warnings", s.warnings},
   };
   std::ofstream(out / "summary.json") << summary.dump(2) << "\n";

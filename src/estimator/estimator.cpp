@@ -136,6 +136,9 @@ std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   }
   stats_.observations += static_cast<long>(obs.points.size());
   stats_.depth_valid += obs.stats.depth_valid;
+  stats_.depth_missing += obs.stats.depth_missing;
+  stats_.depth_out_of_range += obs.stats.depth_out_of_range;
+  stats_.depth_discontinuous += obs.stats.depth_discontinuous;
 
   t0 = std::chrono::steady_clock::now();
   if (!propagate_and_clone(frame.t)) return std::nullopt;

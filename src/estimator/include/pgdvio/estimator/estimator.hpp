@@ -57,6 +57,9 @@ struct EstimatorStats {
   long updates_rejected = 0;      ///< MSCKF features and SLAM observations rejected by the chi² gate
   long no_triangulation = 0;      ///< MSCKF features whose triangulation failed
   long depth_valid = 0;           ///< observations with valid depth
+  long depth_missing = 0;         ///< observations without a depth value (hole, outside)
+  long depth_out_of_range = 0;    ///< depth outside the usable range
+  long depth_discontinuous = 0;   ///< depth rejected at a depth edge
   long observations = 0;          ///< all observations
   std::map<std::string, long> warnings;  ///< warnings by kind
 };
