@@ -14,6 +14,7 @@
 #include <set>
 
 #include <console_bridge/console.h>
+#include <opencv2/core.hpp>
 
 #include "bag_structure.hpp"
 #include "pgdvio/core/error.hpp"
@@ -305,8 +306,16 @@ RgbdFrame BagSource::Impl::decode_frame() {
   const MessageRef dref{path, options.depth_topic, d.index};
   RgbdFrame frame;
   frame.t = c.t;
-  frame.color = c.raw ? rosbag_io::decode_color(*c.raw, cref) : rosbag_io::decode_color(*c.compressed, cref);
-  frame.depth = d.raw ? rosbag_io::decode_depth(*d.raw, dref) : rosbag_io::decode_depth(*d.compressed, dref);
+  try {  // OpenCV may throw on malformed compressed images instead of returning an empty one
+    frame.color = c.raw ? rosbag_io::decode_color(*c.raw, cref) : rosbag_io::decode_color(*c.compressed, cref);
+  } catch (const cv::Exception& e) {
+    cref.fail("cannot decode the image: " + one_line(e.what()));
+  }
+  try {
+    frame.depth = d.raw ? rosbag_io::decode_depth(*d.raw, dref) : rosbag_io::decode_depth(*d.compressed, dref);
+  } catch (const cv::Exception& e) {
+    dref.fail("cannot decode the depth image: " + one_line(e.what()));
+  }
   check_size(frame, c.index, d.index);
   frame.source = path + " " + options.color_topic + " #" + std::to_string(c.index);
   return frame;
@@ -318,7 +327,13 @@ BagSource::BagSource(const std::string& path, const BagOptions& options,
   impl_->path = path;
   impl_->options = options;
   impl_->calib = calib;
-  impl_->open();
+  try {
+    impl_->open();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {  // librosbag's view set-up: only InputError leaves here
+    throw InputError(path, 0, "cannot read the bag: " + one_line(e.what()));
+  }
 }
 
 BagSource::~BagSource() = default;

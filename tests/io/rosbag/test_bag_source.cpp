@@ -558,6 +558,23 @@ TEST_F(BagSourceTest, EightBitPngWhereDepthIsExpected) {
                                  "single-channel PNG (it is 8-bit 1-channel)");
 }
 
+TEST_F(BagSourceTest, UndecodableCompressedImageNamesTheTopic) {
+  sensor_msgs::CompressedImage color;
+  color.header.stamp = ros_time(kT0);
+  color.format = "rgb8; jpeg compressed bgr8";
+  color.data = {0xff, 0xd8, 0xff, 0x00, 0x13, 0x37, 0x00, 0x42};  // a JPEG start, then garbage
+  const std::string bag = path("garbage.bag");
+  {
+    rosbag::Bag b(bag, rosbag::bagmode::Write);
+    b.write("/cam0/color", ros_time(kT0), color);
+    b.write("/cam0/depth", ros_time(kT0), image_msg("16UC1", 8, 6, 2, kT0));
+    b.write("/imu", ros_time(kT0), imu_msg(kT0));
+  }
+  const std::string error = error_of(bag);
+  EXPECT_EQ(error.rfind(bag + ": topic /cam0/color message 0: cannot decode", 0), 0u) << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+}
+
 TEST_F(BagSourceTest, NonIncreasingStampsAreRejected) {
   const std::string bag = path("order.bag");
   {
