@@ -1,6 +1,7 @@
 #include "pgdvio/points/depth_lookup.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "pgdvio/core/assert.hpp"
@@ -21,34 +22,37 @@ DepthSample lookup_depth(const cv::Mat& depth, const Eigen::Vector2d& pixel,
     out.status = DepthStatus::kOutsideImage;
     return out;
   }
-  const float center = depth.at<float>(v, u);
-  if (!usable(center)) return out;  // kMissing
-  if (center < o.min_depth || center > o.max_depth) {
-    out.status = DepthStatus::kOutOfRange;
-    return out;
-  }
-  // Neighbourhood check: a corner on a depth edge mixes foreground and background; such a value
-  // (or one next to many holes) would put the point on the wrong surface.
   const int r = std::max(0, o.window_radius);
+  constexpr int kMaxSide = 15;  // a 15x15 window is far beyond any sensible radius
+  PGDVIO_ASSERT(2 * r + 1 <= kMaxSide);
+  std::array<float, kMaxSide * kMaxSide> vals;
   int total = 0, valid = 0;
-  float lo = center, hi = center;
   for (int y = std::max(0, v - r); y <= std::min(depth.rows - 1, v + r); ++y) {
     const float* row = depth.ptr<float>(y);
     for (int x = std::max(0, u - r); x <= std::min(depth.cols - 1, u + r); ++x) {
       ++total;
-      if (!usable(row[x])) continue;
-      ++valid;
-      lo = std::min(lo, row[x]);
-      hi = std::max(hi, row[x]);
+      if (usable(row[x])) vals[valid++] = row[x];
     }
   }
-  const double allowed = o.max_spread + o.max_relative_spread * center;
-  if (valid < o.min_valid_fraction * total || hi - lo > allowed) {
+  if (valid == 0 || valid < o.min_valid_fraction * total) return out;  // kMissing
+  std::nth_element(vals.begin(), vals.begin() + valid / 2, vals.begin() + valid);
+  const double median = vals[valid / 2];
+  if (median < o.min_depth || median > o.max_depth) {
+    out.status = DepthStatus::kOutOfRange;
+    return out;
+  }
+  // A corner on a depth edge sees two surfaces: many neighbours then lie far from the median
+  // and the value would put the point on the wrong one. Sensor noise stays within tolerance.
+  const double tol = o.tolerance + o.tolerance_quadratic * median * median;
+  int agree = 0;
+  for (int i = 0; i < valid; ++i) agree += std::abs(vals[i] - median) <= tol;
+  const float center = depth.at<float>(v, u);
+  if (agree < o.min_inlier_fraction * valid || (usable(center) && std::abs(center - median) > tol)) {
     out.status = DepthStatus::kDiscontinuous;
     return out;
   }
   out.status = DepthStatus::kValid;
-  out.depth = center;
+  out.depth = median;
   return out;
 }
 

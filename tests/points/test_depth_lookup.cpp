@@ -33,17 +33,43 @@ TEST(DepthLookup, RejectsDepthEdgesAndHoles) {
   cv::Mat d = flat(2.0f);
   d.colRange(41, 80).setTo(3.0f);  // a step one pixel right of the query
   EXPECT_EQ(lookup_depth(d, {40, 30}, o).status, DepthStatus::kDiscontinuous);
+  // Two pixels away a fifth of the window lies beyond the step: the median is the near side.
+  const DepthSample near_edge = lookup_depth(d, {39, 30}, o);
+  EXPECT_EQ(near_edge.status, DepthStatus::kValid);
+  EXPECT_FLOAT_EQ(static_cast<float>(near_edge.depth), 2.0f);
   EXPECT_EQ(lookup_depth(d, {30, 30}, o).status, DepthStatus::kValid);  // far from the step
-  // A slope within the allowed spread passes: 2 m + 1 mm per pixel.
+  // A slope within the tolerance passes: 2 m + 1 mm per pixel; the median is the centre's.
   cv::Mat slope = flat(2.0f);
   for (int x = 0; x < slope.cols; ++x) slope.col(x).setTo(2.0f + 0.001f * x);
-  EXPECT_EQ(lookup_depth(slope, {40, 30}, o).status, DepthStatus::kValid);
+  const DepthSample s = lookup_depth(slope, {40, 30}, o);
+  EXPECT_EQ(s.status, DepthStatus::kValid);
+  EXPECT_NEAR(s.depth, 2.04, 1e-6);
   // Mostly holes around a valid centre: not trusted.
   cv::Mat holes = flat(0.0f);
   holes.at<float>(30, 40) = 2.0f;
-  EXPECT_EQ(lookup_depth(holes, {40, 30}, o).status, DepthStatus::kDiscontinuous);
-  o.min_valid_fraction = 0.0;
-  EXPECT_EQ(lookup_depth(holes, {40, 30}, o).status, DepthStatus::kValid);
+  EXPECT_EQ(lookup_depth(holes, {40, 30}, o).status, DepthStatus::kMissing);
+  // A single hole at the centre of a smooth surface is bridged by the neighbourhood median.
+  cv::Mat pinhole = flat(2.5f);
+  pinhole.at<float>(30, 40) = 0.0f;
+  const DepthSample b = lookup_depth(pinhole, {40, 30}, o);
+  EXPECT_EQ(b.status, DepthStatus::kValid);
+  EXPECT_FLOAT_EQ(static_cast<float>(b.depth), 2.5f);
+  // A centre value far off its agreeing neighbours (a flying pixel) is rejected.
+  cv::Mat flying = flat(2.0f);
+  flying.at<float>(30, 40) = 2.5f;
+  EXPECT_EQ(lookup_depth(flying, {40, 30}, o).status, DepthStatus::kDiscontinuous);
+}
+
+TEST(DepthLookup, ToleratesRangeDependentNoise) {
+  // 5 m with Kinect-like noise σ ≈ 0.0012 + 0.0019 (z − 0.4)² ≈ 4 cm.
+  cv::Mat d(60, 80, CV_32FC1);
+  cv::RNG rng(1);
+  rng.fill(d, cv::RNG::NORMAL, 5.0, 0.041);
+  const DepthLookupOptions o;
+  int valid = 0;
+  for (int v = 5; v < 55; v += 5)
+    for (int u = 5; u < 75; u += 5) valid += lookup_depth(d, {u, v}, o).status == DepthStatus::kValid;
+  EXPECT_GT(valid, 0.9 * 10 * 14);
 }
 
 }  // namespace

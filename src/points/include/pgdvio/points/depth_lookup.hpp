@@ -12,9 +12,12 @@ struct DepthLookupOptions {
   double min_depth = 0.3;            ///< nearest usable depth, metres
   double max_depth = 6.0;            ///< farthest usable depth, metres
   int window_radius = 2;             ///< half size of the neighbourhood checked, pixels
-  double min_valid_fraction = 0.6;   ///< share of neighbourhood pixels that must hold a depth
-  double max_spread = 0.03;          ///< allowed max-min spread in the neighbourhood, metres ...
-  double max_relative_spread = 0.02; ///< ... plus this fraction of the depth (noise grows with z)
+  double min_valid_fraction = 0.5;   ///< share of neighbourhood pixels that must hold a depth
+  /// A neighbour agrees with the local median when within tolerance + tolerance_quadratic · z²,
+  /// metres: about 3σ of structured-light / active-stereo noise, far below a real depth edge.
+  double tolerance = 0.02;
+  double tolerance_quadratic = 0.008;  ///< range-dependent part of the tolerance, m per m²
+  double min_inlier_fraction = 0.75;   ///< share of valid neighbours that must agree
 
   template <class V>
   void visit(V& v) {
@@ -22,8 +25,9 @@ struct DepthLookupOptions {
     v("max_depth", max_depth, "farthest usable depth, metres");
     v("window_radius", window_radius, "half size of the neighbourhood checked, pixels");
     v("min_valid_fraction", min_valid_fraction, "share of neighbourhood pixels with a depth");
-    v("max_spread", max_spread, "allowed depth spread in the neighbourhood, metres");
-    v("max_relative_spread", max_relative_spread, "extra allowed spread per metre of depth");
+    v("tolerance", tolerance, "agreement with the local median, constant part, metres");
+    v("tolerance_quadratic", tolerance_quadratic, "agreement tolerance growth, m per m^2");
+    v("min_inlier_fraction", min_inlier_fraction, "share of valid neighbours that must agree");
   }
 };
 
@@ -36,7 +40,9 @@ struct DepthSample {
 };
 
 /// Looks up the depth at `pixel` (nearest pixel) of a CV_32FC1 depth image in metres (0 = none).
-/// Rejects missing (0 / NaN), out-of-range and discontinuous (neighbourhood spread) depth.
+/// The value is the median of the valid neighbourhood (so a single-pixel hole is bridged); it is
+/// rejected when too few neighbours hold a depth (missing), when it is out of range, or when the
+/// neighbours disagree with it (a depth discontinuity: foreground and background mixed).
 DepthSample lookup_depth(const cv::Mat& depth, const Eigen::Vector2d& pixel,
                          const DepthLookupOptions& options);
 
