@@ -29,8 +29,8 @@ SimulationOverrides small(double duration = 4.0) {
   return o;
 }
 
-TEST(Render, DepthEqualsRayPlaneDistance) {
-  const Simulation sim(exact_room(), small());
+void check_ray_plane_depth(const Scene& scene) {
+  const Simulation sim(scene, small());
   const Renderer r(sim.geometry(), sim.true_calibration().camera, sim.scene().sensors, 1);
   const CameraModel& cam = sim.true_calibration().camera;
   int checked = 0;
@@ -56,6 +56,32 @@ TEST(Render, DepthEqualsRayPlaneDistance) {
       }
   }
   EXPECT_GT(checked, 3 * 160 * 120 / 2);
+}
+
+TEST(Render, DepthEqualsRayPlaneDistance) { check_ray_plane_depth(exact_room()); }
+
+TEST(Render, DepthEqualsRayPlaneDistanceWithRadtan) {
+  Scene s = exact_room();
+  s.sensors.camera.distortion = true;
+  check_ray_plane_depth(s);
+}
+
+TEST(Render, MirrorReturnsTheReflectedDepth) {
+  // A mirror covering the wall x = 0: looking at it, the sensor measures the reflection,
+  // farther than the mirror itself.
+  Scene s = exact_room();
+  s.walls[3].mirror = true;
+  const Simulation sim(s, small());
+  const Renderer r(sim.geometry(), sim.true_calibration().camera, sim.scene().sensors, 1);
+  // Camera 1 m in front of the mirror at 1 m height, looking straight at it (−x in the scene).
+  Eigen::Matrix3d R_BtoG;
+  R_BtoG << -1, 0, 0, 0, -1, 0, 0, 0, 1;
+  const Eigen::Matrix3d R_CtoG = R_BtoG * R_CtoB();
+  const Eigen::Vector3d p = Eigen::Vector3d(1.0, 3.0, 1.0) - sim.origin_shift();
+  const RenderedFrame f = r.render(R_CtoG, p, 0, true);
+  const int cx = 80, cy = 60;
+  EXPECT_NEAR(f.depth_true.at<float>(cy, cx), 1.0, 0.01);                   // the mirror
+  EXPECT_NEAR(f.depth.at<float>(cy, cx), 1.0 + 4.0, 0.01);  // and on to the cabinet's face x = 4
 }
 
 TEST(Render, NoisyDepthHasHolesAndStaysOnThePlanes) {
