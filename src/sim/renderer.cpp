@@ -31,6 +31,12 @@ struct FastRng {
     s ^= s >> 27;
     return static_cast<std::uint32_t>((s * 0x2545F4914F6CDD1Dull) >> 32);
   }
+  std::uint64_t next64() {
+    s ^= s >> 12;
+    s ^= s << 25;
+    s ^= s >> 27;
+    return s * 0x2545F4914F6CDD1Dull;
+  }
   float uniform() { return static_cast<float>(next() >> 8) * (1.0f / 16777216.0f); }
 };
 
@@ -303,22 +309,30 @@ void Renderer::apply_depth_model(const Buffers& b, std::size_t k, cv::Mat& depth
   const int w = cam_.width, h = cam_.height;
   const float cos_graze = static_cast<float>(std::cos(d.grazing_deg * std::numbers::pi / 180.0));
   const float edge = static_cast<float>(d.edge_threshold), base = static_cast<float>(d.lateral_sigma_px);
-  const std::uint32_t hole = static_cast<std::uint32_t>(d.edge_hole_prob * 4294967295.0);
-  const std::uint32_t drop = static_cast<std::uint32_t>(d.dropout * 4294967295.0);
+  const std::uint32_t hole = static_cast<std::uint32_t>(d.edge_hole_prob * 65535.0);
+  const std::uint32_t drop = static_cast<std::uint32_t>(d.dropout * 65535.0);
+  // θ/(π/2 − θ) of the incidence angle, tabulated over cos θ (Nguyen 2012's incidence terms).
+  constexpr int kBins = 1024;
+  float ratio_of_cos[kBins + 1];
+  for (int k = 0; k <= kBins; ++k) {
+    const float theta = std::min(fast_acos(static_cast<float>(k) / kBins), 1.5f);
+    ratio_of_cos[k] = theta / (0.5f * std::numbers::pi_v<float> - theta);
+  }
   FastRng rng(stream_seed(seed_, "render-depth") + k);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const int i = y * w + x;
       out[i] = 0.0f;
-      const std::uint32_t r1 = rng.next(), r2 = rng.next(), r3 = rng.next();
+      // One 64-bit draw: 12 + 12 bits lateral jitter, 12 bits axial noise, 16 bits hole, 12 bits dropout.
+      const std::uint64_t r = rng.next64();
+      const std::uint32_t r1 = static_cast<std::uint32_t>(r), r2 = static_cast<std::uint32_t>(r >> 32);
       const float c = b.cosi[i];
-      if (b.zd[i] <= 0.0f || c < cos_graze || r3 < drop) continue;
-      const float theta = fast_acos(c);
-      const float ratio = std::min(theta, 1.5f) / (0.5f * std::numbers::pi_v<float> - std::min(theta, 1.5f));
+      if (b.zd[i] <= 0.0f || c < cos_graze || ((r2 >> 20) & 0xFFFu) < (drop >> 4)) continue;
+      const float ratio = ratio_of_cos[static_cast<int>(std::min(c, 1.0f) * kBins)];
       // Lateral noise: the value comes from a jittered neighbouring pixel (Nguyen 2012).
       const float sl = base + 0.035f * ratio;
       const int sx = std::clamp(x + fround(sl * gauss_[r1 & kGaussMask]), 0, w - 1);
-      const int sy = std::clamp(y + fround(sl * gauss_[(r1 >> 16) & kGaussMask]), 0, h - 1);
+      const int sy = std::clamp(y + fround(sl * gauss_[(r1 >> 12) & kGaussMask]), 0, h - 1);
       const int j = sy * w + sx;
       const float z = b.zd[j];
       if (z <= 0.0f) continue;
@@ -326,9 +340,9 @@ void Renderer::apply_depth_model(const Buffers& b, std::size_t k, cv::Mat& depth
       const float lim = edge * z;
       const bool at_edge = (sx > 0 && std::abs(b.zd[j - 1] - z) > lim) || (sx < w - 1 && std::abs(b.zd[j + 1] - z) > lim) ||
                            (sy > 0 && std::abs(b.zd[j - w] - z) > lim) || (sy < h - 1 && std::abs(b.zd[j + w] - z) > lim);
-      if (at_edge && r2 < hole) continue;
+      if (at_edge && ((r1 >> 24) | ((r2 & 0xFFu) << 8)) < hole) continue;
       const float sz = 0.0012f + 0.0019f * (z - 0.4f) * (z - 0.4f) + 0.0001f / std::sqrt(z) * ratio * ratio;
-      const float zn = static_cast<float>(fround((z + sz * gauss_[(r2 >> 4) & kGaussMask]) * 1000.0f)) * 0.001f;
+      const float zn = static_cast<float>(fround((z + sz * gauss_[(r2 >> 8) & kGaussMask]) * 1000.0f)) * 0.001f;
       if (zn >= zmin && zn <= zmax) out[i] = zn;
     }
 }
