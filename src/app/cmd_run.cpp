@@ -97,6 +97,20 @@ std::string progress_line(long frames, long total, double data_s, double wall_s)
   return buf;
 }
 
+/// The calibration at the end of the run next to the one it started from.
+nlohmann::json calibration_json(const State& st, const SensorCalibration& c0) {
+  const Eigen::Quaterniond q(st.R_ItoC()), q0(c0.R_ItoC);
+  const double rot_change_deg = log_so3(st.R_ItoC() * c0.R_ItoC.transpose()).norm() * 180.0 / M_PI;
+  return nlohmann::json{
+      {"time_offset_s", st.time_offset()},
+      {"time_offset_initial_s", ns_to_seconds(c0.time_offset)},
+      {"p_IinC", {st.p_IinC().x(), st.p_IinC().y(), st.p_IinC().z()}},
+      {"p_IinC_initial", {c0.p_IinC.x(), c0.p_IinC.y(), c0.p_IinC.z()}},
+      {"q_ItoC_xyzw", {q.x(), q.y(), q.z(), q.w()}},
+      {"R_ItoC_change_deg", rot_change_deg},
+      {"intrinsics", {st.camera().fx, st.camera().fy, st.camera().cx, st.camera().cy}}};
+}
+
 /// Checks the mode and the options the command line cannot leave to the library's asserts.
 void validate(const RunArgs& args, EstimatorOptions& opts) {
   if (!args.mode.empty()) opts.mode = args.mode;
@@ -189,6 +203,7 @@ int run(const RunArgs& args) {
         {"depth_out_of_range", s.depth_out_of_range},
         {"depth_discontinuous", s.depth_discontinuous}}},
       {"warnings", s.warnings},
+      {"calibration_estimate", calibration_json(*est.state(), source->calibration())},
   };
   std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
   guard.commit();
