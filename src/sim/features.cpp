@@ -39,6 +39,7 @@ void FeatureSimulator::sample_landmarks() {
   for (const Cyl& c : g.cylinders()) expected += 2.0 * std::numbers::pi * c.r * (c.z1 - c.z0) * density(c.texture);
   const double scale = expected > opt_.max_landmarks ? opt_.max_landmarks / expected : 1.0;
   for (const Rect& r : g.rects()) {
+    if (r.mirror) continue;  // what is seen on a mirror belongs to the reflected scene
     const int n = static_cast<int>(std::round(r.lu * r.lv * density(r.texture) * scale));
     for (int i = 0; i < n; ++i) {
       Landmark l;

@@ -2,7 +2,8 @@
 // Feature-level measurements for estimator tests, without rendering images.
 //
 // A fixed set of 3D landmarks lies on the scene's surfaces (walls, floor, ceiling, boxes,
-// cylinders; fewer on `plain` textures, as a corner detector would find). For every frame of
+// cylinders; fewer on `plain` textures, as a corner detector would find; none on mirrors,
+// which the feature level does not model). For every frame of
 // the Simulation the generator reports
 //  - each visible landmark: id, pixel (with Gaussian noise) and depth z along the optical axis
 //    (with the depth camera's noise model, or 0 when the depth camera would have no value);
