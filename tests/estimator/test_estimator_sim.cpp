@@ -92,3 +92,30 @@ TEST(EstimatorSim, SameInputSameOutput) {
 
 }  // namespace
 }  // namespace pgdvio
+
+namespace pgdvio {
+namespace {
+
+// The high-rate output: the last updated state carried (mean only) to the newest IMU reading,
+// a few milliseconds past the last frame and close to its pose.
+TEST(EstimatorSim, FastPoseReachesTheNewestImuReading) {
+  const Recorded& rec = office_start();
+  Estimator est(EstimatorOptions{}, rec.calib);
+  EXPECT_FALSE(est.fast_pose().has_value());
+  std::optional<PoseEstimate> last;
+  Timestamp newest_imu = 0;
+  for (const SensorEvent& e : rec.events) {
+    if (const auto* s = std::get_if<ImuSample>(&e)) newest_imu = s->t;
+    for (const PoseEstimate& p : est.process(e)) last = p;
+  }
+  ASSERT_TRUE(last.has_value());
+  const auto fast = est.fast_pose();
+  ASSERT_TRUE(fast.has_value());
+  EXPECT_EQ(fast->t, newest_imu);
+  EXPECT_GE(fast->t, est.state()->imu().t);
+  const double dt = ns_to_seconds(fast->t - est.state()->imu().t);
+  EXPECT_LT((fast->p_IinG - last->p_IinG).norm(), 1.0 * dt + 0.01);  // speed < 1 m/s
+}
+
+}  // namespace
+}  // namespace pgdvio
