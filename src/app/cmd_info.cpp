@@ -93,13 +93,14 @@ int run_info(const InfoArgs& a) {
   const Config config = a.config.empty() ? Config{} : load_config(a.config);
   const DatasetKind kind = detect_dataset(a.dataset, config.dataset.format);
   std::unique_ptr<DatasetSource> src = open_dataset(a.dataset, config);
+  // Stream first, print after: a dataset that fails half-way prints only its error line.
+  StreamSummary s;
+  if (!a.calibration_only)
+    while (auto ev = src->next()) add_event(*ev, s);
   std::printf("dataset       %s (%s)\n", a.dataset.c_str(), dataset_kind_name(kind));
   if (auto gt = find_groundtruth(a.dataset)) std::printf("ground truth  %s\n", gt->c_str());
   print_calibration(src->calibration());
-  if (a.calibration_only) return 0;
-  StreamSummary s;
-  while (auto ev = src->next()) add_event(*ev, s);
-  print_stream(s);
+  if (!a.calibration_only) print_stream(s);
   return 0;
 }
 

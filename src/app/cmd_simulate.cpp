@@ -1,4 +1,5 @@
 // `pgdvio simulate`: renders a scene into a CID-SIMS folder with complete ground truth.
+#include <limits>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -95,9 +96,9 @@ Command make_simulate_command(CLI::App& parent) {
   c.app = parent.add_subcommand("simulate", "Render a scene into a CID-SIMS folder (RGB-D + IMU + ground truth)");
   c.app->add_option("--scene", args->scene, "scene file (YAML, docs/scene-format.md)")->required()->check(CLI::ExistingFile);
   c.app->add_option("--out", args->out, "output folder (CID-SIMS layout)")->required();
-  c.app->add_option("--seed", args->seed, "random seed (default: the scene's)")->check(CLI::NonNegativeNumber);
+  c.app->add_option("--seed", args->seed, "random seed (default: the scene's)")->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
   c.app->add_option("--duration", args->duration, "seconds to simulate (default: the whole trajectory)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1e-3, 1e7));
   c.app->add_option("--width", args->width, "image width, pixels (intrinsics scale)")->check(CLI::Range(16, 8192));
   c.app->add_option("--height", args->height, "image height, pixels (intrinsics scale)")->check(CLI::Range(16, 8192));
   c.run = [args] { return run(*args); };

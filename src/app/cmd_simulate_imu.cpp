@@ -1,5 +1,6 @@
 // `pgdvio simulate-imu`: noisy IMU readings consistent with a recorded trajectory (TUM or
 // EuRoC csv), in the trajectory's own body frame with zero time offset.
+#include <limits>
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -75,7 +76,7 @@ Command make_simulate_imu_command(CLI::App& parent) {
       ->check(CLI::ExistingFile);
   c.app->add_option("--out", args->out, "output imu.txt (t gx gy gz ax ay az)")->required();
   c.app->add_option("--rate", args->rate, "IMU rate, Hz")->check(CLI::Range(1.0, 10000.0))->capture_default_str();
-  c.app->add_option("--seed", args->seed, "random seed for noise and biases")->check(CLI::NonNegativeNumber)->capture_default_str();
+  c.app->add_option("--seed", args->seed, "random seed for noise and biases")->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()))->capture_default_str();
   c.app->add_option("--knot-spacing", args->knot_spacing, "B-spline knot spacing of the fit, s")
       ->check(CLI::Range(0.005, 10.0))
       ->capture_default_str();

@@ -1,7 +1,10 @@
 // The `pgdvio` command line: parses, dispatches to one subcommand, and turns bad input into a
 // one-line message with exit code 2. No algorithms live here.
+#include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "command.hpp"
@@ -16,6 +19,31 @@ Command make_run_command(CLI::App& parent);
 Command make_simulate_imu_command(CLI::App& parent);
 }  // namespace pgdvio::app
 
+namespace {
+
+/// CLI11 checks required options before unexpected ones, so `pgdvio eval --bgo` would complain
+/// about a missing --gt instead of naming the typo. This finds the first unknown option first.
+std::optional<std::string> first_unknown_option(CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return std::nullopt;
+  CLI::App* sub = nullptr;
+  for (CLI::App* s : app.get_subcommands([](CLI::App*) { return true; }))
+    if (s->get_name() == argv[1]) sub = s;
+  if (sub == nullptr) return std::nullopt;
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.size() < 2 || arg[0] != '-') continue;
+    char* end = nullptr;
+    std::strtod(arg.c_str(), &end);
+    if (end != nullptr && *end == '\0') continue;  // a negative number is a value
+    const std::string name = arg.substr(0, arg.find('='));
+    if (sub->get_option_no_throw(name) == nullptr) return name;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace pgdvio::app;
   CLI::App app{"pgdvio: plane-aided RGB-D + IMU odometry (PGD-VIO)"};
@@ -29,6 +57,11 @@ int main(int argc, char** argv) {
   commands.push_back(make_simulate_command(app));
   commands.push_back(make_simulate_imu_command(app));
 
+  if (const auto unknown = first_unknown_option(app, argc, argv)) {
+    std::cerr << "pgdvio " << argv[1] << ": error: unknown option " << *unknown << " (see pgdvio "
+              << argv[1] << " --help)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
