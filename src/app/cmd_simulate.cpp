@@ -84,7 +84,8 @@ int run(const Args& a) {
   if (ec) throw InputError(out.string(), 0, "cannot move the output into place: " + ec.message());
   guard.commit();
   std::cout << "wrote " << simulation.frame_count() << " frames, " << simulation.imu().size()
-            << " IMU samples, path " << simulation.trajectory().path_length() << " m to " << out.string() << "\n";
+            << " IMU samples, path "
+            << simulation.trajectory().path_length(simulation.t_begin(), simulation.t_end()) << " m to " << out.string() << "\n";
   return 0;
 }
 

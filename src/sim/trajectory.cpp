@@ -118,13 +118,16 @@ ImuKinematics Trajectory::imu(double t, const Mat3& R_ItoC, const Vec3& p_IinC, 
   return k;
 }
 
-double Trajectory::path_length() const {
+double Trajectory::path_length_between(double a, double b) const {
+  a = std::max(a, 0.0);
+  b = std::min(b, duration());
   double len = 0.0;
   const double step = 0.01;
-  for (double t = 0.0; t < duration(); t += step) {
+  for (double t = a; t < b; t += step) {
+    const double h = std::min(step, b - t);
     Vec3 v;
-    pos_.eval(t + 0.5 * step, &v);
-    len += v.norm() * step;
+    pos_.eval(t + 0.5 * h, &v);
+    len += v.norm() * h;
   }
   return len;
 }

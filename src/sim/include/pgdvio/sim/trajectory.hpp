@@ -64,9 +64,14 @@ class Trajectory {
   }
 
   /// Length of the camera's path, m (numerically integrated).
-  double path_length() const;
+  double path_length() const { return path_length_between(0.0, duration()); }
+  /// Length of the path travelled between two clock times (clipped to the curve), m.
+  double path_length(Timestamp from, Timestamp to) const {
+    return path_length_between(ns_to_seconds(from - t0_), ns_to_seconds(to - t0_));
+  }
 
  private:
+  double path_length_between(double a, double b) const;
   bool quaternion_ = false;
   UniformBSpline<3> pos_;
   UniformBSpline<3> ypr_;
