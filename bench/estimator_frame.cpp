@@ -44,15 +44,9 @@ double thread_cpu_ms() {
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
-}
-
 void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode) {
   const Recording& rec = office();
-  std::vector<double> total, track, update;
+  TimingStats all;
   double cpu_ms = 0.0;
   for (auto _ : st) {
     EstimatorOptions opt;
@@ -61,22 +55,18 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode) {
     const double c0 = thread_cpu_ms();
     for (const SensorEvent& e : rec.events) benchmark::DoNotOptimize(est.process(e));
     cpu_ms += thread_cpu_ms() - c0;
-    for (const FrameTimings& t : est.timings()) {
-      total.push_back(t.total);
-      track.push_back(t.tracking);
-      update.push_back(t.update);
-    }
+    all.merge(est.timings());
   }
-  double sum = 0.0;
-  for (double x : total) sum += x;
-  st.counters["frame_ms_mean"] = total.empty() ? 0.0 : sum / total.size();
-  st.counters["frame_ms_p50"] = quantile(total, 0.5);
-  st.counters["frame_ms_p99"] = quantile(total, 0.99);
-  st.counters["tracking_ms_p50"] = quantile(track, 0.5);
-  st.counters["update_ms_p50"] = quantile(update, 0.5);
-  st.counters["frames"] = static_cast<double>(total.size()) / st.iterations();
+  const long frames = all.frames();
+  st.counters["frame_ms_mean"] = all.total.mean();
+  // Quantiles to the histogram's 0.5 % resolution (timing_stats.hpp).
+  st.counters["frame_ms_p50"] = all.total.quantile(0.5);
+  st.counters["frame_ms_p99"] = all.total.quantile(0.99);
+  st.counters["tracking_ms_p50"] = all.tracking.quantile(0.5);
+  st.counters["update_ms_p50"] = all.update.quantile(0.5);
+  st.counters["frames"] = static_cast<double>(frames) / st.iterations();
   // Wall-clock stage times above include waiting for a shared core; this does not.
-  st.counters["cpu_ms_per_frame"] = total.empty() ? 0.0 : cpu_ms / total.size();
+  st.counters["cpu_ms_per_frame"] = frames ? cpu_ms / frames : 0.0;
 }
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, points, std::string("points"))->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, mono, std::string("mono"))->Unit(benchmark::kMillisecond)->Iterations(2);

@@ -1,6 +1,7 @@
 add_library(pgdvio_estimator
   estimator.cpp
   dynamic_initializer.cpp
+  timing_stats.cpp
 )
 target_include_directories(pgdvio_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_estimator

@@ -152,7 +152,7 @@ std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   marginalize();
   tm.marginalization = ms_since(t0);
   tm.total = ms_since(t_start);
-  timings_.push_back(tm);
+  timings_.add(tm);
   ++stats_.frames_processed;
   return pose_at(frame.t);
 }

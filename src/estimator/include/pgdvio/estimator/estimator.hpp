@@ -15,6 +15,7 @@
 #include "pgdvio/core/logger.hpp"
 #include "pgdvio/core/sensor_data.hpp"
 #include "pgdvio/estimator/estimator_options.hpp"
+#include "pgdvio/estimator/timing_stats.hpp"
 #include "pgdvio/imu/propagator.hpp"
 #include "pgdvio/points/point_tracker.hpp"
 #include "pgdvio/state/state.hpp"
@@ -32,15 +33,6 @@ struct PoseEstimate {
   Vec3 v_IinG = Vec3::Zero();
   Mat3 R_GtoC = Mat3::Identity();
   Vec3 p_CinG = Vec3::Zero();
-};
-
-/// Per-stage wall times of one frame, ms.
-struct FrameTimings {
-  double propagation = 0.0;
-  double tracking = 0.0;
-  double update = 0.0;
-  double marginalization = 0.0;
-  double total = 0.0;
 };
 
 /// Counters for the summary.
@@ -82,8 +74,8 @@ class Estimator {
   /// High-rate pose: the last updated state propagated (mean only) to the newest IMU reading.
   std::optional<ImuState> fast_pose() const;
   const EstimatorStats& stats() const { return stats_; }
-  /// Timings of every processed frame, in order.
-  const std::vector<FrameTimings>& timings() const { return timings_; }
+  /// Per-stage time statistics over the processed frames (fixed size, not one record per frame).
+  const TimingStats& timings() const { return timings_; }
   const EstimatorOptions& options() const { return options_; }
   /// Why the filter has not started yet (empty once initialized).
   std::string init_status() const;
@@ -111,7 +103,7 @@ class Estimator {
   std::deque<FrameObservations> init_frames_;  // tracked frames before initialization
   std::string last_init_reason_;
   EstimatorStats stats_;
-  std::vector<FrameTimings> timings_;
+  TimingStats timings_;
 };
 
 }  // namespace pgdvio
