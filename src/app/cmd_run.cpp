@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <unistd.h>
@@ -18,7 +19,6 @@
 #include "pgdvio/estimator/estimator.hpp"
 #include "pgdvio/io/config.hpp"
 #include "pgdvio/io/dataset.hpp"
-#include "pgdvio/io/trajectory.hpp"
 
 namespace pgdvio::app {
 namespace {
@@ -58,29 +58,61 @@ class StderrLogger final : public Logger {
   bool open_ = false;
 };
 
-nlohmann::json stats_of(std::vector<double> v) {
-  nlohmann::json j;
-  if (v.empty()) return nlohmann::json{{"mean", 0.0}, {"p50", 0.0}, {"p99", 0.0}, {"max", 0.0}};
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  std::sort(v.begin(), v.end());
-  auto q = [&](double p) { return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))]; };
-  return nlohmann::json{{"mean", sum / v.size()}, {"p50", q(0.5)}, {"p99", q(0.99)}, {"max", v.back()}};
+nlohmann::json stats_of(const TimingHistogram& h) {
+  // p50/p99 to the histogram's resolution (timing_stats.hpp); mean and max exact.
+  return nlohmann::json{{"mean", h.mean()}, {"p50", h.quantile(0.5)}, {"p99", h.quantile(0.99)}, {"max", h.max()}};
 }
 
-nlohmann::json timings_json(const std::vector<FrameTimings>& t) {
-  std::vector<double> prop, track, upd, marg, total;
-  for (const FrameTimings& f : t) {
-    prop.push_back(f.propagation);
-    track.push_back(f.tracking);
-    upd.push_back(f.update);
-    marg.push_back(f.marginalization);
-    total.push_back(f.total);
-  }
-  return nlohmann::json{{"propagation", stats_of(prop)}, {"tracking", stats_of(track)},
-                        {"update", stats_of(upd)},       {"marginalization", stats_of(marg)},
-                        {"total", stats_of(total)}};
+nlohmann::json timings_json(const TimingStats& t) {
+  return nlohmann::json{{"propagation", stats_of(t.propagation)}, {"tracking", stats_of(t.tracking)},
+                        {"update", stats_of(t.update)},           {"marginalization", stats_of(t.marginalization)},
+                        {"total", stats_of(t.total)}};
 }
+
+/// trajectory.tum written pose by pose (the run holds no pose history): rows go to a temporary
+/// file beside the target, renamed over it by finish(); unless finished, the file is removed.
+/// Same format as write_tum_trajectory (stamps with 9 decimals, shortest round-trip values).
+class TumStreamWriter {
+ public:
+  explicit TumStreamWriter(fs::path file) : file_(std::move(file)), tmp_(file_) {
+    tmp_ += fmt::format(".tmp{}", static_cast<long>(::getpid()));
+    f_ = std::fopen(tmp_.c_str(), "w");
+    if (!f_) throw InputError(file_.string(), 0, "cannot create trajectory file");
+    ok_ = std::fputs("# t tx ty tz qx qy qz qw\n", f_) >= 0;
+  }
+  TumStreamWriter(const TumStreamWriter&) = delete;
+  TumStreamWriter& operator=(const TumStreamWriter&) = delete;
+  ~TumStreamWriter() {
+    if (f_) std::fclose(f_);
+    std::error_code ec;
+    if (!done_) fs::remove(tmp_, ec);
+  }
+  void write(Timestamp t, const Vec3& p, const Eigen::Quaterniond& q) {
+    const Timestamp a = t < 0 ? -t : t;
+    if (ok_)
+      ok_ = std::fputs(fmt::format("{}{}.{:09d} {} {} {} {} {} {} {}\n", t < 0 ? "-" : "", a / kNanosPerSecond,
+                                   a % kNanosPerSecond, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w())
+                           .c_str(),
+                       f_) >= 0;
+    ++rows_;
+  }
+  void finish() {
+    const bool closed = std::fclose(f_) == 0;
+    f_ = nullptr;
+    std::error_code ec;
+    if (!ok_ || !closed) throw InputError(file_.string(), 0, "failed writing trajectory file");
+    fs::rename(tmp_, file_, ec);
+    if (ec) throw InputError(file_.string(), 0, "cannot rename the trajectory file: " + ec.message());
+    done_ = true;
+  }
+  std::size_t rows() const { return rows_; }
+
+ private:
+  fs::path file_, tmp_;
+  std::FILE* f_ = nullptr;
+  bool ok_ = false, done_ = false;
+  std::size_t rows_ = 0;
+};
 
 std::string progress_line(long frames, long total, double data_s, double wall_s) {
   char buf[160];
@@ -142,7 +174,7 @@ int run(const RunArgs& args) {
 
   StderrLogger logger;
   Estimator est(opts, source->calibration(), &logger);
-  Trajectory traj;
+  TumStreamWriter traj(out / "trajectory.tum");
   const long total = source->frame_count();
   // The bar redraws one line: only on a terminal (a log file would get every redraw).
   const bool show_progress = !args.quiet && isatty(fileno(stderr));
@@ -156,7 +188,7 @@ int run(const RunArgs& args) {
     }
     for (const PoseEstimate& p : est.process(*ev)) {
       const Mat3 R_BtoW = imu_frame ? p.R_GtoI.transpose() : p.R_GtoC.transpose();
-      traj.push_back(p.t, imu_frame ? p.p_IinG : p.p_CinG, Eigen::Quaterniond(R_BtoW).normalized());
+      traj.write(p.t, imu_frame ? p.p_IinG : p.p_CinG, Eigen::Quaterniond(R_BtoW).normalized());
     }
     const auto now = Clock::now();
     if (show_progress && now - last_print > std::chrono::milliseconds(250)) {
@@ -173,7 +205,7 @@ int run(const RunArgs& args) {
   if (!est.initialized())
     throw InputError(args.dataset, 0, "the filter never initialized: " + est.init_status());
 
-  write_tum_trajectory(out / "trajectory.tum", traj);
+  traj.finish();
   const EstimatorStats& s = est.stats();
   nlohmann::json summary = {
       {"dataset", args.dataset},
@@ -184,7 +216,7 @@ int run(const RunArgs& args) {
       {"frames_processed", s.frames_processed},
       {"frames_before_init", s.frames_before_init},
       {"imu_samples", s.imu_samples},
-      {"poses", traj.size()},
+      {"poses", traj.rows()},
       {"data_duration_s", data},
       {"wall_time_s", wall},
       {"real_time_factor", wall > 0 ? data / wall : 0.0},
@@ -208,7 +240,7 @@ int run(const RunArgs& args) {
   std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
   guard.commit();
   std::fprintf(stderr, "wrote %s (%zu poses) and summary.json; %.1f s of data in %.1f s (%.2fx real time)\n",
-               (out / "trajectory.tum").c_str(), traj.size(), data, wall, wall > 0 ? data / wall : 0.0);
+               (out / "trajectory.tum").c_str(), traj.rows(), data, wall, wall > 0 ? data / wall : 0.0);
   return 0;
 }
 
