@@ -1,6 +1,7 @@
 #include "pgdvio/points/point_updater.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
@@ -367,12 +368,30 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
   state.update(all, H, r, options_.pixel_sigma * options_.pixel_sigma);
 }
 
+bool PointUpdater::well_localized(const State& state, const FeatureTrack& track,
+                                  const System& sys) const {
+  // The rows are whitened to σ = pixel_sigma, so the point's own covariance is σ² (H_fᵀH_f)⁻¹.
+  const Mat3 info = sys.H_f.transpose() * sys.H_f;
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(info);
+  const double lo = es.eigenvalues()(0);
+  if (!(lo > 0.0)) return false;
+  const Clone* last = state.clone_at(track.times.back());
+  if (!last) return false;
+  const CameraPose pose = camera_pose(last->R_GtoI, last->p_IinG, state.R_ItoC(), state.p_IinC());
+  const double range = (sys.p_FinG - pose.p_CinG).norm();
+  return options_.pixel_sigma / std::sqrt(lo) <= options_.slam_max_relative_sigma * range;
+}
+
 void PointUpdater::promote(State& state, const std::vector<FeatureId>& ids, PointUpdateStats& s) {
   const double sigma2 = options_.pixel_sigma * options_.pixel_sigma;
   for (FeatureId id : ids) {
     System sys;
     PointUpdateStats scratch;  // a failed promotion is not an MSCKF failure
     if (!linearize_track(state, *db_.find(id), sys, scratch)) {
+      ++s.slam_add_failed;
+      continue;
+    }
+    if (!well_localized(state, *db_.find(id), sys)) {
       ++s.slam_add_failed;
       continue;
     }

@@ -39,6 +39,12 @@ struct PointUpdaterOptions {
   /// only sets the linearization point: on the simulator that is hardly better than mono, while
   /// the depth rows cut the position error 3-8x (tests/points/test_point_updater_sim.cpp).
   bool depth_measurements = true;
+  /// A track is promoted only if its measurements alone place the point to within this fraction
+  /// of its range (largest std of σ²(H_fᵀH_f)⁻¹ over the distance): a point without depth seen
+  /// with little parallax (e.g. while standing still) is nearly unconstrained along its ray, and
+  /// the EKF linearized there turns overconfident (tests/estimator/test_nees_pipeline.cpp).
+  /// Unitless.
+  double slam_max_relative_sigma = 0.05;
 
   template <class V>
   void visit(V& v) {
@@ -52,6 +58,8 @@ struct PointUpdaterOptions {
     v("max_slam_points", max_slam_points, "SLAM points in the state at most, count");
     v("slam_track_length", slam_track_length, "clones a track must span to be promoted, count");
     v("depth_measurements", depth_measurements, "use valid depth as a measurement row too");
+    v("slam_max_relative_sigma", slam_max_relative_sigma,
+      "largest point std over range for a SLAM promotion, unitless");
   }
 };
 
@@ -97,6 +105,8 @@ class PointUpdater {
   bool linearize_track(const State& state, const FeatureTrack& track, System& out,
                        PointUpdateStats& s) const;
   bool gate(const State& state, const System& sys);
+  /// Whether the track's own measurements pin the point down (slam_max_relative_sigma).
+  bool well_localized(const State& state, const FeatureTrack& track, const System& sys) const;
   bool use_depth_rows() const { return options_.depth_measurements && options_.triangulation.use_depth; }
   void add_depth_row(const State& state, const Clone& clone, const Vec3& p_FinG, double depth,
                      int row, int clone_col, int calib_col, System& sys) const;
