@@ -391,7 +391,7 @@ void PointUpdater::promote(State& state, const std::vector<FeatureId>& ids, Poin
       ++s.slam_add_failed;
       continue;
     }
-    if (!well_localized(state, *db_.find(id), sys)) {
+    if (options_.slam_max_relative_sigma > 0.0 && !well_localized(state, *db_.find(id), sys)) {
       ++s.slam_add_failed;
       continue;
     }

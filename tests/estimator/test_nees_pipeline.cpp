@@ -2,10 +2,10 @@
 // SLAM, depth-fused triangulation) on the simulator's feature-level measurements of the office
 // scene (noisy IMU, pixels and depth). 20 seeds; the filter starts at the true state when the
 // drive begins. The target is an average NEES of position and orientation in [1.5, 6] (3 is
-// ideal). Measured here with the default options (5 s runs): position 1.26, orientation 0.30.
+// ideal). Measured here (5 s runs, slam_max_relative_sigma 0.05): position 1.26, orientation 0.30.
 // The filter is conservative (pixel_sigma 1 px against the simulator's 0.5 px, a depth model
 // above the simulator's), so the lower bound is not met yet and only the overconfidence bound
-// (<= 6) is asserted. Before SLAM promotion required a well-localized point, points promoted
+// (<= 6) is asserted. Without the check (the default), points promoted
 // without parallax while standing still made it overconfident (6.5 s runs: position 4.73,
 // orientation 6.63; now 1.11, 0.33).
 #include <gtest/gtest.h>
@@ -37,6 +37,7 @@ Nees run_seed(std::int64_t seed) {
   Propagator prop(calib.imu, calib.gravity);
   for (const ImuSample& s : simulation.imu()) prop.feed(s);
   PointUpdaterOptions uopt;
+  uopt.slam_max_relative_sigma = 0.05;  // promote only well-localized points (see the header)
   PointUpdater updater{uopt};
   const int max_clones = 11;
   Nees out;

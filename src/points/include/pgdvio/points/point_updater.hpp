@@ -39,12 +39,14 @@ struct PointUpdaterOptions {
   /// only sets the linearization point: on the simulator that is hardly better than mono, while
   /// the depth rows cut the position error 3-8x (tests/points/test_point_updater_sim.cpp).
   bool depth_measurements = true;
-  /// A track is promoted only if its measurements alone place the point to within this fraction
-  /// of its range (largest std of σ²(H_fᵀH_f)⁻¹ over the distance): a point without depth seen
-  /// with little parallax (e.g. while standing still) is nearly unconstrained along its ray, and
-  /// the EKF linearized there turns overconfident (tests/estimator/test_nees_pipeline.cpp).
-  /// Unitless.
-  double slam_max_relative_sigma = 0.05;
+  /// If > 0, a track is promoted only if its measurements alone place the point to within this
+  /// fraction of its range (largest std of σ²(H_fᵀH_f)⁻¹ over the distance): a point without depth
+  /// seen with little parallax (e.g. while standing still) is nearly unconstrained along its ray,
+  /// and SLAM updates linearized there turn the filter overconfident (20-seed NEES, office
+  /// features: position 4.73 / orientation 6.63 at 0, 1.11 / 0.33 at 0.05;
+  /// tests/estimator/test_nees_pipeline.cpp). Off by default: on the rendered office run it
+  /// doubles the ATE (0.011 m -> 0.018-0.028 m for 0.05-0.5). Unitless; 0 = off.
+  double slam_max_relative_sigma = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -59,7 +61,7 @@ struct PointUpdaterOptions {
     v("slam_track_length", slam_track_length, "clones a track must span to be promoted, count");
     v("depth_measurements", depth_measurements, "use valid depth as a measurement row too");
     v("slam_max_relative_sigma", slam_max_relative_sigma,
-      "largest point std over range for a SLAM promotion, unitless");
+      "largest point std over range for a SLAM promotion (0 = off), unitless");
   }
 };
 
