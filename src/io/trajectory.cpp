@@ -101,6 +101,16 @@ void throw_if_empty(const Trajectory& traj, const std::filesystem::path& file) {
   if (traj.empty()) throw InputError(file.string(), 0, "no poses in trajectory file");
 }
 
+// Columns 2..8 of a trajectory row (position and quaternion, in the file's own order).
+template <class Tokens>
+void parse_pose_columns(const Tokens& tok, const std::filesystem::path& file, long line_no, double (&v)[7]) {
+  for (int i = 0; i < 7; ++i) {
+    if (!parse_double(tok[i + 1], v[i])) {
+      throw InputError(file.string(), line_no, fmt::format("bad number '{}' in column {}", tok[i + 1], i + 2));
+    }
+  }
+}
+
 }  // namespace
 
 bool parse_seconds_ns(const char* begin, const char* end, Timestamp& out) {
@@ -157,11 +167,7 @@ Trajectory read_tum_trajectory(const std::filesystem::path& file, const Trajecto
       throw InputError(file.string(), line_no, fmt::format("bad timestamp '{}' (decimal seconds expected)", tok[0]));
     }
     double v[7];
-    for (int i = 0; i < 7; ++i) {
-      if (!parse_double(tok[i + 1], v[i])) {
-        throw InputError(file.string(), line_no, fmt::format("bad number '{}' in column {}", tok[i + 1], i + 2));
-      }
-    }
+    parse_pose_columns(tok, file, line_no, v);
     // TUM stores the quaternion x y z w; Eigen's constructor takes w first.
     out.add(line_no, t, {v[0], v[1], v[2]}, Eigen::Quaterniond(v[6], v[3], v[4], v[5]));
   }
@@ -188,11 +194,7 @@ Trajectory read_euroc_trajectory(const std::filesystem::path& file, const Trajec
       throw InputError(file.string(), line_no, fmt::format("bad nanosecond timestamp '{}'", tok[0]));
     }
     double v[7];
-    for (int i = 0; i < 7; ++i) {
-      if (!parse_double(tok[i + 1], v[i])) {
-        throw InputError(file.string(), line_no, fmt::format("bad number '{}' in column {}", tok[i + 1], i + 2));
-      }
-    }
+    parse_pose_columns(tok, file, line_no, v);
     // EuRoC stores the quaternion w first.
     out.add(line_no, t, {v[0], v[1], v[2]}, Eigen::Quaterniond(v[3], v[4], v[5], v[6]));
   }
