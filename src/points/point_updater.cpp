@@ -98,6 +98,32 @@ void stack(const std::vector<MatX>& Hs, const std::vector<VecX>& rs,
   }
 }
 
+// Per-feature systems that passed the gate, stacked into one EKF update over the union of their
+// variables and QR-compressed; MSCKF and SLAM features are applied the same way.
+struct UpdateBatch {
+  std::vector<MatX> Hs;
+  std::vector<VecX> rs;
+  std::vector<std::vector<const Variable*>> vars;
+
+  void add(MatX&& H, VecX&& r, std::vector<const Variable*>&& v) {
+    Hs.push_back(std::move(H));
+    rs.push_back(std::move(r));
+    vars.push_back(std::move(v));
+  }
+  int size() const { return static_cast<int>(Hs.size()); }
+  /// Applies the stacked update; returns the number of rows after compression (0 when empty).
+  int apply(State& state, double pixel_sigma2) const {
+    if (Hs.empty()) return 0;
+    std::vector<const Variable*> all;
+    MatX H;
+    VecX r;
+    stack(Hs, rs, vars, all, H, r);
+    compress(H, r);
+    state.update(all, H, r, pixel_sigma2);
+    return static_cast<int>(r.size());
+  }
+};
+
 }  // namespace
 
 PointUpdater::PointUpdater(const PointUpdaterOptions& options) : options_(options) {
@@ -284,12 +310,10 @@ std::vector<FeatureId> PointUpdater::msckf_update(State& state, const std::vecto
   for (FeatureId id : ids) order.emplace_back(db_.find(id)->size(), id);
   std::sort(order.begin(), order.end(),
             [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
-  std::vector<MatX> Hs;
-  std::vector<VecX> rs;
-  std::vector<std::vector<const Variable*>> vars;
+  UpdateBatch batch;
   std::vector<FeatureId> attempted;
   for (const auto& [len, id] : order) {
-    if (static_cast<int>(Hs.size()) >= options_.max_msckf_features) break;
+    if (batch.size() >= options_.max_msckf_features) break;
     attempted.push_back(id);
     System sys;
     if (!linearize_track(state, *db_.find(id), sys, s)) continue;
@@ -298,19 +322,10 @@ std::vector<FeatureId> PointUpdater::msckf_update(State& state, const std::vecto
       ++s.msckf_rejected;
       continue;
     }
-    Hs.push_back(std::move(sys.H_x));
-    rs.push_back(std::move(sys.r));
-    vars.push_back(std::move(sys.vars));
+    batch.add(std::move(sys.H_x), std::move(sys.r), std::move(sys.vars));
   }
-  s.msckf_used = static_cast<int>(Hs.size());
-  if (Hs.empty()) return attempted;
-  std::vector<const Variable*> all;
-  MatX H;
-  VecX r;
-  stack(Hs, rs, vars, all, H, r);
-  compress(H, r);
-  s.rows += static_cast<int>(r.size());
-  state.update(all, H, r, options_.pixel_sigma * options_.pixel_sigma);
+  s.msckf_used = batch.size();
+  s.rows += batch.apply(state, options_.pixel_sigma * options_.pixel_sigma);
   return attempted;
 }
 
@@ -318,9 +333,7 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
   const Clone* clone = state.clone_at(frame.t);
   if (!clone || slam_.empty()) return;
   const std::vector<const Variable*> calib = camera_vars(state);
-  std::vector<MatX> Hs;
-  std::vector<VecX> rs;
-  std::vector<std::vector<const Variable*>> vars;
+  UpdateBatch batch;
   for (const PointObservation& o : frame.points) {
     if (!slam_.count(o.id)) continue;
     const SlamPoint* p = state.point(static_cast<long>(o.id));
@@ -353,19 +366,10 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
       ++s.slam_rejected;
       continue;
     }
-    Hs.push_back(std::move(sys.H_x));
-    rs.push_back(std::move(sys.r));
-    vars.push_back(std::move(sys.vars));
+    batch.add(std::move(sys.H_x), std::move(sys.r), std::move(sys.vars));
   }
-  s.slam_updated = static_cast<int>(Hs.size());
-  if (Hs.empty()) return;
-  std::vector<const Variable*> all;
-  MatX H;
-  VecX r;
-  stack(Hs, rs, vars, all, H, r);
-  compress(H, r);
-  s.rows += static_cast<int>(r.size());
-  state.update(all, H, r, options_.pixel_sigma * options_.pixel_sigma);
+  s.slam_updated = batch.size();
+  s.rows += batch.apply(state, options_.pixel_sigma * options_.pixel_sigma);
 }
 
 bool PointUpdater::well_localized(const State& state, const FeatureTrack& track,
