@@ -66,7 +66,7 @@ nlohmann::json stats_of(const TimingHistogram& h) {
 nlohmann::json timings_json(const TimingStats& t) {
   return nlohmann::json{{"propagation", stats_of(t.propagation)}, {"tracking", stats_of(t.tracking)},
                         {"update", stats_of(t.update)},           {"marginalization", stats_of(t.marginalization)},
-                        {"total", stats_of(t.total)}};
+                        {"total", stats_of(t.total)},             {"total_cpu", stats_of(t.cpu_total)}};
 }
 
 /// trajectory.tum written pose by pose (the run holds no pose history): rows go to a temporary

@@ -8,6 +8,7 @@
 #include "pgdvio/points/point_projection.hpp"
 #include "pgdvio/points/point_tracker.hpp"
 #include "pgdvio/points/point_updater.hpp"
+#include "pgdvio/points/stage_clock.hpp"
 
 namespace pgdvio {
 
@@ -121,6 +122,7 @@ bool Estimator::try_initialize(const RgbdFrame& frame, const FrameObservations& 
 
 std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   const auto t_start = std::chrono::steady_clock::now();
+  const double cpu_start = thread_cpu_ms();
   FrameTimings tm;
   // Tracking needs no state (only the intrinsics), so it runs first: before initialization it
   // keeps the front end warm and feeds the moving-start initializer its depth matches.
@@ -130,6 +132,11 @@ std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   if (!options_.use_depth())
     for (PointObservation& p : obs.points) p.depth = 0.0;
   tm.tracking = ms_since(t0);
+  tm.cpu_pyramid = obs.stats.pyramid_ms;
+  tm.cpu_klt = obs.stats.klt_ms;
+  tm.cpu_ransac = obs.stats.ransac_ms;
+  tm.cpu_detection = obs.stats.detection_ms;
+  tm.cpu_depth = obs.stats.depth_ms;
   if (!state_ && !try_initialize(frame, obs)) {
     ++stats_.frames_before_init;
     return std::nullopt;
@@ -141,17 +148,25 @@ std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   stats_.depth_discontinuous += obs.stats.depth_discontinuous;
 
   t0 = std::chrono::steady_clock::now();
+  double c0 = thread_cpu_ms();
   if (!propagate_and_clone(frame.t)) return std::nullopt;
   tm.propagation = ms_since(t0);
+  tm.cpu_propagation = thread_cpu_ms() - c0;
 
   t0 = std::chrono::steady_clock::now();
-  update_points(obs);
+  const PointUpdateStats s = update_points(obs);
   tm.update = ms_since(t0);
+  tm.cpu_msckf = s.msckf_ms;
+  tm.cpu_slam = s.slam_ms;
+  tm.cpu_promotion = s.promotion_ms;
 
   t0 = std::chrono::steady_clock::now();
+  c0 = thread_cpu_ms();
   marginalize();
   tm.marginalization = ms_since(t0);
+  tm.cpu_marginalization = thread_cpu_ms() - c0;
   tm.total = ms_since(t_start);
+  tm.cpu_total = thread_cpu_ms() - cpu_start;
   timings_.add(tm);
   ++stats_.frames_processed;
   return pose_at(frame.t);
@@ -178,7 +193,7 @@ bool Estimator::propagate_and_clone(Timestamp t_cam) {
   return true;
 }
 
-void Estimator::update_points(const FrameObservations& obs) {
+PointUpdateStats Estimator::update_points(const FrameObservations& obs) {
   // Tracks seen in the clone that leaves the window next are used now (Sec. III-C, MSCKF).
   std::optional<Timestamp> leaving;
   if (static_cast<int>(state_->clones().size()) > options_.max_clones) leaving = state_->oldest_clone();
@@ -190,6 +205,7 @@ void Estimator::update_points(const FrameObservations& obs) {
   stats_.no_triangulation += s.msckf_no_triangulation;
   if (s.msckf_used == 0 && s.slam_updated == 0 && state_->clones().size() > 2)
     warn("no_visual_update", "frame without any point update (too few tracked features?)");
+  return s;
 }
 
 void Estimator::marginalize() {

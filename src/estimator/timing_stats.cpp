@@ -72,6 +72,7 @@ void TimingStats::add(const FrameTimings& t) {
   update.add(t.update);
   marginalization.add(t.marginalization);
   total.add(t.total);
+  cpu_total.add(t.cpu_total);
   last = t;
 }
 
@@ -81,6 +82,7 @@ void TimingStats::merge(const TimingStats& other) {
   update.merge(other.update);
   marginalization.merge(other.marginalization);
   total.merge(other.total);
+  cpu_total.merge(other.cpu_total);
   if (other.frames()) last = other.last;
 }
 

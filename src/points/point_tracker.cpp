@@ -9,6 +9,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "pgdvio/core/assert.hpp"
+#include "pgdvio/points/stage_clock.hpp"
 
 namespace pgdvio {
 
@@ -35,14 +36,20 @@ PointTracker::PointTracker(const CameraModel& camera, const TrackerOptions& opti
 FrameObservations PointTracker::track(const RgbdFrame& frame) {
   FrameObservations out;
   out.t = frame.t;
+  double t0 = thread_cpu_ms();
   const cv::Mat gray = to_gray(frame.color);
   std::vector<cv::Mat> pyramid;
   const cv::Size window(options_.klt_window, options_.klt_window);
   cv::buildOpticalFlowPyramid(gray, pyramid, window, options_.klt_levels, true);
+  out.stats.pyramid_ms = thread_cpu_ms() - t0;
   if (!prev_pyramid_.empty() && !live_.empty()) track_existing(pyramid, out.stats);
   out.stats.tracked = static_cast<int>(live_.size());
+  t0 = thread_cpu_ms();
   detect_new(gray, out.stats);
+  out.stats.detection_ms = thread_cpu_ms() - t0;
+  t0 = thread_cpu_ms();
   read_depth(frame.depth, out);
+  out.stats.depth_ms = thread_cpu_ms() - t0;
   prev_pyramid_ = std::move(pyramid);
   return out;
 }
@@ -54,6 +61,7 @@ void PointTracker::track_existing(const std::vector<cv::Mat>& pyramid, TrackerSt
   const cv::Size window(options_.klt_window, options_.klt_window);
   const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
                               options_.klt_iterations, options_.klt_epsilon);
+  double t0 = thread_cpu_ms();
   std::vector<uchar> fwd_ok, bwd_ok;
   std::vector<float> err;
   cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid, prev_pts, cur_pts, fwd_ok, err, window,
@@ -63,6 +71,7 @@ void PointTracker::track_existing(const std::vector<cv::Mat>& pyramid, TrackerSt
   std::vector<cv::Point2f> back_pts;
   cv::calcOpticalFlowPyrLK(pyramid, prev_pyramid_, cur_pts, back_pts, bwd_ok, err, window,
                            options_.klt_levels, term);
+  stats.klt_ms = thread_cpu_ms() - t0;
   std::vector<cv::Point2f> kept_prev;
   std::vector<Live> kept;
   for (size_t i = 0; i < live_.size(); ++i) {
@@ -79,6 +88,7 @@ void PointTracker::track_existing(const std::vector<cv::Mat>& pyramid, TrackerSt
     kept.push_back({live_[i].id, cur_pts[i]});
   }
   if (options_.use_ransac) {
+    const ScopedCpuTimer timer(stats.ransac_ms);
     std::vector<Eigen::Vector2d> a, b;
     a.reserve(kept.size());
     b.reserve(kept.size());

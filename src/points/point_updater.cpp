@@ -8,6 +8,7 @@
 
 #include "pgdvio/core/assert.hpp"
 #include "pgdvio/points/point_projection.hpp"
+#include "pgdvio/points/stage_clock.hpp"
 
 namespace pgdvio {
 
@@ -252,7 +253,10 @@ PointUpdateStats PointUpdater::update(State& state, const FrameObservations& fra
   db_.add(frame);
   // Observations older than the window can no longer be linearized.
   if (const auto oldest = state.oldest_clone()) db_.erase_before(*oldest);
-  marginalize_lost_slam(state, frame, s);
+  {
+    const ScopedCpuTimer timer(s.slam_ms);
+    marginalize_lost_slam(state, frame, s);
+  }
 
   // MSCKF: lost tracks, and live tracks about to lose their oldest clone unless they qualify as
   // SLAM points; SLAM candidates: live tracks spanning slam_track_length clones.
@@ -278,11 +282,17 @@ PointUpdateStats PointUpdater::update(State& state, const FrameObservations& fra
       msckf.push_back(promotable[i].second);
   }
   // Tracks left over by the cap stay for a later frame, unless they are already lost.
+  double t0 = thread_cpu_ms();
   for (FeatureId id : msckf_update(state, msckf, s)) db_.erase(id);
   for (FeatureId id : db_.lost_at(frame.t))
     if (!slam_.count(id)) db_.erase(id);
+  s.msckf_ms = thread_cpu_ms() - t0;
+  t0 = thread_cpu_ms();
   slam_update(state, frame, s);
+  s.slam_ms += thread_cpu_ms() - t0;
+  t0 = thread_cpu_ms();
   promote(state, promote_ids, s);
+  s.promotion_ms = thread_cpu_ms() - t0;
   return s;
 }
 

@@ -18,6 +18,7 @@
 #include "pgdvio/estimator/timing_stats.hpp"
 #include "pgdvio/imu/propagator.hpp"
 #include "pgdvio/points/point_tracker.hpp"
+#include "pgdvio/points/point_updater.hpp"
 #include "pgdvio/state/state.hpp"
 
 namespace pgdvio {
@@ -86,7 +87,7 @@ class Estimator {
   bool try_initialize(const RgbdFrame& frame, const FrameObservations& obs);
   std::optional<PoseEstimate> process_frame(const RgbdFrame& frame);
   bool propagate_and_clone(Timestamp t_cam);
-  void update_points(const FrameObservations& obs);
+  PointUpdateStats update_points(const FrameObservations& obs);
   void marginalize();
   PoseEstimate pose_at(Timestamp t_cam) const;
   void warn(const std::string& kind, const std::string& message);

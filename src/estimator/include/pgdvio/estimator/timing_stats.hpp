@@ -47,13 +47,27 @@ class TimingHistogram {
   double max_ = 0.0;
 };
 
-/// Per-stage wall times of one frame, ms.
+/// Per-stage times of one frame, ms: wall clock (includes waiting for a shared core) and the
+/// calling thread's CPU time (the one-core cost; OpenCV's worker threads are not counted, see
+/// pgdvio/points/stage_clock.hpp).
 struct FrameTimings {
-  double propagation = 0.0;
-  double tracking = 0.0;
-  double update = 0.0;
-  double marginalization = 0.0;
-  double total = 0.0;
+  double propagation = 0.0;      ///< wall: IMU propagation and cloning
+  double tracking = 0.0;         ///< wall: the point front end
+  double update = 0.0;           ///< wall: MSCKF, SLAM updates and promotion
+  double marginalization = 0.0;  ///< wall: marginalizing the oldest clone
+  double total = 0.0;            ///< wall: the whole frame
+  double cpu_total = 0.0;        ///< thread CPU: the whole frame
+  // Thread CPU of each step (parts of cpu_total).
+  double cpu_pyramid = 0.0;          ///< grey image and KLT pyramid
+  double cpu_klt = 0.0;              ///< forward-backward KLT
+  double cpu_ransac = 0.0;           ///< epipolar RANSAC
+  double cpu_detection = 0.0;        ///< FAST detection on the grid
+  double cpu_depth = 0.0;            ///< per-feature depth look-up
+  double cpu_propagation = 0.0;      ///< IMU propagation and cloning
+  double cpu_msckf = 0.0;            ///< MSCKF update
+  double cpu_slam = 0.0;             ///< SLAM updates and lost-point marginalization
+  double cpu_promotion = 0.0;        ///< SLAM point initialization
+  double cpu_marginalization = 0.0;  ///< oldest-clone marginalization
 };
 
 /// Streaming statistics of every stage over all processed frames.
@@ -63,6 +77,7 @@ struct TimingStats {
   TimingHistogram update;
   TimingHistogram marginalization;
   TimingHistogram total;
+  TimingHistogram cpu_total;  ///< thread CPU time per frame
   FrameTimings last;  ///< the most recent frame's times
 
   void add(const FrameTimings& t);

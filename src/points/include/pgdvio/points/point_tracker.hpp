@@ -39,6 +39,12 @@ struct TrackerStats {
   int depth_missing = 0;    ///< no depth (0 / NaN / outside the image)
   int depth_out_of_range = 0;
   int depth_discontinuous = 0;
+  // Thread CPU time of each step on this frame, ms (stage_clock.hpp).
+  double pyramid_ms = 0.0;    ///< grey conversion and image pyramid
+  double klt_ms = 0.0;        ///< forward and backward KLT
+  double ransac_ms = 0.0;     ///< epipolar RANSAC
+  double detection_ms = 0.0;  ///< FAST and the grid selection
+  double depth_ms = 0.0;      ///< depth look-up of every feature
 };
 
 struct FrameObservations {

@@ -78,6 +78,10 @@ struct PointUpdateStats {
   int slam_add_failed = 0;        ///< promotions refused (triangulation or gate)
   int slam_lost = 0;              ///< SLAM points marginalized because their track ended
   int rows = 0;                   ///< measurement rows in the EKF updates after compression
+  // Thread CPU time of each step, ms (stage_clock.hpp).
+  double msckf_ms = 0.0;          ///< MSCKF: linearize, project, gate, update
+  double slam_ms = 0.0;           ///< SLAM point updates, and marginalizing lost SLAM points
+  double promotion_ms = 0.0;      ///< adding SLAM points to the state
 };
 
 class PointUpdater {
