@@ -1,11 +1,14 @@
 // Per-frame cost of the estimator (tracking + propagation + update + marginalization) at 640x480
 // on rendered office frames, and micro-benchmarks of the filter core (IMU propagation over one
 // 30 Hz frame interval, one EKF update of typical size). Issue target: <= 8 ms mean, p99 <= 20 ms
-// per frame on one core.
+// per frame on one core. With PGDVIO_BENCH_FRAMES=DIR the per-frame stage CPU times of the last
+// repetition go to DIR/frames_<mode>.csv (to find the slow frames and what makes them slow).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <ctime>
+#include <cstdlib>
+#include <fstream>
+#include <opencv2/core/utility.hpp>
 #include <random>
 
 #include "pgdvio/estimator/estimator.hpp"
@@ -37,36 +40,69 @@ const Recording& office() {
   return rec;
 }
 
-/// CPU time of this thread, ms: the per-frame figure that does not depend on other load.
-double thread_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+/// Exact quantile of rank round(p (n - 1)) (the same definition as TimingHistogram).
+double quantile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::ptrdiff_t>(p * static_cast<double>(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[static_cast<size_t>(k)];
 }
 
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+/// Every processed frame's timings, in order; optionally written as CSV (PGDVIO_BENCH_FRAMES).
+void write_frames(const std::vector<FrameTimings>& frames, const std::string& mode) {
+  const char* dir = std::getenv("PGDVIO_BENCH_FRAMES");
+  if (!dir) return;
+  std::ofstream f(std::string(dir) + "/frames_" + mode + ".csv");
+  f << "frame,wall_total,cpu_total,pyramid,klt,ransac,detection,depth,propagation,msckf,slam,"
+       "promotion,marginalization\n";
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const FrameTimings& t = frames[i];
+    f << i << ',' << t.total << ',' << t.cpu_total << ',' << t.cpu_pyramid << ',' << t.cpu_klt
+      << ',' << t.cpu_ransac << ',' << t.cpu_detection << ',' << t.cpu_depth << ','
+      << t.cpu_propagation << ',' << t.cpu_msckf << ',' << t.cpu_slam << ',' << t.cpu_promotion
+      << ',' << t.cpu_marginalization << '\n';
+  }
+}
+
+// One core: OpenCV's parallel loops (KLT, pyramids) run on the calling thread, so the thread CPU
+// time is the whole cost of a frame. Wall time also counts waiting for a core on a busy machine;
+// CPU time does not, so both are reported.
 void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode) {
   const Recording& rec = office();
-  TimingStats all;
-  double cpu_ms = 0.0;
+  const int cv_threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  std::vector<double> wall, cpu;
+  std::vector<FrameTimings> frames;
   for (auto _ : st) {
     EstimatorOptions opt;
     opt.mode = mode;
     Estimator est(opt, rec.calib);
-    const double c0 = thread_cpu_ms();
-    for (const SensorEvent& e : rec.events) benchmark::DoNotOptimize(est.process(e));
-    cpu_ms += thread_cpu_ms() - c0;
-    all.merge(est.timings());
+    frames.clear();
+    for (const SensorEvent& e : rec.events) {
+      const long before = est.stats().frames_processed;
+      benchmark::DoNotOptimize(est.process(e));
+      if (est.stats().frames_processed > before) frames.push_back(est.timings().last);
+    }
+    for (const FrameTimings& t : frames) {
+      wall.push_back(t.total);
+      cpu.push_back(t.cpu_total);
+    }
   }
-  const long frames = all.frames();
-  st.counters["frame_ms_mean"] = all.total.mean();
-  // Quantiles to the histogram's 0.5 % resolution (timing_stats.hpp).
-  st.counters["frame_ms_p50"] = all.total.quantile(0.5);
-  st.counters["frame_ms_p99"] = all.total.quantile(0.99);
-  st.counters["tracking_ms_p50"] = all.tracking.quantile(0.5);
-  st.counters["update_ms_p50"] = all.update.quantile(0.5);
-  st.counters["frames"] = static_cast<double>(frames) / st.iterations();
-  // Wall-clock stage times above include waiting for a shared core; this does not.
-  st.counters["cpu_ms_per_frame"] = frames ? cpu_ms / frames : 0.0;
+  cv::setNumThreads(cv_threads);
+  write_frames(frames, mode);
+  st.counters["frame_ms_mean"] = mean(wall);
+  st.counters["frame_ms_p50"] = quantile(wall, 0.5);
+  st.counters["frame_ms_p99"] = quantile(wall, 0.99);
+  st.counters["cpu_ms_mean"] = mean(cpu);
+  st.counters["cpu_ms_p99"] = quantile(cpu, 0.99);
+  st.counters["cpu_ms_max"] = cpu.empty() ? 0.0 : *std::max_element(cpu.begin(), cpu.end());
+  st.counters["frames"] = static_cast<double>(wall.size()) / static_cast<double>(st.iterations());
 }
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, points, std::string("points"))->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, mono, std::string("mono"))->Unit(benchmark::kMillisecond)->Iterations(2);
