@@ -17,3 +17,7 @@ target_link_libraries(pgdvio_sim
 add_library(pgdvio::sim ALIAS pgdvio_sim)
 # The renderer's per-pixel loops: sqrt and friends need not set errno (IEEE results unchanged).
 target_compile_options(pgdvio_sim PRIVATE -fno-math-errno)
+# The renderer's per-pixel loops are written to vectorize (baseline x86-64, no -march): -O3
+# gives GCC's full vectorizer and emulated gathers for the noise tables; -fno-trapping-math lets
+# it if-convert float compares and conversions (FP exception flags only; results unchanged).
+set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-trapping-math")

@@ -3,12 +3,20 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
+#include <opencv2/core.hpp>
 #include <random>
 
 #include "pgdvio/sim/depth_noise.hpp"
 #include "pgdvio/sim/simulation.hpp"
 #include "textures.hpp"
+
+// Speed: every per-pixel pass is a loop over structure-of-arrays buffers without branches or
+// calls, in 32-bit float/integer arithmetic that baseline SSE2 has, so GCC vectorizes it (the
+// file is compiled with -O3; table look-ups become emulated gathers). Shading walks each image
+// row in runs of one primitive, so the texture is chosen once per run, not per pixel. Noise is
+// counter-based (a hash of pixel index and frame), so no pixel waits for another's draw.
 
 namespace pgdvio::sim {
 
@@ -20,50 +28,303 @@ using Mat3 = Eigen::Matrix3d;
 constexpr float kNear = 0.05f;  // m: nothing nearer than this is rendered
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kGaussTable = 1 << 12;  // 16 KB: stays in L1 under random access
+constexpr std::uint32_t kGaussMask = kGaussTable - 1;
+constexpr int kCosBins = 1024;  // incidence table resolution over cos θ ∈ [0, 1]
+constexpr std::uint32_t kCosMask = 2 * kCosBins - 1;  // the table is padded to 2 kCosBins entries
 
-/// Small fast generator for per-pixel noise (xorshift64*).
-struct FastRng {
-  std::uint64_t s;
-  explicit FastRng(std::uint64_t seed) : s(seed ? seed : 0x9E3779B97F4A7C15ull) {}
-  std::uint32_t next() {
-    s ^= s >> 12;
-    s ^= s << 25;
-    s ^= s >> 27;
-    return static_cast<std::uint32_t>((s * 0x2545F4914F6CDD1Dull) >> 32);
-  }
-  std::uint64_t next64() {
-    s ^= s >> 12;
-    s ^= s << 25;
-    s ^= s >> 27;
-    return s * 0x2545F4914F6CDD1Dull;
-  }
-  float uniform() { return static_cast<float>(next() >> 8) * (1.0f / 16777216.0f); }
-};
+/// A well-mixed 32-bit value of (pixel index, stream key): the murmur3 finaliser.
+[[gnu::always_inline]] inline std::uint32_t pixel_hash(std::uint32_t i, std::uint32_t key) {
+  std::uint32_t h = i * 0x9E3779B1u + key;
+  h ^= h >> 16;
+  h *= 0x85EBCA6Bu;
+  h ^= h >> 13;
+  h *= 0xC2B2AE35u;
+  h ^= h >> 16;
+  return h;
+}
 
-constexpr int kGaussMask = kGaussTable - 1;
+/// 32-bit key of one noise stream of frame k (splitmix64 of the stream seed and k).
+std::uint32_t frame_key(std::uint64_t stream, std::size_t k) {
+  std::uint64_t z = stream + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(k) + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return static_cast<std::uint32_t>(z ^ (z >> 31));
+}
 
 /// acos with |error| < 1e-4 rad (Abramowitz & Stegun 4.4.45), for x in [0, 1].
 inline float fast_acos(float x) {
   return std::sqrt(std::max(0.0f, 1.0f - x)) * (1.5707288f + x * (-0.2121144f + x * (0.0742610f - 0.0187293f * x)));
 }
 
-inline std::uint8_t to_u8(float v) { return static_cast<std::uint8_t>(std::min(255.0f, std::max(0.0f, v)) + 0.5f); }
+/// min/max/clamp by value (std:: versions return references, which can hide a load behind a select).
+[[gnu::always_inline]] inline float vmin(float a, float b) { return b < a ? b : a; }
+[[gnu::always_inline]] inline float vmax(float a, float b) { return a < b ? b : a; }
+[[gnu::always_inline]] inline std::int32_t iclamp(std::int32_t x, std::int32_t lo, std::int32_t hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
-/// Nearest integer without a library call (|x| < 2^30).
-inline int fround(float x) { return detail::ffloor(x + 0.5f); }
+[[gnu::always_inline]] inline std::uint8_t to_u8(float v) {
+  return static_cast<std::uint8_t>(static_cast<std::int32_t>(vmin(255.0f, vmax(0.0f, v)) + 0.5f));
+}
+
+/// Nearest integer without a library call (|x| < 2^23).
+[[gnu::always_inline]] inline std::int32_t fround(float x) { return detail::ffloor(x + 0.5f); }
+
+template <class T>
+std::unique_ptr<T[]> uninitialized(int n) {
+  return std::unique_ptr<T[]>(new T[static_cast<std::size_t>(n)]);
+}
+
+/// A rectangle in the camera frame {C} of one frame: plane n·X = d and the surface
+/// coordinates u = eu·X − cu, v = ev·X − cv, both linear in the point X = z (x, y, 1).
+struct RectView {
+  float nx, ny, nz, d;
+  float ux, uy, uz, cu;
+  float vx, vy, vz, cv;
+  float lu, lv;
+};
+
+/// Per-pixel buffers of one frame.
+struct FrameBuffers {
+  int n = 0;
+  std::vector<float> z;                       // z of the first surface along the optical axis, kInf = none
+  std::vector<std::int32_t> id;               // primitive index, −1 = nothing
+  std::unique_ptr<float[]> zd;                // z the depth camera would measure (differs on mirrors), 0 = none
+  std::unique_ptr<float[]> ze;                // zd, negated where it lies on a depth edge
+  std::unique_ptr<float[]> u, v;              // surface coordinates (written for cylinder pixels only)
+  std::unique_ptr<float[]> cosi;              // |cos| of the incidence angle (every pixel, by shading)
+  std::unique_ptr<std::uint8_t[]> cb, cg, cr; // colour planes
+  std::vector<RectView> views;                // per rectangle
+  std::vector<std::pair<int, Hit>> mirrored;  // pixels that show a reflection, in pixel order
+  explicit FrameBuffers(int count)
+      : n(count), z(count, kInf), id(count, -1), zd(uninitialized<float>(count)), ze(uninitialized<float>(count)),
+        u(uninitialized<float>(count)), v(uninitialized<float>(count)), cosi(uninitialized<float>(count)),
+        cb(uninitialized<std::uint8_t>(count)), cg(uninitialized<std::uint8_t>(count)),
+        cr(uninitialized<std::uint8_t>(count)) {}
+};
+
+/// Z-buffers one rectangle into a run of n pixels of a row (z and primitive id only).
+void raster_row(const RectView& r, const float* __restrict rx, const float* __restrict ry, float* __restrict zb,
+                std::int32_t* __restrict idb, int n, std::int32_t id) {
+  const float nx = r.nx, ny = r.ny, nz = r.nz, d = r.d, ux = r.ux, uy = r.uy, uz = r.uz, cu = r.cu;
+  const float vx = r.vx, vy = r.vy, vz = r.vz, cv = r.cv, lu = r.lu, lv = r.lv;
+  for (int x = 0; x < n; ++x) {
+    const float den = nx * rx[x] + ny * ry[x] + nz;
+    const float z = d / den;
+    const float u = z * (ux * rx[x] + uy * ry[x] + uz) - cu;
+    const float v = z * (vx * rx[x] + vy * ry[x] + vz) - cv;
+    const bool hit = (z > kNear) & (z < zb[x]) & (u >= 0.0f) & (v >= 0.0f) & (u <= lu) & (v <= lv);
+    zb[x] = hit ? z : zb[x];
+    idb[x] = hit ? id : idb[x];
+  }
+}
+
+/// Calls f with the albedo functor of texture t.
+template <class F>
+void with_albedo(Texture t, std::uint32_t seed, F&& f) {
+  switch (t) {
+    case Texture::kPlain: f(detail::Plain(seed)); return;
+    case Texture::kBrick: f(detail::Brick{seed}); return;
+    case Texture::kWood: f(detail::Wood{seed}); return;
+    case Texture::kPoster: f(detail::Poster{seed}); return;
+    case Texture::kNoise: f(detail::Noise{seed}); return;
+  }
+  f(detail::Plain(seed));
+}
+
+/// Exposure gain of frame k: a smooth, seeded variation around 1 (auto-exposure drifting).
+double exposure_gain(std::uint64_t seed, std::size_t k, double amplitude) {
+  const double p1 = (seed % 1000) * 0.00628, p2 = ((seed / 1000) % 1000) * 0.00628;
+  const double t = static_cast<double>(k);
+  return 1.0 + amplitude * (0.7 * std::sin(2.0 * std::numbers::pi * t / 150.0 + p1) +
+                            0.5 * std::sin(2.0 * std::numbers::pi * t / 47.0 + p2));
+}
+
+struct Shading;
+void background_run(Shading s, int n, int i0, float* __restrict cosi, std::uint8_t* __restrict cb,
+                    std::uint8_t* __restrict cg, std::uint8_t* __restrict cr, const float* __restrict gauss);
+template <bool kRect, class Albedo>
+void surface_run(Shading s, RectView r, Albedo albedo, int n, int i0, const float* __restrict rx,
+                 const float* __restrict ry, const float* __restrict rn, const float* __restrict z,
+                 const float* __restrict bu, const float* __restrict bv, float* __restrict cosi,
+                 std::uint8_t* __restrict cb, std::uint8_t* __restrict cg, std::uint8_t* __restrict cr,
+                 const float* __restrict gauss);
+
+/// The constants of shading one frame and the loops over runs of pixels.
+struct Shading {
+  float gain, ambient, spacing, inv_spacing, ceiling, inv_f, sigma;
+  float r00, r01, r02, r10, r11, r12, r20, r21, r22, ox, oy, oz;  // R_CtoG and the camera position
+  std::uint32_t key;
+  const float *rx, *ry, *rn, *gauss;
+
+  [[gnu::always_inline]] float noise(int i, const float* __restrict table) const {
+    return sigma * table[pixel_hash(static_cast<std::uint32_t>(i), key) & kGaussMask];
+  }
+
+  /// The lit colour of pixel i: ceiling lights on a grid, inverse-square-like falloff from the
+  /// nearest one, the frame's exposure gain, additive noise.
+  struct Bgr {
+    std::uint8_t b, g, r;
+  };
+  [[gnu::always_inline]] Bgr lit(int i, const detail::Rgb& a, float px, float py, float pz,
+                                 const float* __restrict table) const {
+    const float lx = px - (static_cast<float>(detail::ffloor(px * inv_spacing)) + 0.5f) * spacing;
+    const float ly = py - (static_cast<float>(detail::ffloor(py * inv_spacing)) + 0.5f) * spacing;
+    const float lz = ceiling - pz;
+    const float light = ambient + (1.0f - ambient) / (1.0f + (lx * lx + ly * ly + lz * lz) * 0.16f);
+    const float s = gain * light, e = noise(i, table);
+    return {to_u8(a.b * s + e), to_u8(a.g * s + e), to_u8(a.r * s + e)};
+  }
+
+  /// Pixels with nothing in view: dark grey with noise.
+  void background(FrameBuffers& b, int i0, int i1) const {
+    background_run(*this, i1 - i0, i0, b.cosi.get() + i0, b.cb.get() + i0, b.cg.get() + i0, b.cr.get() + i0, gauss);
+  }
+
+  /// Pixels [i0, i1) of one row showing one primitive. Rectangles get their surface
+  /// coordinates and incidence from the RectView; cylinders wrote theirs when rasterized.
+  template <bool kRect, class Albedo>
+  void surface(FrameBuffers& b, int i0, int i1, const RectView& r, Albedo albedo) const {
+    surface_run<kRect>(*this, r, albedo, i1 - i0, i0, rx + i0, ry + i0, rn + i0, b.z.data() + i0, b.u.get() + i0,
+                       b.v.get() + i0, b.cosi.get() + i0, b.cb.get() + i0, b.cg.get() + i0, b.cr.get() + i0, gauss);
+  }
+
+  /// A mirror rectangle's pixels, one by one: those with a reflection show the reflected surface.
+  void mirror(FrameBuffers& b, int i0, int i1, const Rect& rect, const RectView& r, std::size_t& next) const {
+    for (int i = i0; i < i1; ++i) {
+      const float x = rx[i], y = ry[i];
+      float z = b.z[i];
+      float u = z * (r.ux * x + r.uy * y + r.uz) - r.cu, v = z * (r.vx * x + r.vy * y + r.vz) - r.cv;
+      const float c = std::abs(r.nx * x + r.ny * y + r.nz) / rn[i];
+      b.cosi[i] = c;
+      Texture tex = rect.texture;
+      std::uint32_t seed = rect.seed;
+      Eigen::Vector3f p(ox + z * (r00 * x + r01 * y + r02), oy + z * (r10 * x + r11 * y + r12),
+                        oz + z * (r20 * x + r21 * y + r22));
+      if (next < b.mirrored.size() && b.mirrored[next].first == i) {
+        const Hit& h = b.mirrored[next++].second;
+        tex = h.texture;
+        seed = h.seed;
+        u = static_cast<float>(h.u);
+        v = static_cast<float>(h.v);
+        p = h.p.cast<float>();
+        z = b.zd[i];
+      }
+      const float footprint = z * rn[i] * inv_f / vmax(c, 0.25f);
+      const Bgr o = lit(i, detail::albedo(tex, u, v, seed, footprint), p.x(), p.y(), p.z(), gauss);
+      b.cb[i] = o.b;
+      b.cg[i] = o.g;
+      b.cr[i] = o.r;
+    }
+  }
+};
+
+// The run loops take every buffer as a __restrict parameter (GCC trusts restrict on parameters,
+// not on locals) and the frame constants by value, so they vectorize.
+[[gnu::noinline]] void background_run(Shading s, int n, int i0, float* __restrict cosi, std::uint8_t* __restrict cb,
+                                      std::uint8_t* __restrict cg, std::uint8_t* __restrict cr,
+                                      const float* __restrict gauss) {
+  for (int x = 0; x < n; ++x) {
+    const std::uint8_t c = to_u8(s.noise(i0 + x, gauss) + 10.0f);
+    cb[x] = c;
+    cg[x] = c;
+    cr[x] = c;
+    cosi[x] = 0.0f;
+  }
+}
+
+template <bool kRect, class Albedo>
+[[gnu::noinline]] void surface_run(Shading s, RectView r, Albedo albedo, int n, int i0, const float* __restrict rx,
+                                   const float* __restrict ry, const float* __restrict rn, const float* __restrict z,
+                                   const float* __restrict bu, const float* __restrict bv, float* __restrict cosi,
+                                   std::uint8_t* __restrict cb, std::uint8_t* __restrict cg,
+                                   std::uint8_t* __restrict cr, const float* __restrict gauss) {
+  for (int x = 0; x < n; ++x) {
+    const float px = rx[x], py = ry[x], pz = z[x];
+    float u, v, c;
+    if constexpr (kRect) {
+      u = pz * (r.ux * px + r.uy * py + r.uz) - r.cu;
+      v = pz * (r.vx * px + r.vy * py + r.vz) - r.cv;
+      c = std::abs(r.nx * px + r.ny * py + r.nz) / rn[x];
+      cosi[x] = c;
+    } else {
+      u = bu[x];
+      v = bv[x];
+      c = cosi[x];
+    }
+    const float footprint = pz * rn[x] * s.inv_f / vmax(c, 0.25f);
+    const Shading::Bgr o = s.lit(i0 + x, albedo(u, v, footprint), s.ox + pz * (s.r00 * px + s.r01 * py + s.r02),
+                                 s.oy + pz * (s.r10 * px + s.r11 * py + s.r12),
+                                 s.oz + pz * (s.r20 * px + s.r21 * py + s.r22), gauss);
+    cb[x] = o.b;
+    cg[x] = o.g;
+    cr[x] = o.r;
+  }
+}
+
+/// Marks depth edges: ze = −zd where a 4-neighbour's depth differs by more than edge·zd.
+[[gnu::always_inline]] inline float signed_edge(float z, float l, float r, float up, float dn, float edge) {
+  const float lim = edge * z;
+  const bool at = (std::abs(l - z) > lim) | (std::abs(r - z) > lim) | (std::abs(up - z) > lim) | (std::abs(dn - z) > lim);
+  return at ? -z : z;
+}
+
+void depth_edges(FrameBuffers& b, int w, int h, float edge) {
+  for (int y = 0; y < h; ++y) {
+    const float* __restrict c = b.zd.get() + y * w;
+    const float* __restrict up = y > 0 ? c - w : c;  // outside the image: compare with itself
+    const float* __restrict dn = y < h - 1 ? c + w : c;
+    float* __restrict out = b.ze.get() + y * w;
+    if (w == 1) {
+      out[0] = signed_edge(c[0], c[0], c[0], up[0], dn[0], edge);
+      continue;
+    }
+    out[0] = signed_edge(c[0], c[0], c[1], up[0], dn[0], edge);
+    for (int x = 1; x < w - 1; ++x) out[x] = signed_edge(c[x], c[x - 1], c[x + 1], up[x], dn[x], edge);
+    out[w - 1] = signed_edge(c[w - 1], c[w - 2], c[w - 1], up[w - 1], dn[w - 1], edge);
+  }
+}
+
+/// The depth camera model of one frame (depth_noise.hpp; Nguyen et al. 2012).
+struct DepthModel {
+  int w, h;
+  float zmin, zmax, cos_graze, base;
+  std::int32_t drop, hole;   // probabilities in 1/65536
+  std::uint32_t k1, k2, k3;  // noise streams: lateral jitter, dropout and holes, axial noise
+};
+
+/// One row y of measured depth from zd (validity), ze (signed by depth edges) and cosi.
+[[gnu::noinline]] void depth_row(const DepthModel m, int y, const float* __restrict zd, const float* __restrict ze,
+               const float* __restrict cosi, const float* __restrict gauss, const float* __restrict ratio,
+               float* __restrict out) {
+  const int w = m.w;
+  for (int x = 0; x < w; ++x) {
+    const int i = y * w + x;
+    const std::uint32_t h1 = pixel_hash(static_cast<std::uint32_t>(i), m.k1);
+    const std::uint32_t h2 = pixel_hash(static_cast<std::uint32_t>(i), m.k2);
+    const std::uint32_t h3 = pixel_hash(static_cast<std::uint32_t>(i), m.k3);
+    // cos θ ∈ [0, 1] up to rounding; the mask keeps any value inside the padded table.
+    const float c = cosi[i];
+    const float rt = ratio[static_cast<std::uint32_t>(static_cast<std::int32_t>(c * kCosBins)) & kCosMask];
+    // Lateral noise: the value comes from a jittered neighbouring pixel, σ_L = base + 0.035 θ/(π/2 − θ).
+    const float sl = m.base + 0.035f * rt;
+    const std::int32_t sx = iclamp(x + fround(sl * gauss[h1 & kGaussMask]), 0, w - 1);
+    const std::int32_t sy = iclamp(y + fround(sl * gauss[(h1 >> 12) & kGaussMask]), 0, m.h - 1);
+    const float zs = ze[sy * w + sx], z = std::abs(zs);
+    // Holes along depth discontinuities, beyond the grazing angle, and at random.
+    const bool edge_hole = (zs < 0.0f) & (static_cast<std::int32_t>(h2 >> 16) < m.hole);
+    const bool keep = (zd[i] > 0.0f) & (c >= m.cos_graze) & (static_cast<std::int32_t>(h2 & 0xFFFFu) >= m.drop) &
+                      (z > 0.0f) & !edge_hole;
+    // Axial noise σ_z(z, θ), then 1 mm quantization and the valid range.
+    const float zc = vmax(z, 1e-3f);
+    const float sz = 0.0012f + 0.0019f * (zc - 0.4f) * (zc - 0.4f) + 0.0001f / std::sqrt(zc) * rt * rt;
+    const float zn = static_cast<float>(fround((z + sz * gauss[h3 & kGaussMask]) * 1000.0f)) * 0.001f;
+    out[i] = keep & (zn >= m.zmin) & (zn <= m.zmax) ? zn : 0.0f;
+  }
+}
 
 }  // namespace
 
-struct Renderer::Buffers {
-  int n = 0;
-  std::vector<float> z;     // z of the first surface along the optical axis
-  std::vector<float> zd;    // z the depth camera would measure (differs on mirrors)
-  std::vector<float> u, v;  // surface coordinates for texturing
-  std::vector<float> cosi;  // |cos| of the incidence angle
-  std::vector<int> id;      // primitive index, −1 = nothing
-  std::vector<std::pair<int, Hit>> mirrored;  // pixels that show a reflection
-  explicit Buffers(int count)
-      : n(count), z(count, kInf), zd(count, 0.0f), u(count), v(count), cosi(count, 1.0f), id(count, -1) {}
+struct Renderer::Buffers : FrameBuffers {
+  using FrameBuffers::FrameBuffers;
 };
 
 Renderer::Renderer(const SceneGeometry& geometry, const CameraModel& camera, const SensorOptions& sensors,
@@ -81,10 +342,24 @@ Renderer::Renderer(const SceneGeometry& geometry, const CameraModel& camera, con
       ray_y_[i] = static_cast<float>(m.y());
       ray_norm_[i] = static_cast<float>(std::sqrt(m.squaredNorm() + 1.0));
     }
+  for (const Rect& r : geo_.rects()) has_mirror_ = has_mirror_ || r.mirror;
+  // The table is standardized to mean 0 and variance 1 exactly, so the noise it gives has
+  // the modelled σ however few entries it has.
   std::mt19937_64 rng(stream_seed(seed_, "render-table"));
-  std::normal_distribution<float> n01(0.0f, 1.0f);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::vector<double> g(kGaussTable);
+  double mean = 0.0, var = 0.0;
+  for (double& x : g) mean += (x = n01(rng)) / kGaussTable;
+  for (double x : g) var += (x - mean) * (x - mean) / kGaussTable;
   gauss_.resize(kGaussTable);
-  for (float& g : gauss_) g = n01(rng);
+  for (int k = 0; k < kGaussTable; ++k) gauss_[k] = static_cast<float>((g[k] - mean) / std::sqrt(var));
+  // θ/(π/2 − θ) of the incidence angle over cos θ (Nguyen 2012's incidence terms).
+  // Entries past cos θ = 1 (rounding) repeat normal incidence.
+  ratio_of_cos_.assign(kCosMask + 1, 0.0f);
+  for (int k = 0; k < kCosBins; ++k) {
+    const float theta = std::min(fast_acos(static_cast<float>(k) / kCosBins), 1.5f);
+    ratio_of_cos_[k] = theta / (0.5f * std::numbers::pi_v<float> - theta);
+  }
 }
 
 bool Renderer::screen_box(const std::vector<Vec3>& pts, int box[4]) const {
@@ -117,35 +392,22 @@ bool Renderer::screen_box(const std::vector<Vec3>& pts, int box[4]) const {
 
 void Renderer::raster_rects(const Mat3& R_GtoC, const Vec3& o, Buffers& b) const {
   const auto& rects = geo_.rects();
+  b.views.resize(rects.size());
   std::vector<Vec3> corners(4);
   for (std::size_t k = 0; k < rects.size(); ++k) {
     const Rect& r = rects[k];
     const Vec3 oc = R_GtoC * (r.o - o), eu = R_GtoC * r.eu, ev = R_GtoC * r.ev, n = R_GtoC * r.n;
+    // Plane n·X = d in {C}; a pixel's ray X = z (x, y, 1) meets it at z = d / (n·(x, y, 1)).
+    auto f = [](double x) { return static_cast<float>(x); };
+    b.views[k] = {f(n.x()), f(n.y()), f(n.z()), f(n.dot(oc)), f(eu.x()), f(eu.y()), f(eu.z()), f(eu.dot(oc)),
+                  f(ev.x()), f(ev.y()), f(ev.z()), f(ev.dot(oc)), f(r.lu), f(r.lv)};
     corners = {oc, oc + eu * r.lu, oc + eu * r.lu + ev * r.lv, oc + ev * r.lv};
     int box[4];
     if (!screen_box(corners, box)) continue;
-    // Plane n·X = d in {C}; a pixel's ray X = z (x, y, 1) meets it at z = d / (n·(x, y, 1)).
-    const float d = static_cast<float>(n.dot(oc)), nx = n.x(), ny = n.y(), nz = n.z();
-    const float ox = oc.x(), oy = oc.y(), oz = oc.z();
-    const float ux = eu.x(), uy = eu.y(), uz = eu.z(), vx = ev.x(), vy = ev.y(), vz = ev.z();
-    const float lu = r.lu, lv = r.lv;
     for (int y = box[1]; y < box[3]; ++y) {
-      const int row = y * cam_.width;
-      for (int x = box[0]; x < box[2]; ++x) {
-        const int i = row + x;
-        const float rx = ray_x_[i], ry = ray_y_[i];
-        const float den = nx * rx + ny * ry + nz;
-        const float z = d / den;
-        if (!(z > kNear && z < b.z[i])) continue;
-        const float qx = z * rx - ox, qy = z * ry - oy, qz = z - oz;
-        const float u = qx * ux + qy * uy + qz * uz, v = qx * vx + qy * vy + qz * vz;
-        if (u < 0.0f || v < 0.0f || u > lu || v > lv) continue;
-        b.z[i] = z;
-        b.u[i] = u;
-        b.v[i] = v;
-        b.id[i] = static_cast<int>(k);
-        b.cosi[i] = std::abs(den) / ray_norm_[i];
-      }
+      const int i = y * cam_.width + box[0];
+      raster_row(b.views[k], ray_x_.data() + i, ray_y_.data() + i, b.z.data() + i, b.id.data() + i, box[2] - box[0],
+                 static_cast<std::int32_t>(k));
     }
   }
 }
@@ -178,9 +440,12 @@ void Renderer::raster_cylinders(const Mat3& R_CtoG, const Vec3& o, Buffers& b) c
 }
 
 void Renderer::resolve_mirrors(const Mat3& R_CtoG, const Vec3& o, Buffers& b) const {
+  const float* __restrict z = b.z.data();
+  float* __restrict zd = b.zd.get();
+  for (int i = 0; i < b.n; ++i) zd[i] = z[i] < kInf ? z[i] : 0.0f;
+  if (!has_mirror_) return;
   const auto& rects = geo_.rects();
   for (int i = 0; i < b.n; ++i) {
-    b.zd[i] = std::isfinite(b.z[i]) ? b.z[i] : 0.0f;
     if (b.id[i] < 0 || b.id[i] >= static_cast<int>(rects.size()) || !rects[b.id[i]].mirror) continue;
     const Vec3 dir = R_CtoG * Vec3(ray_x_[i], ray_y_[i], 1.0);
     const Vec3 p = o + static_cast<double>(b.z[i]) * dir;
@@ -204,7 +469,6 @@ RenderedFrame Renderer::render(const Mat3& R_CtoG, const Vec3& p_CinG, std::size
   raster_cylinders(R_CtoG, p_CinG, b);
   resolve_mirrors(R_CtoG, p_CinG, b);
   RenderedFrame out;
-  out.color.create(cam_.height, cam_.width, CV_8UC3);
   shade(R_CtoG, p_CinG, frame_index, b, out.color);
   out.depth.create(cam_.height, cam_.width, CV_32FC1);
   apply_depth_model(b, frame_index, out.depth);
@@ -230,121 +494,63 @@ RenderedFrame Renderer::render(const Mat3& R_CtoG, const Vec3& p_CinG, std::size
   return out;
 }
 
-namespace {
-
-/// Exposure gain of frame k: a smooth, seeded variation around 1 (auto-exposure drifting).
-double exposure_gain(std::uint64_t seed, std::size_t k, double amplitude) {
-  const double p1 = (seed % 1000) * 0.00628, p2 = ((seed / 1000) % 1000) * 0.00628;
-  const double t = static_cast<double>(k);
-  return 1.0 + amplitude * (0.7 * std::sin(2.0 * std::numbers::pi * t / 150.0 + p1) +
-                            0.5 * std::sin(2.0 * std::numbers::pi * t / 47.0 + p2));
-}
-
-}  // namespace
-
 void Renderer::shade(const Mat3& R_CtoG, const Vec3& o, std::size_t k, Buffers& b, cv::Mat& color) const {
   const ColorOptions& c = opt_.color;
-  const float gain = static_cast<float>(255.0 * exposure_gain(seed_, k, c.exposure_change));
-  const float ambient = static_cast<float>(c.ambient), spacing = static_cast<float>(c.light_spacing);
-  const float inv_spacing = 1.0f / spacing;
-  const float ceiling = static_cast<float>(geo_.ceiling_z()) - 0.05f;
-  const float inv_f = 1.0f / static_cast<float>(cam_.fx), sigma = static_cast<float>(c.pixel_noise);
   const Eigen::Matrix3f R = R_CtoG.cast<float>();
-  const Eigen::Vector3f of = o.cast<float>();
-  const int nr = static_cast<int>(geo_.rects().size());
-  FastRng rng(stream_seed(seed_, "render-color") + k);
+  const Shading s{static_cast<float>(255.0 * exposure_gain(seed_, k, c.exposure_change)), static_cast<float>(c.ambient),
+                  static_cast<float>(c.light_spacing), static_cast<float>(1.0 / c.light_spacing),
+                  static_cast<float>(geo_.ceiling_z()) - 0.05f, static_cast<float>(1.0 / cam_.fx),
+                  static_cast<float>(c.pixel_noise), R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0),
+                  R(2, 1), R(2, 2), static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()),
+                  frame_key(stream_seed(seed_, "render-color"), k), ray_x_.data(), ray_y_.data(), ray_norm_.data(),
+                  gauss_.data()};
+  const auto& rects = geo_.rects();
+  const int w = cam_.width, nr = static_cast<int>(rects.size());
   std::size_t next_mirror = 0;
-  std::uint8_t* px = color.ptr<std::uint8_t>();
-  for (int i = 0; i < b.n; ++i, px += 3) {
-    const int id = b.id[i];
-    const float noise = sigma * gauss_[rng.next() & kGaussMask];
-    if (id < 0) {
-      px[0] = px[1] = px[2] = to_u8(noise + 10.0f);
-      continue;
+  for (int y = 0; y < cam_.height; ++y)
+    for (int x0 = 0; x0 < w;) {
+      // One run = consecutive pixels of the row showing the same primitive.
+      const int i0 = y * w + x0, id = b.id[i0];
+      int x1 = x0 + 1;
+      while (x1 < w && b.id[y * w + x1] == id) ++x1;
+      const int i1 = y * w + x1;
+      x0 = x1;
+      if (id < 0) {
+        s.background(b, i0, i1);
+      } else if (id < nr && rects[id].mirror) {
+        s.mirror(b, i0, i1, rects[id], b.views[id], next_mirror);
+      } else if (id < nr) {
+        with_albedo(rects[id].texture, rects[id].seed, [&](auto a) { s.surface<true>(b, i0, i1, b.views[id], a); });
+      } else {
+        const Cyl& cyl = geo_.cylinders()[id - nr];
+        with_albedo(cyl.texture, cyl.seed, [&](auto a) { s.surface<false>(b, i0, i1, b.views.front(), a); });
+      }
     }
-    Texture tex;
-    std::uint32_t tseed;
-    float u = b.u[i], v = b.v[i], z = b.z[i];
-    Eigen::Vector3f p = of + z * (R * Eigen::Vector3f(ray_x_[i], ray_y_[i], 1.0f));
-    if (next_mirror < b.mirrored.size() && b.mirrored[next_mirror].first == i) {
-      const Hit& h = b.mirrored[next_mirror++].second;
-      tex = h.texture;
-      tseed = h.seed;
-      u = static_cast<float>(h.u);
-      v = static_cast<float>(h.v);
-      p = h.p.cast<float>();
-      z = b.zd[i];
-    } else if (id < nr) {
-      tex = geo_.rects()[id].texture;
-      tseed = geo_.rects()[id].seed;
-    } else {
-      tex = geo_.cylinders()[id - nr].texture;
-      tseed = geo_.cylinders()[id - nr].seed;
-    }
-    const float footprint = z * ray_norm_[i] * inv_f / std::max(b.cosi[i], 0.25f);
-    const detail::Rgb a = detail::albedo(tex, u, v, tseed, footprint);
-    // Ceiling lights on a grid: inverse-square-like falloff from the nearest one.
-    const float lx = p.x() - (static_cast<float>(detail::ffloor(p.x() * inv_spacing)) + 0.5f) * spacing;
-    const float ly = p.y() - (static_cast<float>(detail::ffloor(p.y() * inv_spacing)) + 0.5f) * spacing;
-    const float lz = ceiling - p.z();
-    const float light = ambient + (1.0f - ambient) / (1.0f + (lx * lx + ly * ly + lz * lz) * 0.16f);
-    const float s = gain * light;
-    px[0] = to_u8(a.b * s + noise);
-    px[1] = to_u8(a.g * s + noise);
-    px[2] = to_u8(a.r * s + noise);
-  }
+  const cv::Mat planes[3] = {cv::Mat(cam_.height, w, CV_8UC1, b.cb.get()), cv::Mat(cam_.height, w, CV_8UC1, b.cg.get()),
+                             cv::Mat(cam_.height, w, CV_8UC1, b.cr.get())};
+  cv::merge(planes, 3, color);
 }
 
-void Renderer::apply_depth_model(const Buffers& b, std::size_t k, cv::Mat& depth) const {
+void Renderer::apply_depth_model(Buffers& b, std::size_t k, cv::Mat& depth) const {
   const DepthOptions& d = opt_.depth;
   float* out = depth.ptr<float>();
   const float zmin = static_cast<float>(d.min_range), zmax = static_cast<float>(d.max_range);
   if (!d.noise) {
     for (int i = 0; i < b.n; ++i) {
       const float z = static_cast<float>(fround(b.zd[i] * 1000.0f)) * 0.001f;
-      out[i] = z >= zmin && z <= zmax ? z : 0.0f;
+      out[i] = (z >= zmin) & (z <= zmax) ? z : 0.0f;
     }
     return;
   }
-  const int w = cam_.width, h = cam_.height;
-  const float cos_graze = static_cast<float>(std::cos(d.grazing_deg * std::numbers::pi / 180.0));
-  const float edge = static_cast<float>(d.edge_threshold), base = static_cast<float>(d.lateral_sigma_px);
-  const std::uint32_t hole = static_cast<std::uint32_t>(d.edge_hole_prob * 65535.0);
-  const std::uint32_t drop = static_cast<std::uint32_t>(d.dropout * 65535.0);
-  // θ/(π/2 − θ) of the incidence angle, tabulated over cos θ (Nguyen 2012's incidence terms).
-  constexpr int kBins = 1024;
-  float ratio_of_cos[kBins + 1];
-  for (int k = 0; k <= kBins; ++k) {
-    const float theta = std::min(fast_acos(static_cast<float>(k) / kBins), 1.5f);
-    ratio_of_cos[k] = theta / (0.5f * std::numbers::pi_v<float> - theta);
-  }
-  FastRng rng(stream_seed(seed_, "render-depth") + k);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const int i = y * w + x;
-      out[i] = 0.0f;
-      // One 64-bit draw: 12 + 12 bits lateral jitter, 12 bits axial noise, 16 bits hole, 12 bits dropout.
-      const std::uint64_t r = rng.next64();
-      const std::uint32_t r1 = static_cast<std::uint32_t>(r), r2 = static_cast<std::uint32_t>(r >> 32);
-      const float c = b.cosi[i];
-      if (b.zd[i] <= 0.0f || c < cos_graze || ((r2 >> 20) & 0xFFFu) < (drop >> 4)) continue;
-      const float ratio = ratio_of_cos[static_cast<int>(std::min(c, 1.0f) * kBins)];
-      // Lateral noise: the value comes from a jittered neighbouring pixel (Nguyen 2012).
-      const float sl = base + 0.035f * ratio;
-      const int sx = std::clamp(x + fround(sl * gauss_[r1 & kGaussMask]), 0, w - 1);
-      const int sy = std::clamp(y + fround(sl * gauss_[(r1 >> 12) & kGaussMask]), 0, h - 1);
-      const int j = sy * w + sx;
-      const float z = b.zd[j];
-      if (z <= 0.0f) continue;
-      // Holes along depth discontinuities.
-      const float lim = edge * z;
-      const bool at_edge = (sx > 0 && std::abs(b.zd[j - 1] - z) > lim) || (sx < w - 1 && std::abs(b.zd[j + 1] - z) > lim) ||
-                           (sy > 0 && std::abs(b.zd[j - w] - z) > lim) || (sy < h - 1 && std::abs(b.zd[j + w] - z) > lim);
-      if (at_edge && ((r1 >> 24) | ((r2 & 0xFFu) << 8)) < hole) continue;
-      const float sz = 0.0012f + 0.0019f * (z - 0.4f) * (z - 0.4f) + 0.0001f / std::sqrt(z) * ratio * ratio;
-      const float zn = static_cast<float>(fround((z + sz * gauss_[(r2 >> 8) & kGaussMask]) * 1000.0f)) * 0.001f;
-      if (zn >= zmin && zn <= zmax) out[i] = zn;
-    }
+  depth_edges(b, cam_.width, cam_.height, static_cast<float>(d.edge_threshold));
+  const std::uint64_t stream = stream_seed(seed_, "render-depth");
+  const DepthModel m{cam_.width, cam_.height, zmin, zmax,
+                     static_cast<float>(std::cos(d.grazing_deg * std::numbers::pi / 180.0)),
+                     static_cast<float>(d.lateral_sigma_px), static_cast<std::int32_t>(d.dropout * 65536.0),
+                     static_cast<std::int32_t>(d.edge_hole_prob * 65536.0), frame_key(stream, k),
+                     frame_key(stream ^ 0x5851F42D4C957F2Dull, k), frame_key(stream ^ 0x14057B7EF767814Full, k)};
+  for (int y = 0; y < cam_.height; ++y)
+    depth_row(m, y, b.zd.get(), b.ze.get(), b.cosi.get(), gauss_.data(), ratio_of_cos_.data(), out);
 }
 
 }  // namespace pgdvio::sim

@@ -40,19 +40,21 @@ class Renderer {
   struct Buffers;
   void raster_rects(const Eigen::Matrix3d& R_GtoC, const Eigen::Vector3d& o, Buffers& b) const;
   void raster_cylinders(const Eigen::Matrix3d& R_CtoG, const Eigen::Vector3d& o, Buffers& b) const;
+  void resolve_mirrors(const Eigen::Matrix3d& R_CtoG, const Eigen::Vector3d& o, Buffers& b) const;
   void shade(const Eigen::Matrix3d& R_CtoG, const Eigen::Vector3d& o, std::size_t frame_index,
              Buffers& b, cv::Mat& color) const;
-  void resolve_mirrors(const Eigen::Matrix3d& R_CtoG, const Eigen::Vector3d& o, Buffers& b) const;
-  void apply_depth_model(const Buffers& b, std::size_t frame_index, cv::Mat& depth) const;
+  void apply_depth_model(Buffers& b, std::size_t frame_index, cv::Mat& depth) const;
   bool screen_box(const std::vector<Eigen::Vector3d>& corners_C, int box[4]) const;
 
   const SceneGeometry& geo_;
   CameraModel cam_;
   SensorOptions opt_;
   std::uint64_t seed_;
+  bool has_mirror_ = false;           ///< any mirror wall (they take a slower per-pixel path)
   std::vector<float> ray_x_, ray_y_;  ///< undistorted normalized coordinates per pixel
   std::vector<float> ray_norm_;       ///< |(x, y, 1)| per pixel
-  std::vector<float> gauss_;          ///< table of standard normal samples
+  std::vector<float> gauss_;          ///< table of standard normal samples (mean 0, variance 1 exactly)
+  std::vector<float> ratio_of_cos_;   ///< θ/(π/2 − θ) of the incidence angle, over cos θ in bins
 };
 
 }  // namespace pgdvio::sim
