@@ -24,7 +24,10 @@ std::optional<SensorEvent> SimulatedSource::next() {
   const auto& imu = sim_.imu();
   const bool have_imu = next_imu_ < imu.size(), have_frame = next_frame_ < sim_.frame_count();
   if (!have_imu && !have_frame) return std::nullopt;
-  if (have_frame && (!have_imu || sim_.frame_capture_time(next_frame_) < imu[next_imu_].t))
+  // Interleave as a reader of the written folder must: by the frame's stamp plus the *written*
+  // time offset (FolderSource's rule, ties to the IMU), not by the true capture time.
+  const Timestamp offset = sim_.written_calibration().time_offset;
+  if (have_frame && (!have_imu || sim_.frame_stamp(next_frame_) + offset < imu[next_imu_].t))
     return render_frame(next_frame_++);
   return imu[next_imu_++];
 }

@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <utility>
+#include <vector>
 
 #include "pgdvio/io/config.hpp"
 #include "pgdvio/io/dataset.hpp"
@@ -55,6 +57,36 @@ TEST(CidSimsRoundTrip, ReaderSeesWhatTheSimulatorWrote) {
   }
   EXPECT_EQ(frames, sim.frame_count());
   EXPECT_EQ(imu, sim.imu().size());
+}
+
+/// The order of events (frame or IMU, and stamp) a source delivers.
+std::vector<std::pair<bool, Timestamp>> event_order(DatasetSource& src) {
+  std::vector<std::pair<bool, Timestamp>> order;
+  while (auto e = src.next()) {
+    if (const auto* f = std::get_if<RgbdFrame>(&*e)) order.emplace_back(true, f->t);
+    else order.emplace_back(false, std::get<ImuSample>(*e).t);
+  }
+  return order;
+}
+
+TEST(CidSimsRoundTrip, InProcessSourceOrdersEventsLikeTheFolderReader) {
+  // The written time offset is 12 ms off the true one (more than two IMU periods): a reader
+  // can only interleave by the written one, and the in-process source must do the same.
+  Scene scene = parse_scene(testing::room_yaml("wheeled", "sensors: {calibration: {perturb_time_offset: 0.012}}\n"), "room.yaml");
+  SimulationOverrides o;
+  o.width = 64;
+  o.height = 48;
+  o.duration = 0.5;
+  const Simulation sim(scene, o);
+  ASSERT_NE(sim.written_calibration().time_offset, sim.true_calibration().time_offset);
+  const auto dir = std::filesystem::path(PGDVIO_BINARY_DIR) / "test_sim_out" / "order";
+  std::filesystem::remove_all(dir);
+  write_cid_sims(sim, dir.string());
+  const auto folder = open_dataset(dir.string(), Config{});
+  SimulatedSource direct(sim);
+  const auto read = event_order(*folder), produced = event_order(direct);
+  ASSERT_EQ(read.size(), sim.frame_count() + sim.imu().size());
+  EXPECT_EQ(produced, read);
 }
 
 }  // namespace

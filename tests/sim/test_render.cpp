@@ -196,7 +196,7 @@ TEST(Source, EventsAreTimeOrderedOnTheImuClock) {
   while (auto e = src.next()) {
     Timestamp t;
     if (const auto* f = std::get_if<RgbdFrame>(&*e)) {
-      t = f->t + sim.true_calibration().time_offset;
+      t = f->t + sim.written_calibration().time_offset;
       EXPECT_EQ(f->depth.type(), CV_32FC1);
       EXPECT_EQ(f->color.cols, 160);
       ++frames;

@@ -8,8 +8,9 @@
 //   while (auto e = source.next()) { ... }   // std::variant<ImuSample, RgbdFrame>
 //
 // calibration() is the written (possibly perturbed) calibration, as an estimator would read it;
-// the truth stays in Simulation::true_calibration(). Events are ordered on the IMU clock
-// (frame stamp + time offset); frames carry their camera-clock stamps.
+// the truth stays in Simulation::true_calibration(). Events are ordered on the IMU clock as
+// the folder reader orders a written folder: frame stamp + the written time offset (which the
+// scene may perturb), ties to the IMU; frames carry their camera-clock stamps.
 #include <memory>
 
 #include "pgdvio/core/dataset_source.hpp"
