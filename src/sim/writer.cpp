@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
+#include <future>
 
 #include "pgdvio/core/error.hpp"
 #include "pgdvio/sim/source.hpp"
@@ -145,16 +146,29 @@ void write_cid_sims(const Simulation& sim, const std::string& dir_str, const Pro
   gt.line("# t tx ty tz qx qy qz qw (camera in G, camera clock)");
   const SimulatedSource source(sim);
   cv::Mat depth_mm;
+  // PNG encoding (zlib) costs more than rendering: the colour image of frame k is written on
+  // a second thread while this one writes its depth and renders frame k + 1. One colour write
+  // is in flight at a time; its errors surface through the future.
+  std::future<void> color_write;
   for (std::size_t k = 0; k < sim.frame_count(); ++k) {
-    const RgbdFrame f = source.render_frame(k);
+    RgbdFrame f = source.render_frame(k);
     const std::string name = stamp_name(f.t);
-    write_png(dir / "color" / (name + ".png"), f.color);
+    if (color_write.valid()) {
+      color_write.get();
+      if (progress) progress(k, sim.frame_count());
+    }
+    color_write = std::async(std::launch::async, [path = dir / "color" / (name + ".png"), img = std::move(f.color)] {
+      write_png(path, img);
+    });
     f.depth.convertTo(depth_mm, CV_16UC1, 1000.0);
     write_png(dir / "depth" / (name + ".png"), depth_mm);
     assoc.line(name + " color/" + name + ".png " + name + " depth/" + name + ".png");
     const CameraMotion m = sim.camera_at_frame(k);
     gt.line(name + " " + pose_text(m.p_CinG, m.R_CtoG));
-    if (progress) progress(k + 1, sim.frame_count());
+  }
+  if (color_write.valid()) {
+    color_write.get();
+    if (progress) progress(sim.frame_count(), sim.frame_count());
   }
   assoc.close();
   gt.close();
