@@ -155,11 +155,11 @@ bool PointUpdater::gate(const State& state, const System& sys) {
   return chi2 <= chi2_threshold(static_cast<int>(sys.r.size()));
 }
 
-bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track, System& sys,
-                                   PointUpdateStats& s) const {
-  std::vector<const Clone*> clones;
+std::vector<TriangulationView> PointUpdater::track_views(const State& state,
+                                                         const FeatureTrack& track,
+                                                         std::vector<const Clone*>* clones,
+                                                         std::vector<Vec2>* pixels) const {
   std::vector<TriangulationView> views;
-  std::vector<Vec2> pixels;
   const CameraModel& cam = state.camera();
   for (size_t i = 0; i < track.size(); ++i) {
     const Clone* c = state.clone_at(track.times[i]);
@@ -168,9 +168,18 @@ bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track
     const PointObservation& o = track.observations[i];
     // Undistort with the current intrinsics: they may have been refined since tracking.
     views.push_back({pose.R_GtoC, pose.p_CinG, cam.undistort(o.pixel), o.depth});
-    clones.push_back(c);
-    pixels.push_back(o.pixel);
+    if (clones) clones->push_back(c);
+    if (pixels) pixels->push_back(o.pixel);
   }
+  return views;
+}
+
+bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track, System& sys,
+                                   PointUpdateStats& s) const {
+  std::vector<const Clone*> clones;
+  std::vector<Vec2> pixels;
+  const std::vector<TriangulationView> views = track_views(state, track, &clones, &pixels);
+  const CameraModel& cam = state.camera();
   if (static_cast<int>(views.size()) < options_.min_track_length) {
     ++s.msckf_too_short;
     return false;
@@ -275,11 +284,17 @@ PointUpdateStats PointUpdater::update(State& state, const FrameObservations& fra
   // Longest tracks first (id breaks ties, so the choice is deterministic).
   std::sort(promotable.begin(), promotable.end(),
             [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+  // A candidate is promoted only if its own views pin the point down (well_constrained); the
+  // others, like those beyond the cap, stay MSCKF tracks.
   const int free_slots = options_.max_slam_points - static_cast<int>(slam_.size());
-  for (size_t i = 0; i < promotable.size(); ++i) {
-    if (static_cast<int>(i) < free_slots) promote_ids.push_back(promotable[i].second);
-    else if (marginalizing && db_.find(promotable[i].second)->times.front() <= *marginalizing)
-      msckf.push_back(promotable[i].second);
+  for (const auto& [n, id] : promotable) {
+    const FeatureTrack& track = *db_.find(id);
+    if (static_cast<int>(promote_ids.size()) < free_slots && well_constrained(state, track)) {
+      promote_ids.push_back(id);
+    } else {
+      if (static_cast<int>(promote_ids.size()) < free_slots) ++s.slam_not_constrained;
+      if (marginalizing && track.times.front() <= *marginalizing) msckf.push_back(id);
+    }
   }
   // Tracks left over by the cap stay for a later frame, unless they are already lost.
   double t0 = thread_cpu_ms();
@@ -382,18 +397,16 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
   s.rows += batch.apply(state, options_.pixel_sigma * options_.pixel_sigma);
 }
 
-bool PointUpdater::well_localized(const State& state, const FeatureTrack& track,
-                                  const System& sys) const {
-  // The rows are whitened to σ = pixel_sigma, so the point's own covariance is σ² (H_fᵀH_f)⁻¹.
-  const Mat3 info = sys.H_f.transpose() * sys.H_f;
-  const Eigen::SelfAdjointEigenSolver<Mat3> es(info);
-  const double lo = es.eigenvalues()(0);
-  if (!(lo > 0.0)) return false;
-  const Clone* last = state.clone_at(track.times.back());
-  if (!last) return false;
-  const CameraPose pose = camera_pose(last->R_GtoI, last->p_IinG, state.R_ItoC(), state.p_IinC());
-  const double range = (sys.p_FinG - pose.p_CinG).norm();
-  return options_.pixel_sigma / std::sqrt(lo) <= options_.slam_max_relative_sigma * range;
+bool PointUpdater::well_constrained(const State& state, const FeatureTrack& track) const {
+  if (options_.slam_max_relative_sigma <= 0.0) return true;
+  const std::vector<TriangulationView> views = track_views(state, track, nullptr, nullptr);
+  if (static_cast<int>(views.size()) < options_.min_track_length) return false;
+  const double focal = state.camera().fx;
+  const auto f = triangulate(views, focal, options_.triangulation);
+  if (!f) return false;
+  const auto sigma = point_sigma(views, *f, focal, options_.triangulation);
+  const double range = (*f - views.back().p_CinG).norm();
+  return sigma && *sigma <= options_.slam_max_relative_sigma * range;
 }
 
 void PointUpdater::promote(State& state, const std::vector<FeatureId>& ids, PointUpdateStats& s) {
@@ -402,10 +415,6 @@ void PointUpdater::promote(State& state, const std::vector<FeatureId>& ids, Poin
     System sys;
     PointUpdateStats scratch;  // a failed promotion is not an MSCKF failure
     if (!linearize_track(state, *db_.find(id), sys, scratch)) {
-      ++s.slam_add_failed;
-      continue;
-    }
-    if (options_.slam_max_relative_sigma > 0.0 && !well_localized(state, *db_.find(id), sys)) {
       ++s.slam_add_failed;
       continue;
     }

@@ -58,32 +58,47 @@ std::optional<Vec3> triangulate_linear(const std::vector<TriangulationView>& vie
   return Vec3(AtA.ldlt().solve(Atb));
 }
 
-std::optional<Vec3> refine_point(const std::vector<TriangulationView>& views, const Vec3& p_FinG,
-                                 double focal_px, const TriangulationOptions& o) {
+namespace {
+
+/// Gauss-Newton normal equations JᵀJ, Jᵀr at f: whitened reprojection errors (normalized
+/// coordinates, σ = pixel_sigma / focal_px) plus the depth errors of views with depth. False if f
+/// is behind a camera (the linearization is useless there).
+bool normal_equations(const std::vector<TriangulationView>& views, const Vec3& f, double focal_px,
+                      const TriangulationOptions& o, Mat3& JtJ, Vec3& Jtr) {
   PGDVIO_ASSERT(focal_px > 0.0 && o.pixel_sigma > 0.0);
   const double inv_sigma_uv = focal_px / o.pixel_sigma;
+  JtJ.setZero();
+  Jtr.setZero();
+  for (const TriangulationView& v : views) {
+    const Vec3 p_C = v.R_GtoC * (f - v.p_CinG);
+    if (p_C.z() <= 0.0) return false;
+    const double iz = 1.0 / p_C.z();
+    Eigen::Matrix<double, 2, 3> d_uv;
+    d_uv << iz, 0.0, -p_C.x() * iz * iz, 0.0, iz, -p_C.y() * iz * iz;
+    const Eigen::Matrix<double, 2, 3> J = inv_sigma_uv * d_uv * v.R_GtoC;
+    const Eigen::Vector2d r = inv_sigma_uv * (v.uv_norm - Eigen::Vector2d(p_C.x(), p_C.y()) * iz);
+    JtJ += J.transpose() * J;
+    Jtr += J.transpose() * r;
+    if (uses_depth(v, o)) {
+      // Depth residual, whitened by the range-dependent depth noise.
+      const double s = o.depth_sigma_base + o.depth_sigma_quadratic * v.depth * v.depth;
+      const Eigen::RowVector3d Jz = v.R_GtoC.row(2) / s;
+      JtJ += Jz.transpose() * Jz;
+      Jtr += Jz.transpose() * ((v.depth - p_C.z()) / s);
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<Vec3> refine_point(const std::vector<TriangulationView>& views, const Vec3& p_FinG,
+                                 double focal_px, const TriangulationOptions& o) {
   Vec3 f = p_FinG;
   for (int it = 0; it < o.max_iterations; ++it) {
-    Mat3 JtJ = Mat3::Zero();
-    Vec3 Jtr = Vec3::Zero();
-    for (const TriangulationView& v : views) {
-      const Vec3 p_C = v.R_GtoC * (f - v.p_CinG);
-      if (p_C.z() <= 0.0) return std::nullopt;  // behind a camera: the linearization is useless
-      const double iz = 1.0 / p_C.z();
-      Eigen::Matrix<double, 2, 3> d_uv;
-      d_uv << iz, 0.0, -p_C.x() * iz * iz, 0.0, iz, -p_C.y() * iz * iz;
-      const Eigen::Matrix<double, 2, 3> J = inv_sigma_uv * d_uv * v.R_GtoC;
-      const Eigen::Vector2d r = inv_sigma_uv * (v.uv_norm - Eigen::Vector2d(p_C.x(), p_C.y()) * iz);
-      JtJ += J.transpose() * J;
-      Jtr += J.transpose() * r;
-      if (uses_depth(v, o)) {
-        // Depth residual, whitened by the range-dependent depth noise.
-        const double s = o.depth_sigma_base + o.depth_sigma_quadratic * v.depth * v.depth;
-        const Eigen::RowVector3d Jz = v.R_GtoC.row(2) / s;
-        JtJ += Jz.transpose() * Jz;
-        Jtr += Jz.transpose() * ((v.depth - p_C.z()) / s);
-      }
-    }
+    Mat3 JtJ;
+    Vec3 Jtr;
+    if (!normal_equations(views, f, focal_px, o, JtJ, Jtr)) return std::nullopt;
     const Eigen::LDLT<Mat3> ldlt(JtJ);
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) return std::nullopt;
     const Vec3 step = ldlt.solve(Jtr);
@@ -91,6 +106,18 @@ std::optional<Vec3> refine_point(const std::vector<TriangulationView>& views, co
     if (step.norm() < o.convergence) break;
   }
   return f;
+}
+
+std::optional<double> point_sigma(const std::vector<TriangulationView>& views, const Vec3& p_FinG,
+                                  double focal_px, const TriangulationOptions& o) {
+  Mat3 JtJ;
+  Vec3 Jtr;
+  if (!normal_equations(views, p_FinG, focal_px, o, JtJ, Jtr)) return std::nullopt;
+  // The whitened information: the covariance is its inverse, and the largest std is
+  // 1 / sqrt(its smallest eigenvalue) — the direction along the rays for a short baseline.
+  const double lo = Eigen::SelfAdjointEigenSolver<Mat3>(JtJ, Eigen::EigenvaluesOnly).eigenvalues()(0);
+  if (!(lo > 0.0)) return std::nullopt;
+  return 1.0 / std::sqrt(lo);
 }
 
 std::optional<Vec3> triangulate(const std::vector<TriangulationView>& views, double focal_px,

@@ -219,6 +219,52 @@ TEST(PointUpdater, OnlineExtrinsicsStillConverge) {
   EXPECT_LT(ext.mean_nees, 12.0);
 }
 
+// Creeping 1 mm per frame, a track without depth has almost no parallax (a point 3-6 m away is
+// triangulated, but only to about its own range): it must stay an MSCKF track (used when its
+// oldest clone leaves), never a SLAM point; with depth the same tracks are promoted.
+TEST(PointUpdater, PromotesOnlyWellConstrainedTracks) {
+  for (const bool with_depth : {false, true}) {
+    std::mt19937 rng(5);
+    const Scene s = make_scene(rng);
+    StateOptions so;
+    so.estimate_extrinsics = so.estimate_time_offset = false;
+    State state(so, s.calib);
+    ImuState imu;
+    imu.R_GtoI = s.R_GtoI[0];
+    imu.p_IinG = s.p_IinG[0];
+    state.set_imu(imu);
+    state.set_imu_covariance(Mat15(1e-6 * Mat15::Identity()));
+    PointUpdaterOptions po;
+    po.triangulation.use_depth = with_depth;
+    PointUpdater updater(po);
+    int not_constrained = 0, added = 0, candidates = 0;
+    for (int k = 0; k < 3 * kWindow; ++k) {
+      Scene moved = s;
+      moved.p_IinG[0] += Vec3(1e-3 * k, 0.0, 0.0);
+      imu.p_IinG = moved.p_IinG[0];
+      state.set_imu(imu);
+      FrameObservations obs = observe(moved, 0, rng, with_depth);
+      obs.t = static_cast<Timestamp>(k) * 100'000'000;
+      state.clone(obs.t);
+      std::optional<Timestamp> marg;
+      if (static_cast<int>(state.clones().size()) > kWindow) marg = state.oldest_clone();
+      const PointUpdateStats st = updater.update(state, obs, marg);
+      if (marg) state.marginalize_clone(*marg);
+      not_constrained += st.slam_not_constrained;
+      added += st.slam_added;
+      candidates += st.msckf_candidates;
+    }
+    if (with_depth) {
+      EXPECT_EQ(added, po.max_slam_points);
+    } else {
+      EXPECT_EQ(added, 0);
+      EXPECT_TRUE(updater.slam_ids().empty());
+      EXPECT_GT(not_constrained, 0);
+      EXPECT_GT(candidates, 0);  // the long tracks reached the MSCKF when their clone left
+    }
+  }
+}
+
 TEST(PointUpdater, IsDeterministic) {
   const RunResult a = run(4, true, true, true), b = run(4, true, true, true);
   EXPECT_EQ(a.rms_pos, b.rms_pos);

@@ -89,6 +89,34 @@ TEST(Triangulation, TinyBaselineWithoutDepthIsRejected) {
   EXPECT_LT((*p - f).norm(), 1e-9);
 }
 
+// Two views at x = ±b/2 looking along z at a point at range d: the information of the whitened
+// reprojection errors along z is (f/σ)² b² / (2 d⁴) (smaller than across the ray), so the
+// largest std is √2 d² σ / (f b); a depth view adds 1/s² along z.
+TEST(Triangulation, PointSigmaMatchesTheTwoViewGeometry) {
+  const double d = 4.0, b = 0.1;
+  TriangulationOptions o;
+  o.pixel_sigma = 0.7;
+  std::vector<TriangulationView> views(2);
+  views[0].p_CinG = Vec3(-0.5 * b, 0.0, 0.0);
+  views[1].p_CinG = Vec3(0.5 * b, 0.0, 0.0);
+  const Vec3 f(0.0, 0.0, d);
+  for (auto& v : views) v.uv_norm = (f - v.p_CinG).head<2>() / d;
+  const double expected = std::sqrt(2.0) * d * d * o.pixel_sigma / (kFocal * b);
+  const auto s = point_sigma(views, f, kFocal, o);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(*s, expected, 1e-9 * expected);
+  views[0].depth = d;
+  const double sz = o.depth_sigma_base + o.depth_sigma_quadratic * d * d;
+  const double info_z = 1.0 / (expected * expected) + 1.0 / (sz * sz);
+  const auto s_depth = point_sigma(views, f, kFocal, o);
+  ASSERT_TRUE(s_depth.has_value());
+  EXPECT_NEAR(*s_depth, 1.0 / std::sqrt(info_z), 1e-9);
+  // Mono ignores the depth again; a point behind a camera has no sigma.
+  o.use_depth = false;
+  EXPECT_NEAR(*point_sigma(views, f, kFocal, o), expected, 1e-9 * expected);
+  EXPECT_FALSE(point_sigma(views, Vec3(0.0, 0.0, -d), kFocal, o).has_value());
+}
+
 TEST(Triangulation, RejectsPointsBehindOrOutOfRange) {
   TriangulationOptions o;
   o.max_distance = 2.0;

@@ -39,14 +39,15 @@ struct PointUpdaterOptions {
   /// only sets the linearization point: on the simulator that is hardly better than mono, while
   /// the depth rows cut the position error 3-8x (tests/points/test_point_updater_sim.cpp).
   bool depth_measurements = true;
-  /// If > 0, a track is promoted only if its measurements alone place the point to within this
-  /// fraction of its range (largest std of σ²(H_fᵀH_f)⁻¹ over the distance): a point without depth
-  /// seen with little parallax (e.g. while standing still) is nearly unconstrained along its ray,
-  /// and SLAM updates linearized there turn the filter overconfident (20-seed NEES, office
-  /// features: position 4.73 / orientation 6.63 at 0, 1.11 / 0.33 at 0.05;
-  /// tests/estimator/test_nees_pipeline.cpp). Off by default: on the rendered office run it
-  /// doubles the ATE (0.011 m -> 0.018-0.028 m for 0.05-0.5). Unitless; 0 = off.
-  double slam_max_relative_sigma = 0.0;
+  /// A track is promoted only if its own views place the point to within this fraction of its
+  /// range (largest std of the triangulation, point_sigma, over the distance to the newest
+  /// view); the others stay MSCKF tracks. A point seen without depth and with little parallax
+  /// (standing still; any mono track at first) is nearly unconstrained along its ray: linearized
+  /// there, the SLAM updates made the filter overconfident (20-seed office NEES at the
+  /// simulator's noise, position / orientation: 4.6 / 57 without the check, 3.8 / 2.3 with it;
+  /// tests/estimator/test_nees_pipeline.cpp). 0.05 is about a range of 50 baselines at 1 px
+  /// over a 500 px focal length; the NEES hardly changes over 0.02-0.2. Unitless; 0 = off.
+  double slam_max_relative_sigma = 0.05;
 
   template <class V>
   void visit(V& v) {
@@ -76,6 +77,7 @@ struct PointUpdateStats {
   int slam_rejected = 0;          ///< SLAM observations that failed the gate
   int slam_added = 0;             ///< tracks promoted to SLAM points
   int slam_add_failed = 0;        ///< promotions refused (triangulation or gate)
+  int slam_not_constrained = 0;   ///< candidates left to the MSCKF: too little parallax, no depth
   int slam_lost = 0;              ///< SLAM points marginalized because their track ended
   int rows = 0;                   ///< measurement rows in the EKF updates after compression
   // Thread CPU time of each step, ms (stage_clock.hpp).
@@ -111,8 +113,12 @@ class PointUpdater {
   bool linearize_track(const State& state, const FeatureTrack& track, System& out,
                        PointUpdateStats& s) const;
   bool gate(const State& state, const System& sys);
-  /// Whether the track's own measurements pin the point down (slam_max_relative_sigma).
-  bool well_localized(const State& state, const FeatureTrack& track, const System& sys) const;
+  /// Whether the track's own views pin the point down (slam_max_relative_sigma).
+  bool well_constrained(const State& state, const FeatureTrack& track) const;
+  /// The track's views at clones of the window (with those clones and pixels when asked).
+  std::vector<TriangulationView> track_views(const State& state, const FeatureTrack& track,
+                                             std::vector<const Clone*>* clones,
+                                             std::vector<Vec2>* pixels) const;
   bool use_depth_rows() const { return options_.depth_measurements && options_.triangulation.use_depth; }
   void add_depth_row(const State& state, const Clone& clone, const Vec3& p_FinG, double depth,
                      int row, int clone_col, int calib_col, System& sys) const;

@@ -58,6 +58,14 @@ std::optional<Eigen::Vector3d> refine_point(const std::vector<TriangulationView>
                                             const Eigen::Vector3d& p_FinG, double focal_px,
                                             const TriangulationOptions& options);
 
+/// The largest standard deviation of the point triangulated from `views` at `p_FinG` (m): from
+/// the information of the same whitened reprojection and depth errors refine_point minimizes,
+/// the poses taken as exact. Large along the rays when the baseline is short and depth is
+/// missing. nullopt if the point is behind a camera or unconstrained in some direction.
+std::optional<double> point_sigma(const std::vector<TriangulationView>& views,
+                                  const Eigen::Vector3d& p_FinG, double focal_px,
+                                  const TriangulationOptions& options);
+
 /// Linear solve, refinement and the checks (depth range in every view, reprojection error).
 std::optional<Eigen::Vector3d> triangulate(const std::vector<TriangulationView>& views,
                                            double focal_px, const TriangulationOptions& options);
