@@ -1,14 +1,24 @@
 // Consistency of the real point pipeline: the State, the Propagator and the PointUpdater (MSCKF +
-// SLAM, depth-fused triangulation) on the simulator's feature-level measurements of the office
-// scene (noisy IMU, pixels and depth). 20 seeds; the filter starts at the true state when the
-// drive begins. The target is an average NEES of position and orientation in [1.5, 6] (3 is
-// ideal). Measured here (5 s runs, slam_max_relative_sigma 0.05): position 1.26, orientation 0.30.
-// The filter is conservative (pixel_sigma 1 px against the simulator's 0.5 px, a depth model
-// above the simulator's), so the lower bound is not met yet and only the overconfidence bound
-// (<= 6) is asserted. Without the check (the default), points promoted
-// without parallax while standing still made it overconfident (6.5 s runs: position 4.73,
-// orientation 6.63; now 1.11, 0.33).
+// SLAM, depth-fused triangulation, default promotion policy) on the simulator's feature-level
+// measurements of the office scene (noisy IMU, pixels and depth). 20 seeds, 5 s each: the filter
+// starts at 2.5 s, half a second before the drive, and the NEES is averaged from 3.5 s on.
+//
+// Monte-Carlo procedure: each run draws its initial error from the prior it gives the filter
+// (seeded), so the error and the covariance agree from the start, also in the directions no
+// measurement reaches (yaw, position). The filter's noise is the simulator's: pixel σ 0.5 px
+// (FeatureOptions::pixel_sigma), IMU densities from the true calibration, and the depth model
+// σ = a + b z² fitted to the simulator's axial noise 0.0012 + 0.0019 (z − 0.4)² m (Nguyen 2012,
+// sim/depth_noise.hpp; up to 40% above it at 1 m, within 4% from 4 to 6 m), the grazing-angle
+// term and the 1 mm quantization left out. The defaults stay tuned for real sensors.
+//
+// The target is an average NEES of position and orientation in [1.5, 6] (3 is ideal). Measured
+// here: position 3.84, orientation 2.33. Without the promotion check (slam_max_relative_sigma 0),
+// tracks seen without depth and parallax while standing still became SLAM points linearized far
+// from their true place: position 4.59, orientation 57.4.
 #include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <random>
 
 #include "pgdvio/imu/propagator.hpp"
 #include "pgdvio/points/point_updater.hpp"
@@ -24,6 +34,16 @@ struct Nees {
   int n = 0;
 };
 
+// The simulator's measurement noise (header comment); everything else is the default.
+PointUpdaterOptions filter_options() {
+  PointUpdaterOptions u;
+  u.pixel_sigma = sim::FeatureOptions{}.pixel_sigma;
+  u.triangulation.pixel_sigma = u.pixel_sigma;
+  u.triangulation.depth_sigma_base = 0.001;
+  u.triangulation.depth_sigma_quadratic = 0.0016;
+  return u;
+}
+
 Nees run_seed(std::int64_t seed) {
   sim::SimulationOverrides o;
   o.seed = seed;
@@ -36,17 +56,19 @@ Nees run_seed(std::int64_t seed) {
   State state(sopt, calib);
   Propagator prop(calib.imu, calib.gravity);
   for (const ImuSample& s : simulation.imu()) prop.feed(s);
-  PointUpdaterOptions uopt;
-  uopt.slam_max_relative_sigma = 0.05;  // promote only well-localized points (see the header)
+  const PointUpdaterOptions uopt = filter_options();
   PointUpdater updater{uopt};
   const int max_clones = 11;
+  const double t_start = 2.5;  // s; the drive starts at 3 s
   Nees out;
   bool started = false;
+  std::mt19937_64 rng(static_cast<std::uint64_t>(seed) * 7919u + 1u);
+  std::normal_distribution<double> n01(0.0, 1.0);
   for (std::size_t k = 0; k < feats.frame_count(); ++k) {
     const sim::FeatureFrame f = feats.frame(k);
     const sim::ImuStateGt& gt = f.imu_state;
     if (!started) {
-      if (ns_to_seconds(f.t_capture) < 2.5) continue;  // the drive starts at 3 s
+      if (ns_to_seconds(f.t_capture) < t_start) continue;
       ImuState x0;
       x0.t = f.t_capture;
       x0.R_GtoI = gt.R_ItoG.transpose();
@@ -54,10 +76,14 @@ Nees run_seed(std::int64_t seed) {
       x0.v_IinG = gt.v_IinG;
       x0.bg = gt.bg;
       x0.ba = gt.ba;
-      state.set_imu(x0);
       Vec15 sig;
       sig << Vec3::Constant(1e-3), Vec3::Constant(1e-3), Vec3::Constant(1e-2), Vec3::Constant(1e-3),
           Vec3::Constant(1e-2);
+      // The initial error is a draw from the prior (header comment).
+      Vec15 dx;
+      for (int i = 0; i < 15; ++i) dx(i) = sig(i) * n01(rng);
+      x0 = retract(x0, dx);
+      state.set_imu(x0);
       state.set_imu_covariance(sig.cwiseAbs2().asDiagonal());
       started = true;
     }
@@ -79,7 +105,7 @@ Nees run_seed(std::int64_t seed) {
     truth.p_IinG = gt.p_IinG;
     const Vec15 e = local(state.imu(), truth);
     const MatX& P = state.covariance();
-    if (ns_to_seconds(f.t_capture) < 3.5) continue;  // the first second of the drive: prior-dominated
+    if (ns_to_seconds(f.t_capture) < t_start + 1.0) continue;  // the first second: prior-dominated
     const Vec3 eo = e.segment<3>(0), ep = e.segment<3>(3);
     out.ori += eo.dot(P.block<3, 3>(0, 0).ldlt().solve(eo));
     out.pos += ep.dot(P.block<3, 3>(3, 3).ldlt().solve(ep));
@@ -100,7 +126,9 @@ TEST(PipelineConsistency, AverageNeesOverTwentySeeds) {
   }
   std::printf("PointUpdater on simulated office features, 20 seeds, %d samples: NEES position %.3f, "
               "orientation %.3f\n", n, pos / n, ori / n);
+  EXPECT_GE(pos / n, 1.5);
   EXPECT_LE(pos / n, 6.0);
+  EXPECT_GE(ori / n, 1.5);
   EXPECT_LE(ori / n, 6.0);
 }
 
