@@ -267,9 +267,32 @@ PointUpdateStats PointUpdater::update(State& state, const FrameObservations& fra
     marginalize_lost_slam(state, frame, s);
   }
 
+  std::vector<FeatureId> msckf, promote_ids;
+  {
+    const ScopedCpuTimer timer(s.promotion_ms);  // the promotion checks run here
+    choose_tracks(state, frame, marginalizing, msckf, promote_ids, s);
+  }
+  // Tracks left over by the cap stay for a later frame, unless they are already lost.
+  double t0 = thread_cpu_ms();
+  for (FeatureId id : msckf_update(state, msckf, s)) db_.erase(id);
+  for (FeatureId id : db_.lost_at(frame.t))
+    if (!slam_.count(id)) db_.erase(id);
+  s.msckf_ms = thread_cpu_ms() - t0;
+  t0 = thread_cpu_ms();
+  slam_update(state, frame, s);
+  s.slam_ms += thread_cpu_ms() - t0;
+  t0 = thread_cpu_ms();
+  promote(state, promote_ids, s);
+  s.promotion_ms += thread_cpu_ms() - t0;
+  return s;
+}
+
+void PointUpdater::choose_tracks(const State& state, const FrameObservations& frame,
+                                 std::optional<Timestamp> marginalizing,
+                                 std::vector<FeatureId>& msckf, std::vector<FeatureId>& promote_ids,
+                                 PointUpdateStats& s) const {
   // MSCKF: lost tracks, and live tracks about to lose their oldest clone unless they qualify as
   // SLAM points; SLAM candidates: live tracks spanning slam_track_length clones.
-  std::vector<FeatureId> msckf, promote_ids;
   std::vector<std::pair<int, FeatureId>> promotable;
   for (const auto& [id, track] : db_.tracks()) {
     if (slam_.count(id)) continue;
@@ -296,19 +319,6 @@ PointUpdateStats PointUpdater::update(State& state, const FrameObservations& fra
       if (marginalizing && track.times.front() <= *marginalizing) msckf.push_back(id);
     }
   }
-  // Tracks left over by the cap stay for a later frame, unless they are already lost.
-  double t0 = thread_cpu_ms();
-  for (FeatureId id : msckf_update(state, msckf, s)) db_.erase(id);
-  for (FeatureId id : db_.lost_at(frame.t))
-    if (!slam_.count(id)) db_.erase(id);
-  s.msckf_ms = thread_cpu_ms() - t0;
-  t0 = thread_cpu_ms();
-  slam_update(state, frame, s);
-  s.slam_ms += thread_cpu_ms() - t0;
-  t0 = thread_cpu_ms();
-  promote(state, promote_ids, s);
-  s.promotion_ms = thread_cpu_ms() - t0;
-  return s;
 }
 
 void PointUpdater::marginalize_lost_slam(State& state, const FrameObservations& frame,

@@ -83,7 +83,7 @@ struct PointUpdateStats {
   // Thread CPU time of each step, ms (stage_clock.hpp).
   double msckf_ms = 0.0;          ///< MSCKF: linearize, project, gate, update
   double slam_ms = 0.0;           ///< SLAM point updates, and marginalizing lost SLAM points
-  double promotion_ms = 0.0;      ///< adding SLAM points to the state
+  double promotion_ms = 0.0;      ///< choosing and adding SLAM points to the state
 };
 
 class PointUpdater {
@@ -105,6 +105,10 @@ class PointUpdater {
  private:
   struct System;
   void marginalize_lost_slam(State& state, const FrameObservations& frame, PointUpdateStats& s);
+  /// Splits the non-SLAM tracks into this frame's MSCKF features and SLAM promotions.
+  void choose_tracks(const State& state, const FrameObservations& frame,
+                     std::optional<Timestamp> marginalizing, std::vector<FeatureId>& msckf,
+                     std::vector<FeatureId>& promote_ids, PointUpdateStats& s) const;
   /// Returns the ids it linearized (used or rejected); the others were left for later.
   std::vector<FeatureId> msckf_update(State& state, const std::vector<FeatureId>& ids,
                                       PointUpdateStats& s);
