@@ -10,7 +10,7 @@ target_compile_definitions(bench_points PRIVATE PGDVIO_SHARED_DATA="${PGDVIO_SHA
 
 # Simulator rendering speed (src/sim).
 add_executable(bench_sim sim_render.cpp)
-target_link_libraries(bench_sim PRIVATE pgdvio::sim benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
+target_link_libraries(bench_sim PRIVATE pgdvio::sim opencv_imgcodecs benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
 target_compile_definitions(bench_sim PRIVATE PGDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Estimator per-frame cost and the filter core (src/estimator, src/state, src/imu).
