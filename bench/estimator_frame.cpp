@@ -11,6 +11,7 @@
 #include <opencv2/core/utility.hpp>
 #include <random>
 
+#include "pgdvio/core/assert.hpp"
 #include "pgdvio/estimator/estimator.hpp"
 #include "pgdvio/imu/propagator.hpp"
 #include "pgdvio/sim/simulation.hpp"
@@ -30,7 +31,9 @@ const Recording& office() {
   static const Recording rec = [] {
     Recording r;
     sim::SimulationOverrides o;
-    o.duration = 9.0;
+    // 9 s by default; PGDVIO_BENCH_DURATION (s) for a longer look at rare slow frames.
+    const char* d = std::getenv("PGDVIO_BENCH_DURATION");
+    o.duration = d ? std::atof(d) : 9.0;
     const sim::Simulation s(sim::load_scene(std::string(PGDVIO_SOURCE_DIR) + "/scenes/office.yaml"), o);
     sim::SimulatedSource src(s);
     r.calib = src.calibration();
@@ -72,12 +75,15 @@ void write_frames(const std::vector<FrameTimings>& frames, const std::string& mo
 
 // One core: OpenCV's parallel loops (KLT, pyramids) run on the calling thread, so the thread CPU
 // time is the whole cost of a frame. Wall time also counts waiting for a core on a busy machine;
-// CPU time does not, so both are reported.
+// CPU time does not, but on this shared machine it still picks up rare inflated frames (a frame
+// of 0.2 ms work measured at 60 ms). The input and the estimator are deterministic, so every
+// iteration does the same work per frame: the per-frame minimum over the iterations ("best") is
+// the cost without such interference.
 void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode) {
   const Recording& rec = office();
   const int cv_threads = cv::getNumThreads();
   cv::setNumThreads(1);
-  std::vector<double> wall, cpu;
+  std::vector<double> wall, cpu, best;
   std::vector<FrameTimings> frames;
   for (auto _ : st) {
     EstimatorOptions opt;
@@ -89,9 +95,12 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode) {
       benchmark::DoNotOptimize(est.process(e));
       if (est.stats().frames_processed > before) frames.push_back(est.timings().last);
     }
-    for (const FrameTimings& t : frames) {
-      wall.push_back(t.total);
-      cpu.push_back(t.cpu_total);
+    if (best.empty()) best.assign(frames.size(), 1e300);
+    PGDVIO_ASSERT(best.size() == frames.size());
+    for (size_t i = 0; i < frames.size(); ++i) {
+      wall.push_back(frames[i].total);
+      cpu.push_back(frames[i].cpu_total);
+      best[i] = std::min(best[i], frames[i].cpu_total);
     }
   }
   cv::setNumThreads(cv_threads);
@@ -101,11 +110,13 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode) {
   st.counters["frame_ms_p99"] = quantile(wall, 0.99);
   st.counters["cpu_ms_mean"] = mean(cpu);
   st.counters["cpu_ms_p99"] = quantile(cpu, 0.99);
-  st.counters["cpu_ms_max"] = cpu.empty() ? 0.0 : *std::max_element(cpu.begin(), cpu.end());
-  st.counters["frames"] = static_cast<double>(wall.size()) / static_cast<double>(st.iterations());
+  st.counters["best_cpu_ms_mean"] = mean(best);
+  st.counters["best_cpu_ms_p99"] = quantile(best, 0.99);
+  st.counters["best_cpu_ms_max"] = best.empty() ? 0.0 : *std::max_element(best.begin(), best.end());
+  st.counters["frames"] = static_cast<double>(best.size());
 }
-BENCHMARK_CAPTURE(BM_EstimatorPerFrame, points, std::string("points"))->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK_CAPTURE(BM_EstimatorPerFrame, mono, std::string("mono"))->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_CAPTURE(BM_EstimatorPerFrame, points, std::string("points"))->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_EstimatorPerFrame, mono, std::string("mono"))->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_PropagateOneFrameInterval(benchmark::State& st) {
   Propagator p(ImuNoise{}, 9.81);
