@@ -14,7 +14,6 @@ namespace {
 
 constexpr int kImuDim = ImuState::kErrorSize;
 
-void symmetrize(MatX& P) { P = 0.5 * (P + P.transpose()).eval(); }
 
 /// The active variables of a compact Jacobian and the matching columns of H.
 struct ActiveJacobian {
@@ -218,11 +217,14 @@ void State::update(const std::vector<const Variable*>& vars, const MatX& H, cons
   S = 0.5 * (S + S.transpose()).eval();
   const Eigen::LLT<MatX> llt(S);
   PGDVIO_ASSERT(llt.info() == Eigen::Success);
-  // K = P Hᵀ S⁻¹; P ← P − K S Kᵀ = P − K (P Hᵀ)ᵀ.
-  const MatX Kt = llt.solve(PHt_.transpose());
-  const VecX dx = Kt.transpose() * r;
-  P_.noalias() -= Kt.transpose() * PHt_.transpose();
-  symmetrize(P_);
+  // With S = L Lᵀ and W = P Hᵀ L⁻ᵀ: K = W L⁻¹, δx = W (L⁻¹ r) and P ← P − K S Kᵀ = P − W Wᵀ.
+  // The downdate is a symmetric rank-m update: only the lower triangle is computed (half the
+  // flops of the full product over the whole covariance), then mirrored, so P stays exactly
+  // symmetric.
+  const MatX Wt = llt.matrixL().solve(PHt_.transpose());
+  const VecX dx = Wt.transpose() * llt.matrixL().solve(r);
+  P_.selfadjointView<Eigen::Lower>().rankUpdate(Wt.transpose(), -1.0);
+  P_.triangularView<Eigen::StrictlyUpper>() = P_.transpose();
   apply_correction(dx);
 }
 
