@@ -272,11 +272,12 @@ PointUpdateStats PointUpdater::update(State& state, const FrameObservations& fra
     const ScopedCpuTimer timer(s.promotion_ms);  // the promotion checks run here
     choose_tracks(state, frame, marginalizing, msckf, promote_ids, s);
   }
-  // Tracks left over by the cap stay for a later frame, unless they are already lost.
+  // Tracks left over by the cap stay for a later frame, lost ones too: their observations on the
+  // window's clones still hold information, so a frame where many tracks end at once spreads
+  // them over the next frames instead of dropping the rest. A leftover track shrinks as its
+  // clones leave the window and is erased once it is too short to use.
   double t0 = thread_cpu_ms();
   for (FeatureId id : msckf_update(state, msckf, s)) db_.erase(id);
-  for (FeatureId id : db_.lost_at(frame.t))
-    if (!slam_.count(id)) db_.erase(id);
   s.msckf_ms = thread_cpu_ms() - t0;
   t0 = thread_cpu_ms();
   slam_update(state, frame, s);
