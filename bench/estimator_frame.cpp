@@ -1,8 +1,8 @@
 // Per-frame cost of the estimator (tracking + propagation + update + marginalization) at 640x480
 // on rendered office frames, and micro-benchmarks of the filter core (IMU propagation over one
 // 30 Hz frame interval, one EKF update of typical size). Issue target: <= 8 ms mean, p99 <= 20 ms
-// per frame on one core. With PGDVIO_BENCH_FRAMES=DIR the per-frame stage CPU times of the last
-// repetition go to DIR/frames_<mode>.csv (to find the slow frames and what makes them slow).
+// per frame on one core. With PGDVIO_BENCH_FRAMES=DIR the per-frame stage CPU times (of each
+// frame's best iteration) go to DIR/frames_<mode>.csv (to find the slow frames and what makes them slow).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -57,7 +57,8 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
-/// Every processed frame's timings, in order; optionally written as CSV (PGDVIO_BENCH_FRAMES).
+/// Every processed frame's timings (of its best iteration), in order, as CSV if PGDVIO_BENCH_FRAMES
+/// names a folder.
 void write_frames(const std::vector<FrameTimings>& frames, const std::string& mode) {
   const char* dir = std::getenv("PGDVIO_BENCH_FRAMES");
   if (!dir) return;
@@ -84,7 +85,7 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode) {
   const int cv_threads = cv::getNumThreads();
   cv::setNumThreads(1);
   std::vector<double> wall, cpu, best;
-  std::vector<FrameTimings> frames;
+  std::vector<FrameTimings> frames, best_frames;
   for (auto _ : st) {
     EstimatorOptions opt;
     opt.mode = mode;
@@ -95,16 +96,17 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode) {
       benchmark::DoNotOptimize(est.process(e));
       if (est.stats().frames_processed > before) frames.push_back(est.timings().last);
     }
-    if (best.empty()) best.assign(frames.size(), 1e300);
-    PGDVIO_ASSERT(best.size() == frames.size());
+    if (best_frames.empty()) best_frames = frames;
+    PGDVIO_ASSERT(best_frames.size() == frames.size());
     for (size_t i = 0; i < frames.size(); ++i) {
       wall.push_back(frames[i].total);
       cpu.push_back(frames[i].cpu_total);
-      best[i] = std::min(best[i], frames[i].cpu_total);
+      if (frames[i].cpu_total < best_frames[i].cpu_total) best_frames[i] = frames[i];
     }
   }
   cv::setNumThreads(cv_threads);
-  write_frames(frames, mode);
+  for (const FrameTimings& t : best_frames) best.push_back(t.cpu_total);
+  write_frames(best_frames, mode);
   st.counters["frame_ms_mean"] = mean(wall);
   st.counters["frame_ms_p50"] = quantile(wall, 0.5);
   st.counters["frame_ms_p99"] = quantile(wall, 0.99);

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <algorithm>
+#include <cmath>
 #include <boost/math/distributions/chi_squared.hpp>
 
 #include "pgdvio/core/assert.hpp"
@@ -60,15 +61,39 @@ void nullspace_project(MatX& H_x, MatX& H_f, VecX& r) {
   H_f.resize(0, 3);
 }
 
-/// Measurement compression: with more rows than columns, H = Q [R1; 0] and only R1, Q1ᵀ r carry
-/// information; the noise stays σ² I.
+/// Measurement compression: with n ~ N(0, σ² I) the EKF update of r ≈ H δx + n depends on H and r
+/// only through HᵀH and Hᵀr (K r = P (HᵀH P + σ² I)⁻¹ Hᵀ r, and likewise the covariance), so any
+/// H', r' with H'ᵀH' = HᵀH and H'ᵀr' = Hᵀr and at most as many rows as columns give the same
+/// update, as the QR form R1, Q1ᵀ r does. Forming HᵀH takes half the flops of a Householder QR of
+/// the tall stack, at better speed per flop (the largest cost of a frame where many tracks end).
+/// With the pivoted factorization Π HᵀH Πᵀ = L D Lᵀ: H' = D^½ Lᵀ Π, r' = D^-½ L⁻¹ Π Hᵀ r. Pivots at
+/// round-off level (directions no row sees, e.g. the global position and yaw of every clone at
+/// once) carry no information and are dropped.
 void compress(MatX& H, VecX& r) {
   if (H.rows() <= H.cols()) return;
+  constexpr double kRelativePivot = 1e-12;  // pivots below this fraction of the largest: none
   const Eigen::Index n = H.cols();
-  const Eigen::HouseholderQR<MatX> qr(H);
-  r.applyOnTheLeft(qr.householderQ().adjoint());
-  r = r.head(n).eval();
-  H = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
+  MatX M = MatX::Zero(n, n);
+  M.selfadjointView<Eigen::Lower>().rankUpdate(H.transpose());
+  const VecX b = H.transpose() * r;
+  const Eigen::LDLT<MatX, Eigen::Lower> ldlt(M);
+  VecX y = ldlt.transpositionsP() * b;
+  ldlt.matrixL().solveInPlace(y);
+  const MatX PtL = ldlt.transpositionsP().transpose() * MatX(ldlt.matrixL());  // Πᵀ L
+  const VecX& d = ldlt.vectorD();
+  const double cutoff = kRelativePivot * d.maxCoeff();
+  Eigen::Index rows = 0;
+  for (Eigen::Index i = 0; i < n; ++i) rows += d(i) > cutoff;
+  H.resize(rows, n);
+  r.resize(rows);
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!(d(i) > cutoff)) continue;
+    const double s = std::sqrt(d(i));
+    H.row(k) = s * PtL.col(i).transpose();
+    r(k) = y(i) / s;
+    ++k;
+  }
 }
 
 /// Stacks several systems into one over the union of their variables.
