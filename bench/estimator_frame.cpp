@@ -80,10 +80,10 @@ void write_frames(const std::vector<FrameTimings>& frames, const std::string& mo
 // of 0.2 ms work measured at 60 ms). The input and the estimator are deterministic, so every
 // iteration does the same work per frame: the per-frame minimum over the iterations ("best") is
 // the cost without such interference.
-void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode) {
+void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode, bool one_core) {
   const Recording& rec = office();
   const int cv_threads = cv::getNumThreads();
-  cv::setNumThreads(1);
+  if (one_core) cv::setNumThreads(1);
   std::vector<double> wall, cpu, best;
   std::vector<FrameTimings> frames, best_frames;
   for (auto _ : st) {
@@ -106,7 +106,7 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode) {
   }
   cv::setNumThreads(cv_threads);
   for (const FrameTimings& t : best_frames) best.push_back(t.cpu_total);
-  write_frames(best_frames, mode);
+  write_frames(best_frames, one_core ? mode : mode + "_opencv_threads");
   st.counters["frame_ms_mean"] = mean(wall);
   st.counters["frame_ms_p50"] = quantile(wall, 0.5);
   st.counters["frame_ms_p99"] = quantile(wall, 0.99);
@@ -117,8 +117,13 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode) {
   st.counters["best_cpu_ms_max"] = best.empty() ? 0.0 : *std::max_element(best.begin(), best.end());
   st.counters["frames"] = static_cast<double>(best.size());
 }
-BENCHMARK_CAPTURE(BM_EstimatorPerFrame, points, std::string("points"))->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_EstimatorPerFrame, mono, std::string("mono"))->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_EstimatorPerFrame, points, std::string("points"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_EstimatorPerFrame, mono, std::string("mono"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
+// As `pgdvio run` does by default: OpenCV's own worker threads (their CPU time is not in the
+// thread-CPU counters), so only the wall times compare; on a loaded machine its parallel KLT waits
+// for a second core.
+BENCHMARK_CAPTURE(BM_EstimatorPerFrame, points_opencv_threads, std::string("points"), false)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_EstimatorPerFrame, mono_opencv_threads, std::string("mono"), false)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_PropagateOneFrameInterval(benchmark::State& st) {
   Propagator p(ImuNoise{}, 9.81);
