@@ -63,13 +63,13 @@ void PointTracker::track_existing(const std::vector<cv::Mat>& pyramid, TrackerSt
                               options_.klt_iterations, options_.klt_epsilon);
   double t0 = thread_cpu_ms();
   std::vector<uchar> fwd_ok, bwd_ok;
-  std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid, prev_pts, cur_pts, fwd_ok, err, window,
+  // No per-point patch error: nothing uses it, and OpenCV then skips computing it.
+  cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid, prev_pts, cur_pts, fwd_ok, cv::noArray(), window,
                            options_.klt_levels, term);
   // Backward pass from the forward result, started there (no prior): a correct track returns to
   // where it started; a wrong one usually does not.
   std::vector<cv::Point2f> back_pts;
-  cv::calcOpticalFlowPyrLK(pyramid, prev_pyramid_, cur_pts, back_pts, bwd_ok, err, window,
+  cv::calcOpticalFlowPyrLK(pyramid, prev_pyramid_, cur_pts, back_pts, bwd_ok, cv::noArray(), window,
                            options_.klt_levels, term);
   stats.klt_ms = thread_cpu_ms() - t0;
   std::vector<cv::Point2f> kept_prev;
