@@ -437,6 +437,11 @@ bool PointUpdater::well_constrained(const State& state, const FeatureTrack& trac
   if (options_.slam_max_relative_sigma <= 0.0) return true;
   const std::vector<TriangulationView> views = track_views(state, track, nullptr, nullptr);
   if (static_cast<int>(views.size()) < options_.min_track_length) return false;
+  // With depth rows, every update measures the point's depth again: its linearization stays
+  // good. Without, only the parallax of its own views places it along its ray.
+  if (use_depth_rows())
+    for (const TriangulationView& v : views)
+      if (v.depth > 0.0) return true;
   const double focal = state.camera().fx;
   const auto f = triangulate(views, focal, options_.triangulation);
   if (!f) return false;

@@ -39,15 +39,19 @@ struct PointUpdaterOptions {
   /// only sets the linearization point: on the simulator that is hardly better than mono, while
   /// the depth rows cut the position error 3-8x (tests/points/test_point_updater_sim.cpp).
   bool depth_measurements = true;
-  /// A track is promoted only if its own views place the point to within this fraction of its
-  /// range (largest std of the triangulation, point_sigma, over the distance to the newest
-  /// view); the others stay MSCKF tracks. A point seen without depth and with little parallax
-  /// (standing still; any mono track at first) is nearly unconstrained along its ray: linearized
-  /// there, the SLAM updates made the filter overconfident (20-seed office NEES at the
-  /// simulator's noise, position / orientation: 4.6 / 57 without the check, 3.8 / 2.3 with it;
-  /// tests/estimator/test_nees_pipeline.cpp). 0.05 is about a range of 50 baselines at 1 px
-  /// over a 500 px focal length; the NEES hardly changes over 0.02-0.2. Unitless; 0 = off.
-  double slam_max_relative_sigma = 0.05;
+  /// A track without a valid depth (with depth rows on, a depth makes a track well constrained:
+  /// every update measures it again) is promoted only if the parallax of its own views places
+  /// the point to within this fraction of its range (largest std of the triangulation,
+  /// point_sigma, over the distance to the newest view); the others stay MSCKF tracks. A point
+  /// seen with little parallax (standing still; any mono track at first) is nearly unconstrained
+  /// along its ray, and SLAM updates linearized there made the filter overconfident: 20-seed
+  /// office NEES at the simulator's noise, position / orientation 4.6 / 57 without the check,
+  /// 3.8 / 2.3 with it (tests/estimator/test_nees_pipeline.cpp). In mono a loose bound lets
+  /// the points' depth errors feed spurious scale information while driving at constant
+  /// velocity: the corridor-loop speed decayed and the filter diverged at a turn (ATE 9.2 m at
+  /// 0.05, 0.53 m at 0.01). 0.01 is a range of about 100 baselines at 0.5 px over a 400 px focal
+  /// length. Unitless; 0 = off.
+  double slam_max_relative_sigma = 0.01;
 
   template <class V>
   void visit(V& v) {
@@ -62,7 +66,7 @@ struct PointUpdaterOptions {
     v("slam_track_length", slam_track_length, "clones a track must span to be promoted, count");
     v("depth_measurements", depth_measurements, "use valid depth as a measurement row too");
     v("slam_max_relative_sigma", slam_max_relative_sigma,
-      "largest point std over range for a SLAM promotion (0 = off), unitless");
+      "largest std over range of a track without depth to be promoted (0 = off), unitless");
   }
 };
 
