@@ -434,7 +434,9 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
 }
 
 bool PointUpdater::well_constrained(const State& state, const FeatureTrack& track) const {
-  if (options_.slam_max_relative_sigma <= 0.0) return true;
+  const double bound = options_.triangulation.use_depth ? options_.slam_max_relative_sigma
+                                                        : options_.mono_slam_max_relative_sigma;
+  if (bound <= 0.0) return true;
   const std::vector<TriangulationView> views = track_views(state, track, nullptr, nullptr);
   if (static_cast<int>(views.size()) < options_.min_track_length) return false;
   // With depth rows, every update measures the point's depth again: its linearization stays
@@ -447,7 +449,7 @@ bool PointUpdater::well_constrained(const State& state, const FeatureTrack& trac
   if (!f) return false;
   const auto sigma = point_sigma(views, *f, focal, options_.triangulation);
   const double range = (*f - views.back().p_CinG).norm();
-  return sigma && *sigma <= options_.slam_max_relative_sigma * range;
+  return sigma && *sigma <= bound * range;
 }
 
 void PointUpdater::promote(State& state, const std::vector<FeatureId>& ids, PointUpdateStats& s) {

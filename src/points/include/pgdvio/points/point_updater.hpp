@@ -43,15 +43,20 @@ struct PointUpdaterOptions {
   /// every update measures it again) is promoted only if the parallax of its own views places
   /// the point to within this fraction of its range (largest std of the triangulation,
   /// point_sigma, over the distance to the newest view); the others stay MSCKF tracks. A point
-  /// seen with little parallax (standing still; any mono track at first) is nearly unconstrained
-  /// along its ray, and SLAM updates linearized there made the filter overconfident: 20-seed
-  /// office NEES at the simulator's noise, position / orientation 4.6 / 57 without the check,
-  /// 3.8 / 2.3 with it (tests/estimator/test_nees_pipeline.cpp). In mono a loose bound lets
-  /// the points' depth errors feed spurious scale information while driving at constant
-  /// velocity: the corridor-loop speed decayed and the filter diverged at a turn (ATE 9.2 m at
-  /// 0.05, 0.53 m at 0.01). 0.01 is a range of about 100 baselines at 0.5 px over a 400 px focal
-  /// length. Unitless; 0 = off.
-  double slam_max_relative_sigma = 0.01;
+  /// seen with little parallax (standing still) is nearly unconstrained along its ray, and SLAM
+  /// updates linearized there made the filter overconfident: 20-seed office NEES at the
+  /// simulator's noise, position / orientation 4.6 / 57 without the check, 3.8 / 2.3 with it
+  /// (tests/estimator/test_nees_pipeline.cpp). 0.05 is a range of about 50 baselines at 1 px
+  /// over a 500 px focal length. Unitless; 0 = off.
+  double slam_max_relative_sigma = 0.05;
+  /// The same bound when the triangulation uses no depth at all (mono). There the scale rests on
+  /// the points' parallax alone, and while driving at constant velocity their depth errors fed
+  /// spurious scale information at 0.05: the corridor-loop speed decayed to a third with a
+  /// covariance of a few mm/s and the filter diverged at the first turn (ATE 9.2 m; 0.53 m at
+  /// 0.01). With depth the scale is measured, and 0.01 would drop the far points of a long
+  /// corridor that help (points-mode corridor-loop ATE 0.29 m at 0.05, 0.51 m at 0.01).
+  /// Unitless; 0 = off.
+  double mono_slam_max_relative_sigma = 0.01;
 
   template <class V>
   void visit(V& v) {
@@ -67,6 +72,8 @@ struct PointUpdaterOptions {
     v("depth_measurements", depth_measurements, "use valid depth as a measurement row too");
     v("slam_max_relative_sigma", slam_max_relative_sigma,
       "largest std over range of a track without depth to be promoted (0 = off), unitless");
+    v("mono_slam_max_relative_sigma", mono_slam_max_relative_sigma,
+      "the same without depth in triangulation (mono) (0 = off), unitless");
   }
 };
 
@@ -121,7 +128,8 @@ class PointUpdater {
   bool linearize_track(const State& state, const FeatureTrack& track, System& out,
                        PointUpdateStats& s) const;
   bool gate(const State& state, const System& sys);
-  /// Whether the track's own views pin the point down (slam_max_relative_sigma).
+  /// Whether the track's own views pin the point down (slam_max_relative_sigma, or
+  /// mono_slam_max_relative_sigma without depth in triangulation).
   bool well_constrained(const State& state, const FeatureTrack& track) const;
   /// The track's views at clones of the window (with those clones and pixels when asked).
   std::vector<TriangulationView> track_views(const State& state, const FeatureTrack& track,
