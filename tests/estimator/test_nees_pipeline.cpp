@@ -12,7 +12,7 @@
 // term and the 1 mm quantization left out. The defaults stay tuned for real sensors.
 //
 // The target is an average NEES of position and orientation in [1.5, 6] (3 is ideal). Measured
-// here: position 3.84, orientation 2.33. Without the promotion check (slam_max_relative_sigma 0),
+// here: position 3.85, orientation 2.33. Without the promotion check (slam_max_relative_sigma 0),
 // tracks seen without depth and parallax while standing still became SLAM points linearized far
 // from their true place: position 4.59, orientation 57.4.
 #include <gtest/gtest.h>
