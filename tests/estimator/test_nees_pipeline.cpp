@@ -15,10 +15,16 @@
 // here: position 3.85, orientation 2.33. Without the promotion check (slam_max_relative_sigma 0),
 // tracks seen without depth and parallax while standing still became SLAM points linearized far
 // from their true place: position 4.59, orientation 57.4.
+//
+// The mono filter (no depth anywhere) on the corridor-loop, a long drive at constant velocity
+// where the scale rests on parallax alone, is held to the same bounds (2 seeds, 30 s): measured
+// 3.06 / 3.48. With the 5% promotion bound of the depth modes instead of mono's 1%, the points'
+// depth errors fed it spurious scale information: 23.2 / 15.8.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 #include <random>
+#include <string>
 
 #include "pgdvio/imu/propagator.hpp"
 #include "pgdvio/points/point_updater.hpp"
@@ -34,9 +40,16 @@ struct Nees {
   int n = 0;
 };
 
+struct Run {
+  std::string scene;  ///< file under scenes/
+  double duration = 5.0;  ///< s of simulated data
+  bool mono = false;      ///< no depth in the measurements nor the triangulation
+};
+
 // The simulator's measurement noise (header comment); everything else is the default.
-PointUpdaterOptions filter_options() {
+PointUpdaterOptions filter_options(bool mono) {
   PointUpdaterOptions u;
+  u.triangulation.use_depth = !mono;
   u.pixel_sigma = sim::FeatureOptions{}.pixel_sigma;
   u.triangulation.pixel_sigma = u.pixel_sigma;
   u.triangulation.depth_sigma_base = 0.001;
@@ -44,11 +57,12 @@ PointUpdaterOptions filter_options() {
   return u;
 }
 
-Nees run_seed(std::int64_t seed) {
+Nees run_seed(const Run& run, std::int64_t seed) {
   sim::SimulationOverrides o;
   o.seed = seed;
-  o.duration = 5.0;
-  const sim::Simulation simulation(sim::load_scene(std::string(PGDVIO_SOURCE_DIR) + "/scenes/office.yaml"), o);
+  o.duration = run.duration;
+  const sim::Simulation simulation(
+      sim::load_scene(std::string(PGDVIO_SOURCE_DIR) + "/scenes/" + run.scene), o);
   const sim::FeatureSimulator feats(simulation);
   const SensorCalibration& calib = simulation.true_calibration();
   StateOptions sopt;
@@ -56,7 +70,7 @@ Nees run_seed(std::int64_t seed) {
   State state(sopt, calib);
   Propagator prop(calib.imu, calib.gravity);
   for (const ImuSample& s : simulation.imu()) prop.feed(s);
-  const PointUpdaterOptions uopt = filter_options();
+  const PointUpdaterOptions uopt = filter_options(run.mono);
   PointUpdater updater{uopt};
   const int max_clones = 11;
   const double t_start = 2.5;  // s; the drive starts at 3 s
@@ -95,7 +109,8 @@ Nees run_seed(std::int64_t seed) {
     FrameObservations obs;
     obs.t = f.t;
     for (const sim::PointMeasurement& m : f.points)
-      obs.points.push_back({static_cast<FeatureId>(m.id), m.pixel, calib.camera.undistort(m.pixel), m.depth});
+      obs.points.push_back({static_cast<FeatureId>(m.id), m.pixel, calib.camera.undistort(m.pixel),
+                            run.mono ? 0.0 : m.depth});
     std::optional<Timestamp> leaving;
     if (static_cast<int>(state.clones().size()) > max_clones) leaving = state.oldest_clone();
     updater.update(state, obs, leaving);
@@ -114,22 +129,39 @@ Nees run_seed(std::int64_t seed) {
   return out;
 }
 
-TEST(PipelineConsistency, AverageNeesOverTwentySeeds) {
-  double pos = 0.0, ori = 0.0;
-  int n = 0;
-  for (int s = 0; s < 20; ++s) {
-    const Nees r = run_seed(100 + s);
-    ASSERT_GT(r.n, 0);
-    pos += r.pos;
-    ori += r.ori;
-    n += r.n;
+Nees average(const Run& run, int seeds) {
+  Nees sum;
+  for (int s = 0; s < seeds; ++s) {
+    const Nees r = run_seed(run, 100 + s);
+    EXPECT_GT(r.n, 0);
+    sum.pos += r.pos;
+    sum.ori += r.ori;
+    sum.n += r.n;
   }
-  std::printf("PointUpdater on simulated office features, 20 seeds, %d samples: NEES position %.3f, "
-              "orientation %.3f\n", n, pos / n, ori / n);
-  EXPECT_GE(pos / n, 1.5);
-  EXPECT_LE(pos / n, 6.0);
-  EXPECT_GE(ori / n, 1.5);
-  EXPECT_LE(ori / n, 6.0);
+  if (sum.n > 0) {
+    sum.pos /= sum.n;
+    sum.ori /= sum.n;
+  }
+  std::printf("%s %s features, %d seeds, %.0f s, %d samples: NEES position %.3f, orientation %.3f\n",
+              run.mono ? "mono" : "depth", run.scene.c_str(), seeds, run.duration, sum.n, sum.pos,
+              sum.ori);
+  return sum;
+}
+
+TEST(PipelineConsistency, AverageNeesOverTwentySeeds) {
+  const Nees r = average({"office.yaml", 5.0, false}, 20);
+  EXPECT_GE(r.pos, 1.5);
+  EXPECT_LE(r.pos, 6.0);
+  EXPECT_GE(r.ori, 1.5);
+  EXPECT_LE(r.ori, 6.0);
+}
+
+TEST(PipelineConsistency, MonoKeepsItsScaleOnALongConstantVelocityDrive) {
+  const Nees r = average({"corridor-loop.yaml", 30.0, true}, 2);
+  EXPECT_GE(r.pos, 1.5);
+  EXPECT_LE(r.pos, 6.0);
+  EXPECT_GE(r.ori, 1.5);
+  EXPECT_LE(r.ori, 6.0);
 }
 
 }  // namespace
