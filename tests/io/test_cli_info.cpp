@@ -1,5 +1,6 @@
 // Runs the built `pgdvio info`: the stream summary of a folder it writes, and bad input as one
-// line naming the file and line with exit code 2.
+// line naming the file and line with exit code 2. Also `pgdvio config`, which prints the options
+// `run` would use.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -19,11 +20,11 @@ struct RunResult {
   std::string err;
 };
 
-RunResult run_info(const std::string& args) {
+RunResult run_cli(const std::string& subcommand, const std::string& args) {
   const TempDir tmp;
   const std::string err_file = tmp.path() + "/err.txt";
-  const std::string cmd =
-      std::string(PGDVIO_BINARY_DIR) + "/src/app/pgdvio info " + args + " 2>" + err_file;
+  const std::string cmd = std::string(PGDVIO_BINARY_DIR) + "/src/app/pgdvio " + subcommand + " " +
+                          args + " 2>" + err_file;
   RunResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -35,6 +36,8 @@ RunResult run_info(const std::string& args) {
   r.err.assign(std::istreambuf_iterator<char>(in), {});
   return r;
 }
+
+RunResult run_info(const std::string& args) { return run_cli("info", args); }
 
 TEST(CliInfo, SummarizesACidSimsFolder) {
   const TempDir dir;
@@ -67,6 +70,36 @@ TEST(CliInfo, BadInputIsOneLineAndExitCode2) {
 
   r = run_info("--dataset " + dir.path() + " --frobnicate");
   EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+// With no file: the defaults, every section and the estimator's options resolved.
+TEST(CliConfig, PrintsTheDefaultsOfEverySection) {
+  const RunResult r = run_cli("config", "");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* key : {"\ndataset:\n", "\nsensors:\n", "\nbag:\n", "\nestimator:\n  mode: \"points\"",
+                          "\n  points:\n", "\n    pixel_sigma: 1.0  # ", "\n    slam_max_relative_sigma: 0.05  # "})
+    EXPECT_NE(("\n" + r.out).find(key), std::string::npos) << key << " not in\n" << r.out;
+}
+
+// A file's values appear, and the printed configuration reads back to itself.
+TEST(CliConfig, ShowsAFilesValuesAndReadsBack) {
+  const TempDir dir;
+  const std::string in = dir.file("in.yaml", "estimator:\n  points:\n    pixel_sigma: 2.5\n");
+  const RunResult a = run_cli("config", "--config " + in);
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_NE(a.out.find("\n    pixel_sigma: 2.5  # "), std::string::npos) << a.out;
+  const RunResult b = run_cli("config", "--config " + dir.file("out.yaml", a.out));
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(b.out, a.out);
+}
+
+TEST(CliConfig, UnknownEstimatorKeyIsOneLineAndExitCode2) {
+  const TempDir dir;
+  const std::string in = dir.file("in.yaml", "estimator:\n  points:\n    pixel_sigmaa: 2.5\n");
+  const RunResult r = run_cli("config", "--config " + in);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("estimator.points.pixel_sigmaa"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
