@@ -148,20 +148,20 @@ Nees average(const Run& run, int seeds) {
   return sum;
 }
 
-TEST(PipelineConsistency, AverageNeesOverTwentySeeds) {
-  const Nees r = average({"office.yaml", 5.0, false}, 20);
+/// Average NEES of position and of orientation each in [1.5, 6] (3 is ideal).
+void expect_consistent(const Nees& r) {
   EXPECT_GE(r.pos, 1.5);
   EXPECT_LE(r.pos, 6.0);
   EXPECT_GE(r.ori, 1.5);
   EXPECT_LE(r.ori, 6.0);
 }
 
+TEST(PipelineConsistency, AverageNeesOverTwentySeeds) {
+  expect_consistent(average({"office.yaml", 5.0, false}, 20));
+}
+
 TEST(PipelineConsistency, MonoKeepsItsScaleOnALongConstantVelocityDrive) {
-  const Nees r = average({"corridor-loop.yaml", 30.0, true}, 2);
-  EXPECT_GE(r.pos, 1.5);
-  EXPECT_LE(r.pos, 6.0);
-  EXPECT_GE(r.ori, 1.5);
-  EXPECT_LE(r.ori, 6.0);
+  expect_consistent(average({"corridor-loop.yaml", 30.0, true}, 2));
 }
 
 }  // namespace

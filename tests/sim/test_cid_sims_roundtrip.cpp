@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -15,18 +16,26 @@
 namespace pgdvio::sim {
 namespace {
 
-TEST(CidSimsRoundTrip, ReaderSeesWhatTheSimulatorWrote) {
-  Scene scene = parse_scene(testing::room_yaml("wheeled", "sensors: {camera: {distortion: true}, calibration: {perturb_rotation_deg: 0.5}}\n"), "room.yaml");
+/// Half a second of the test room with `sensors` overrides, at width x height.
+Simulation room(const std::string& sensors, int width, int height) {
   SimulationOverrides o;
-  o.width = 160;
-  o.height = 120;
+  o.width = width;
+  o.height = height;
   o.duration = 0.5;
-  const Simulation sim(scene, o);
-  const auto dir = std::filesystem::path(PGDVIO_BINARY_DIR) / "test_sim_out" / "roundtrip";
+  return Simulation(parse_scene(testing::room_yaml("wheeled", "sensors: " + sensors + "\n"), "room.yaml"), o);
+}
+
+/// Writes `sim` into a fresh folder `name` under the build tree and returns its path.
+std::string write_fresh(const Simulation& sim, const std::string& name) {
+  const auto dir = std::filesystem::path(PGDVIO_BINARY_DIR) / "test_sim_out" / name;
   std::filesystem::remove_all(dir);
   write_cid_sims(sim, dir.string());
+  return dir.string();
+}
 
-  const auto src = open_dataset(dir.string(), Config{});
+TEST(CidSimsRoundTrip, ReaderSeesWhatTheSimulatorWrote) {
+  const Simulation sim = room("{camera: {distortion: true}, calibration: {perturb_rotation_deg: 0.5}}", 160, 120);
+  const auto src = open_dataset(write_fresh(sim, "roundtrip"), Config{});
   const SensorCalibration& c = src->calibration();
   const SensorCalibration& w = sim.written_calibration();
   EXPECT_NEAR(c.camera.fx, w.camera.fx, 1e-9);
@@ -72,17 +81,9 @@ std::vector<std::pair<bool, Timestamp>> event_order(DatasetSource& src) {
 TEST(CidSimsRoundTrip, InProcessSourceOrdersEventsLikeTheFolderReader) {
   // The written time offset is 12 ms off the true one (more than two IMU periods): a reader
   // can only interleave by the written one, and the in-process source must do the same.
-  Scene scene = parse_scene(testing::room_yaml("wheeled", "sensors: {calibration: {perturb_time_offset: 0.012}}\n"), "room.yaml");
-  SimulationOverrides o;
-  o.width = 64;
-  o.height = 48;
-  o.duration = 0.5;
-  const Simulation sim(scene, o);
+  const Simulation sim = room("{calibration: {perturb_time_offset: 0.012}}", 64, 48);
   ASSERT_NE(sim.written_calibration().time_offset, sim.true_calibration().time_offset);
-  const auto dir = std::filesystem::path(PGDVIO_BINARY_DIR) / "test_sim_out" / "order";
-  std::filesystem::remove_all(dir);
-  write_cid_sims(sim, dir.string());
-  const auto folder = open_dataset(dir.string(), Config{});
+  const auto folder = open_dataset(write_fresh(sim, "order"), Config{});
   SimulatedSource direct(sim);
   const auto read = event_order(*folder), produced = event_order(direct);
   ASSERT_EQ(read.size(), sim.frame_count() + sim.imu().size());
