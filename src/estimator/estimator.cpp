@@ -29,6 +29,7 @@ Estimator::Estimator(const EstimatorOptions& options, const SensorCalibration& c
       updater_(nullptr) {
   PGDVIO_ASSERT(options_.max_clones >= 2);
   options_.points.triangulation.use_depth = options_.use_depth();
+  if (!options_.use_depth()) options_.state.first_estimate_jacobians = options_.mono_first_estimate_jacobians;
   updater_ = std::make_unique<PointUpdater>(options_.points);
 }
 

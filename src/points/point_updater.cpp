@@ -20,6 +20,7 @@ struct PointUpdater::System {
   MatX H_f;
   VecX r;
   Vec3 p_FinG = Vec3::Zero();
+  Vec3 p_FinG_lin = Vec3::Zero();  ///< the point the Jacobians were evaluated at
 };
 
 namespace {
@@ -183,13 +184,16 @@ bool PointUpdater::gate(const State& state, const System& sys) {
 std::vector<TriangulationView> PointUpdater::track_views(const State& state,
                                                          const FeatureTrack& track,
                                                          std::vector<const Clone*>* clones,
-                                                         std::vector<Vec2>* pixels) const {
+                                                         std::vector<Vec2>* pixels,
+                                                         bool at_linearization) const {
   std::vector<TriangulationView> views;
   const CameraModel& cam = state.camera();
   for (size_t i = 0; i < track.size(); ++i) {
     const Clone* c = state.clone_at(track.times[i]);
     if (!c) continue;
-    const CameraPose pose = camera_pose(c->R_GtoI, c->p_IinG, state.R_ItoC(), state.p_IinC());
+    const CameraPose pose = at_linearization
+                                ? camera_pose(c->R_GtoI_lin, c->p_IinG_lin, state.R_ItoC(), state.p_IinC())
+                                : camera_pose(c->R_GtoI, c->p_IinG, state.R_ItoC(), state.p_IinC());
     const PointObservation& o = track.observations[i];
     // Undistort with the current intrinsics: they may have been refined since tracking.
     views.push_back({pose.R_GtoC, pose.p_CinG, cam.undistort(o.pixel), o.depth});
@@ -215,6 +219,20 @@ bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track
     return false;
   }
   sys.p_FinG = *f;
+  // The Jacobians are evaluated at the clones' linearization poses (first estimates) with the
+  // point triangulated from those same poses: one consistent configuration, whose rows see
+  // nothing of a global yaw or translation. The residual uses the current poses and point. (With
+  // the point triangulated from the current poses instead, the mixed configuration gave the
+  // depth-mode NEES test 5.3 instead of 3.4 for position.)
+  std::optional<Vec3> f_lin = f;
+  if (state.options().first_estimate_jacobians) {
+    f_lin = triangulate(track_views(state, track, nullptr, nullptr, true), cam.fx, options_.triangulation);
+    if (!f_lin) {
+      ++s.msckf_no_triangulation;
+      return false;
+    }
+  }
+  sys.p_FinG_lin = *f_lin;
   sys.vars.clear();
   for (const Clone* c : clones) sys.vars.push_back(&c->var);
   const std::vector<const Variable*> calib = camera_vars(state);
@@ -231,10 +249,13 @@ bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track
   sys.H_f.resize(rows, 3);
   sys.r.resize(rows);
   for (int k = 0; k < m; ++k) {
+    // Residual at the current estimate, Jacobians at the linearization point.
     PointProjectionJacobians J;
     const auto z = project_point(clones[k]->R_GtoI, clones[k]->p_IinG, state.R_ItoC(),
-                                 state.p_IinC(), cam, *f, &J);
-    if (!z) {
+                                 state.p_IinC(), cam, *f);
+    const auto z_lin = project_point(clones[k]->R_GtoI_lin, clones[k]->p_IinG_lin, state.R_ItoC(),
+                                     state.p_IinC(), cam, *f_lin, &J);
+    if (!z || !z_lin) {
       ++s.msckf_no_triangulation;
       return false;
     }
@@ -244,21 +265,21 @@ bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track
   }
   for (size_t i = 0; i < depth_views.size(); ++i) {
     const int k = depth_views[i];
-    add_depth_row(state, *clones[k], *f, views[k].depth, 2 * m + static_cast<int>(i), 6 * k,
+    add_depth_row(state, *clones[k], *f, *f_lin, views[k].depth, 2 * m + static_cast<int>(i), 6 * k,
                   6 * m, sys);
   }
   return true;
 }
 
 void PointUpdater::add_depth_row(const State& state, const Clone& clone, const Vec3& p_FinG,
-                                 double depth, int row, int clone_col, int calib_col,
-                                 System& sys) const {
+                                 const Vec3& p_FinG_lin, double depth, int row, int clone_col,
+                                 int calib_col, System& sys) const {
   // Whitened so that every row of the system has the pixel noise σ².
   const TriangulationOptions& t = options_.triangulation;
   const double w = options_.pixel_sigma / (t.depth_sigma_base + t.depth_sigma_quadratic * depth * depth);
   PointDepthJacobians J;
-  const double z = predict_depth(clone.R_GtoI, clone.p_IinG, state.R_ItoC(), state.p_IinC(),
-                                 p_FinG, &J);
+  const double z = predict_depth(clone.R_GtoI, clone.p_IinG, state.R_ItoC(), state.p_IinC(), p_FinG);
+  predict_depth(clone.R_GtoI_lin, clone.p_IinG_lin, state.R_ItoC(), state.p_IinC(), p_FinG_lin, &J);
   sys.r(row) = w * (depth - z);
   sys.H_x.block<1, 6>(row, clone_col) = w * J.d_pose;
   int c = calib_col;
@@ -407,8 +428,10 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
     for (const Variable* v : sys.vars) cols += v->size;
     PointProjectionJacobians J;
     const auto z = project_point(clone->R_GtoI, clone->p_IinG, state.R_ItoC(), state.p_IinC(),
-                                 state.camera(), p->p_FinG, &J);
-    if (!z) {
+                                 state.camera(), p->p_FinG);
+    const auto z_lin = project_point(clone->R_GtoI_lin, clone->p_IinG_lin, state.R_ItoC(),
+                                     state.p_IinC(), state.camera(), p->p_FinG_lin, &J);
+    if (!z || !z_lin) {
       ++s.slam_rejected;
       continue;
     }
@@ -420,7 +443,7 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
     sys.r.head<2>() = o.pixel - *z;
     if (depth_row) {
       sys.H_f.resize(3, 3);
-      add_depth_row(state, *clone, p->p_FinG, o.depth, 2, 0, 6, sys);
+      add_depth_row(state, *clone, p->p_FinG, p->p_FinG_lin, o.depth, 2, 0, 6, sys);
       sys.H_x.bottomRightCorner<1, 3>() = sys.H_f.row(2);
     }
     if (!gate(state, sys)) {
@@ -466,7 +489,7 @@ void PointUpdater::promote(State& state, const std::vector<FeatureId>& ids, Poin
     const int dof = static_cast<int>(sys.r.size()) - 3;
     const double multiplier = dof > 0 ? chi2_threshold(dof) / State::chi2_quantile95(dof) : 1.0;
     const UpdateResult res = state.add_point(static_cast<long>(id), sys.p_FinG, sys.vars, sys.H_x,
-                                             sys.H_f, sys.r, sigma2, multiplier);
+                                             sys.H_f, sys.r, sigma2, multiplier, sys.p_FinG_lin);
     if (!res.accepted) {
       ++s.slam_add_failed;
       continue;

@@ -148,7 +148,18 @@ std::vector<Variable*> State::all_vars() {
   return out;
 }
 
-void State::propagate(const ImuState& imu_new, const Mat15& Phi, const Mat15& Q) {
+Mat15 fej_transition(const ImuState& lin, const ImuState& cur) {
+  Mat15 M = Mat15::Identity();
+  const Mat3 R_ItoG_lin = lin.R_GtoI.transpose();
+  M.block<3, 3>(ImuState::kTheta, ImuState::kTheta) = cur.R_GtoI * R_ItoG_lin;
+  M.block<3, 3>(ImuState::kPos, ImuState::kTheta) = -skew(cur.p_IinG - lin.p_IinG) * R_ItoG_lin;
+  M.block<3, 3>(ImuState::kVel, ImuState::kTheta) = -skew(cur.v_IinG - lin.v_IinG) * R_ItoG_lin;
+  return M;
+}
+
+void State::propagate(const ImuState& imu_new, const Mat15& Phi_cur, const Mat15& Q) {
+  // Without FEJ imu_lin_ is the current state and M = I.
+  const Mat15 Phi = options_.first_estimate_jacobians ? Mat15(Phi_cur * fej_transition(imu_lin_, imu_)) : Phi_cur;
   const int n = dim();
   const int rest = n - kImuDim;
   // Only the IMU block moves; every other block is constant over the interval.
@@ -160,7 +171,7 @@ void State::propagate(const ImuState& imu_new, const Mat15& Phi, const Mat15& Q)
   }
   const Mat15 blk = P_.topLeftCorner(kImuDim, kImuDim);
   P_.topLeftCorner(kImuDim, kImuDim) = 0.5 * (blk + blk.transpose());
-  imu_ = imu_new;
+  imu_ = imu_lin_ = imu_new;
 }
 
 const Clone& State::clone(Timestamp t_cam, const std::optional<Vec6>& d_pose_d_td) {
@@ -183,6 +194,9 @@ const Clone& State::clone(Timestamp t_cam, const std::optional<Vec6>& d_pose_d_t
   c.t = t_cam;
   c.R_GtoI = imu_.R_GtoI;
   c.p_IinG = imu_.p_IinG;
+  // The IMU's linearization point: its yaw direction is the one the copied covariance carries.
+  c.R_GtoI_lin = imu_lin_.R_GtoI;
+  c.p_IinG_lin = imu_lin_.p_IinG;
   c.var.offset = o;
   return clones_.emplace(t_cam, c).first->second;
 }
@@ -293,24 +307,26 @@ UpdateResult State::add_landmark(Variable& var, Vec3& mean,
 
 UpdateResult State::add_point(long id, const Vec3& p_FinG, const std::vector<const Variable*>& vars,
                               const MatX& H_x, const MatX& H_f, const VecX& r, double sigma2,
-                              double multiplier) {
+                              double multiplier, const std::optional<Vec3>& p_FinG_lin) {
   // In the map (inactive) before the update inside add_landmark, so the correction reaches it.
-  auto [it, ok] = points_.emplace(id, SlamPoint{id, p_FinG, {Variable::Kind::kPoint, 3}});
+  auto [it, ok] = points_.emplace(id, SlamPoint{id, p_FinG, {Variable::Kind::kPoint, 3}, p_FinG_lin.value_or(p_FinG)});
   PGDVIO_ASSERT(ok);
   const UpdateResult res =
       add_landmark(it->second.var, it->second.p_FinG, vars, H_x, H_f, r, sigma2, multiplier);
   if (!res.accepted) points_.erase(it);
+  else if (!options_.first_estimate_jacobians) it->second.p_FinG_lin = it->second.p_FinG;
   return res;
 }
 
 UpdateResult State::add_plane(long id, const Vec3& Pi_G, const std::vector<const Variable*>& vars,
                               const MatX& H_x, const MatX& H_f, const VecX& r, double sigma2,
-                              double multiplier) {
-  auto [it, ok] = planes_.emplace(id, PlaneLandmark{id, Pi_G, {Variable::Kind::kPlane, 3}});
+                              double multiplier, const std::optional<Vec3>& Pi_G_lin) {
+  auto [it, ok] = planes_.emplace(id, PlaneLandmark{id, Pi_G, {Variable::Kind::kPlane, 3}, Pi_G_lin.value_or(Pi_G)});
   PGDVIO_ASSERT(ok);
   const UpdateResult res =
       add_landmark(it->second.var, it->second.Pi_G, vars, H_x, H_f, r, sigma2, multiplier);
   if (!res.accepted) planes_.erase(it);
+  else if (!options_.first_estimate_jacobians) it->second.Pi_G_lin = it->second.Pi_G;
   return res;
 }
 
@@ -363,6 +379,16 @@ void State::apply_correction(const VecX& dx) {
     if (p.var.active()) p.p_FinG += dx.segment<3>(p.var.offset);
   for (auto& [id, p] : planes_)
     if (p.var.active()) p.Pi_G += dx.segment<3>(p.var.offset);
+  if (!options_.first_estimate_jacobians) {
+    // Jacobians at the latest values.
+    imu_lin_ = imu_;
+    for (auto& [t, c] : clones_) {
+      c.R_GtoI_lin = c.R_GtoI;
+      c.p_IinG_lin = c.p_IinG;
+    }
+    for (auto& [id, p] : points_) p.p_FinG_lin = p.p_FinG;
+    for (auto& [id, p] : planes_) p.Pi_G_lin = p.Pi_G;
+  }
 }
 
 double State::chi2_quantile95(int dof) {

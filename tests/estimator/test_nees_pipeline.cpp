@@ -26,6 +26,7 @@
 #include <random>
 #include <string>
 
+#include "pgdvio/estimator/estimator_options.hpp"
 #include "pgdvio/imu/propagator.hpp"
 #include "pgdvio/points/point_updater.hpp"
 #include "pgdvio/sim/features.hpp"
@@ -67,6 +68,10 @@ Nees run_seed(const Run& run, std::int64_t seed) {
   const SensorCalibration& calib = simulation.true_calibration();
   StateOptions sopt;
   sopt.estimate_extrinsics = sopt.estimate_time_offset = sopt.estimate_intrinsics = false;
+  // First-estimate Jacobians as the estimator uses them in each mode.
+  const EstimatorOptions defaults;
+  sopt.first_estimate_jacobians = run.mono ? defaults.mono_first_estimate_jacobians
+                                           : defaults.state.first_estimate_jacobians;
   State state(sopt, calib);
   Propagator prop(calib.imu, calib.gravity);
   for (const ImuSample& s : simulation.imu()) prop.feed(s);

@@ -139,5 +139,102 @@ TEST(PointUpdaterSim, HandheldRoomWithOnlineCalibration) {
   EXPECT_LT(with.nees_theta, 6.0);
 }
 
+
+// The directions no measurement can observe, at the state's linearization points: a rotation of
+// everything about gravity (column 0) and a translation of everything (columns 1-3), as error-state
+// columns (docs/conventions.md: R_ItoG = R̂ Exp(δθ), so a global yaw φ is δθ = R_GtoI e_z φ).
+MatX unobservable_directions(const State& s) {
+  const Vec3 e = Vec3::UnitZ();
+  MatX N = MatX::Zero(s.dim(), 4);
+  auto pose = [&](int offset, const Mat3& R_GtoI, const Vec3& p) {
+    N.block<3, 1>(offset, 0) = R_GtoI * e;
+    N.block<3, 1>(offset + 3, 0) = -skew(p) * e;
+    N.block<3, 3>(offset + 3, 1).setIdentity();
+  };
+  const ImuState& x = s.imu_linearization();
+  pose(s.imu_pose_var().offset, x.R_GtoI, x.p_IinG);
+  N.block<3, 1>(s.imu_vel_var().offset, 0) = -skew(x.v_IinG) * e;
+  for (const auto& [t, c] : s.clones()) pose(c.var.offset, c.R_GtoI_lin, c.p_IinG_lin);
+  for (const auto& [id, p] : s.points()) {
+    N.block<3, 1>(p.var.offset, 0) = -skew(p.p_FinG_lin) * e;
+    N.block<3, 3>(p.var.offset, 1).setIdentity();
+  }
+  return N;
+}
+
+/// Nᵀ P⁻¹ N: what the state knows along the unobservable directions.
+MatX information_along(const State& s, const MatX& N) {
+  return N.transpose() * s.covariance().ldlt().solve(N);
+}
+
+// With first-estimate Jacobians an MSCKF update adds no information along the unobservable
+// directions (HN = 0 at the same N the earlier propagations and updates used); evaluated at the
+// latest estimates, it does. The window is filled on the handheld room, then the IMU is propagated
+// once more (so the covariance is not singular from the newest clone) and every track is used.
+TEST(PointUpdaterSim, FirstEstimateUpdateAddsNoInformationOnYawOrPosition) {
+  sim::SimulationOverrides ov;
+  ov.duration = 4.0;
+  const sim::Simulation simulation(sim::parse_scene(room_scene(), "points_room.yaml"), ov);
+  const sim::FeatureSimulator feats(simulation);
+  const SensorCalibration& calib = simulation.true_calibration();
+  auto information_gain = [&](bool fej) {
+    StateOptions so;
+    so.first_estimate_jacobians = fej;
+    State state(so, calib);
+    const Timestamp t0 = simulation.frame_capture_time(0);
+    const sim::ImuStateGt gt0 = simulation.imu_state_at(t0);
+    ImuState imu;
+    imu.t = t0;
+    imu.R_GtoI = gt0.R_ItoG.transpose();
+    imu.p_IinG = gt0.p_IinG;
+    imu.v_IinG = gt0.v_IinG;
+    state.set_imu(imu);
+    Vec15 sd;
+    sd << Vec3::Constant(1e-2), Vec3::Constant(1e-2), Vec3::Constant(1e-2), Vec3::Constant(1e-3),
+        Vec3::Constant(1e-2);
+    state.set_imu_covariance(sd.array().square().matrix().asDiagonal());
+    Propagator prop(calib.imu, calib.gravity);
+    for (const ImuSample& s : simulation.imu()) prop.feed(s);
+    PointUpdaterOptions po;
+    po.use_slam = false;
+    PointUpdater updater(po);
+    Timestamp t_last = 0;
+    for (std::size_t k = 0; k + 3 < feats.frame_count(); k += 3) {
+      const sim::FeatureFrame f = feats.frame(k);
+      const Timestamp t_imu = f.t + seconds_to_ns(state.time_offset());
+      if (k > 0) {
+        const auto pr = prop.propagate(state.imu(), t_imu);
+        EXPECT_TRUE(pr.has_value());
+        state.propagate(pr->x, pr->Phi, pr->Q);
+      }
+      state.clone(f.t);
+      FrameObservations obs;
+      obs.t = f.t;
+      for (const sim::PointMeasurement& m : f.points)
+        obs.points.push_back({static_cast<FeatureId>(m.id), m.pixel, calib.camera.undistort(m.pixel), m.depth});
+      std::optional<Timestamp> leaving;
+      if (state.clones().size() > 11) leaving = state.oldest_clone();
+      updater.update(state, obs, leaving);
+      if (leaving) state.marginalize_clone(*leaving);
+      t_last = f.t;
+    }
+    const auto pr = prop.propagate(state.imu(), state.imu().t + 33'000'000);
+    EXPECT_TRUE(pr.has_value());
+    state.propagate(pr->x, pr->Phi, pr->Q);
+    const MatX I0 = information_along(state, unobservable_directions(state));
+    FrameObservations none;  // every track ends: all go to the MSCKF update
+    none.t = t_last + 1;
+    const PointUpdateStats st = updater.update(state, none, std::nullopt);
+    EXPECT_GT(st.msckf_used, 20);
+    const MatX I1 = information_along(state, unobservable_directions(state));
+    return (I1 - I0).norm() / I0.norm();
+  };
+  const double with_fej = information_gain(true), without = information_gain(false);
+  std::printf("relative information gained along yaw/position: FEJ %.2e, latest estimates %.2e\n",
+              with_fej, without);
+  EXPECT_LT(with_fej, 1e-6);
+  EXPECT_GT(without, 1e3 * with_fej);  // the check can tell the two apart
+}
+
 }  // namespace
 }  // namespace pgdvio

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
+#include "pgdvio/imu/propagator.hpp"
 #include "pgdvio/state/state.hpp"
 
 namespace pgdvio {
@@ -262,6 +263,85 @@ TEST(State, LongSequenceStaysSymmetricPsd) {
     expect_sym_psd(s.covariance());
   }
   EXPECT_EQ(s.dim(), 15 + 3 + 3 + 1 + 8 + 5 * 6 + 4 * 3);
+}
+
+
+/// Error-state columns of a global rotation about gravity (col 0) and a global translation
+/// (cols 1-3) of the IMU state x (R_ItoG = R̂ Exp(δθ): a yaw φ is δθ = R_GtoI e_z φ).
+Eigen::Matrix<double, 15, 4> imu_unobservable(const ImuState& x) {
+  const Vec3 e = Vec3::UnitZ();
+  Eigen::Matrix<double, 15, 4> N = Eigen::Matrix<double, 15, 4>::Zero();
+  N.block<3, 1>(ImuState::kTheta, 0) = x.R_GtoI * e;
+  N.block<3, 1>(ImuState::kPos, 0) = -skew(x.p_IinG) * e;
+  N.block<3, 1>(ImuState::kVel, 0) = -skew(x.v_IinG) * e;
+  N.block<3, 3>(ImuState::kPos, 1).setIdentity();
+  return N;
+}
+
+// The first-estimate transition Φ M maps the unobservable directions at the first estimate (the
+// state before an update moved it) onto those at the propagated state, for a real RK4 propagation
+// through rotation and acceleration; Φ alone maps those at the updated state.
+TEST(State, FirstEstimateTransitionKeepsTheUnobservableDirections) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  ImuNoise noise;
+  Propagator prop(noise, 9.81);
+  for (int i = 0; i <= 40; ++i) {  // 0.2 s at 200 Hz
+    const double t = 0.005 * i;
+    ImuSample s;
+    s.t = seconds_to_ns(t);
+    s.gyro = Vec3(0.3 * std::sin(3 * t), -0.5, 0.8 * std::cos(2 * t));
+    s.accel = Vec3(0.5 + std::sin(5 * t), -0.3, 9.81 + 0.4 * std::cos(4 * t));
+    prop.feed(s);
+  }
+  ImuState lin;
+  lin.R_GtoI = exp_so3(Vec3(0.3, -1.2, 2.0));
+  lin.p_IinG = Vec3(2.0, -1.0, 0.5);
+  lin.v_IinG = Vec3(0.7, 0.2, -0.1);
+  lin.bg = Vec3(0.01, -0.02, 0.005);
+  lin.ba = Vec3(0.1, 0.0, -0.05);
+  Vec15 dx;  // an update's correction
+  for (int i = 0; i < 15; ++i) dx(i) = 0.02 * n(rng);
+  const ImuState cur = retract(lin, dx);
+  const auto p = prop.propagate(cur, seconds_to_ns(0.2));
+  ASSERT_TRUE(p.has_value());
+  const auto N_new = imu_unobservable(p->x);
+  EXPECT_LT((p->Phi * imu_unobservable(cur) - N_new).norm(), 1e-7 * N_new.norm());
+  const Mat15 Phi_fej = p->Phi * fej_transition(lin, cur);
+  EXPECT_LT((Phi_fej * imu_unobservable(lin) - N_new).norm(), 1e-7 * N_new.norm());
+  // Without the correction the first estimate's directions are not preserved.
+  EXPECT_GT((p->Phi * imu_unobservable(lin) - N_new).norm(), 1e-3 * N_new.norm());
+  // Only the orientation column changes, and with no update in between M is the identity.
+  EXPECT_TRUE(fej_transition(lin, cur).rightCols<12>().isApprox(Mat15::Identity().rightCols<12>()));
+  EXPECT_TRUE(fej_transition(cur, cur).isApprox(Mat15::Identity()));
+}
+
+// State::propagate applies that transition with first-estimate Jacobians and the given Φ without.
+TEST(State, PropagateUsesTheFirstEstimateTransition) {
+  for (bool fej : {true, false}) {
+    StateOptions opt = all_fixed();
+    opt.first_estimate_jacobians = fej;
+    State s(opt, calib());
+    ImuState x0;
+    x0.R_GtoI = exp_so3(Vec3(0.1, 0.2, 0.3));
+    x0.v_IinG = Vec3(1.0, 0.0, 0.0);
+    s.set_imu(x0);
+    std::mt19937 rng(5);
+    s.set_imu_covariance(random_spd(rng, 15, 0.01).topLeftCorner<15, 15>());
+    VecX dx = VecX::Zero(s.dim());
+    dx.head<9>() << 0.01, -0.02, 0.03, 0.1, 0.0, -0.1, 0.05, 0.02, 0.0;
+    s.apply_correction(dx);  // as an update would
+    const ImuState lin = s.imu_linearization(), cur = s.imu();
+    EXPECT_EQ(fej, !lin.R_GtoI.isApprox(cur.R_GtoI));
+    const Mat15 P0 = s.covariance().topLeftCorner<15, 15>();
+    const Mat15 Phi = Mat15::Identity() + 0.1 * random_matrix(rng, 15, 15);
+    ImuState next = cur;
+    next.p_IinG += Vec3(0.1, 0.0, 0.0);
+    s.propagate(next, Phi, Mat15::Zero());
+    const Mat15 F = fej ? Mat15(Phi * fej_transition(lin, cur)) : Phi;
+    EXPECT_LT((s.covariance().topLeftCorner<15, 15>() - F * P0 * F.transpose()).norm(), 1e-12);
+    EXPECT_TRUE(s.imu_linearization().p_IinG.isApprox(next.p_IinG));  // the next first estimate
+  }
 }
 
 }  // namespace

@@ -20,6 +20,11 @@ struct EstimatorOptions {
   DynamicInitOptions init_dynamic; ///< moving-start initializer
   TrackerOptions tracker;          ///< point front end
   PointUpdaterOptions points;      ///< MSCKF / SLAM point updates and their triangulation
+  /// state.first_estimate_jacobians in mono mode. Without depth the scale of the map is itself
+  /// nearly unobservable while the velocity is constant (a robot driving straight); the first
+  /// estimates then disagree in scale with the current ones, and their Jacobians feed the filter
+  /// false scale information: it drifts in scale and diverges on the corridor-loop (README).
+  bool mono_first_estimate_jacobians = false;
 
   /// `points` fuses depth in triangulation (Sec. III-C); `mono` is the same filter without it.
   bool use_depth() const { return mode != "mono"; }
@@ -35,6 +40,8 @@ struct EstimatorOptions {
     v.section("init_dynamic", init_dynamic);
     v.section("tracker", tracker);
     v.section("points", points);
+    v("mono_first_estimate_jacobians", mono_first_estimate_jacobians,
+      "first-estimate Jacobians in mono mode (state.first_estimate_jacobians applies otherwise)");
   }
 };
 

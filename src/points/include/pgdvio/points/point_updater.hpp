@@ -131,13 +131,18 @@ class PointUpdater {
   /// Whether the track's own views pin the point down (slam_max_relative_sigma, or
   /// mono_slam_max_relative_sigma without depth in triangulation).
   bool well_constrained(const State& state, const FeatureTrack& track) const;
-  /// The track's views at clones of the window (with those clones and pixels when asked).
+  /// The track's views at clones of the window (with those clones and pixels when asked), at
+  /// the clones' current poses or, with `at_linearization`, at their linearization poses.
   std::vector<TriangulationView> track_views(const State& state, const FeatureTrack& track,
                                              std::vector<const Clone*>* clones,
-                                             std::vector<Vec2>* pixels) const;
+                                             std::vector<Vec2>* pixels,
+                                             bool at_linearization = false) const;
   bool use_depth_rows() const { return options_.depth_measurements && options_.triangulation.use_depth; }
-  void add_depth_row(const State& state, const Clone& clone, const Vec3& p_FinG, double depth,
-                     int row, int clone_col, int calib_col, System& sys) const;
+  /// The depth row of one view: residual at the current clone pose and point `p_FinG`,
+  /// Jacobians at the clone's linearization point and `p_FinG_lin`.
+  void add_depth_row(const State& state, const Clone& clone, const Vec3& p_FinG,
+                     const Vec3& p_FinG_lin, double depth, int row, int clone_col, int calib_col,
+                     System& sys) const;
 
   PointUpdaterOptions options_;
   FeatureDatabase db_;

@@ -41,6 +41,12 @@ struct StateOptions {
   double sigma_focal = 1.0;           ///< prior std of fx, fy, px
   double sigma_center = 1.0;          ///< prior std of cx, cy, px
   double sigma_distortion = 0.005;    ///< prior std of k1 k2 p1 p2, unitless
+  /// First-estimate Jacobians (FEJ): every Jacobian of the propagation and of the measurements
+  /// is evaluated at the variable's first estimate (the propagated value for the IMU and clones,
+  /// the initial value for landmarks) instead of the latest one. Evaluated at the latest values,
+  /// the linearized system gains information about the global yaw and position, which no
+  /// measurement holds: the filter becomes overconfident in yaw and the gyroscope bias.
+  bool first_estimate_jacobians = true;
 
   template <class V>
   void visit(V& v) {
@@ -53,6 +59,8 @@ struct StateOptions {
     v("sigma_focal", sigma_focal, "prior std of fx, fy, px");
     v("sigma_center", sigma_center, "prior std of cx, cy, px");
     v("sigma_distortion", sigma_distortion, "prior std of distortion coefficients");
+    v("first_estimate_jacobians", first_estimate_jacobians,
+      "evaluate Jacobians at first estimates (FEJ), so global yaw and position stay unobservable");
   }
 };
 
@@ -83,6 +91,10 @@ struct Clone {
   Timestamp t = 0;  ///< the camera frame's stamp on the camera clock, ns (the key)
   Mat3 R_GtoI = Mat3::Identity();
   Vec3 p_IinG = Vec3::Zero();
+  /// Where measurement Jacobians are evaluated: the propagated pose the clone was taken at with
+  /// first-estimate Jacobians, else the current pose (StateOptions::first_estimate_jacobians).
+  Mat3 R_GtoI_lin = Mat3::Identity();
+  Vec3 p_IinG_lin = Vec3::Zero();
   Variable var{Variable::Kind::kClone, 6};
 };
 
@@ -91,6 +103,7 @@ struct SlamPoint {
   long id = 0;
   Vec3 p_FinG = Vec3::Zero();  ///< ^G f, m
   Variable var{Variable::Kind::kPoint, 3};
+  Vec3 p_FinG_lin = Vec3::Zero();  ///< Jacobians' linearization point (see Clone::R_GtoI_lin)
 };
 
 /// A plane in the state, closest-point form ^G Π = n d (d >= 0), keyed by its id.
@@ -98,6 +111,7 @@ struct PlaneLandmark {
   long id = 0;
   Vec3 Pi_G = Vec3::Zero();  ///< ^G Π, m
   Variable var{Variable::Kind::kPlane, 3};
+  Vec3 Pi_G_lin = Vec3::Zero();  ///< Jacobians' linearization point (see Clone::R_GtoI_lin)
 };
 
 /// Outcome of an EKF update or landmark initialization.
@@ -107,6 +121,15 @@ struct UpdateResult {
   double threshold = 0.0; ///< the gate it was compared against
   int dof = 0;            ///< residual dimension that was gated
 };
+
+/// The right factor M of the first-estimate transition Φ_FEJ = Φ M, where Φ is the IMU error
+/// transition linearized at the current state `cur` and `lin` the first estimate. Only the
+/// orientation column of M differs from I:
+///   M_θθ = R̂_GtoI R_GtoI,linᵀ,  M_pθ = −⌊p̂ − p_lin⌋ R_ItoG,lin,  M_vθ = −⌊v̂ − v_lin⌋ R_ItoG,lin,
+/// so that M maps the unobservable yaw direction at `lin` onto the one at `cur` (the translation
+/// directions are the same at both), and Φ M maps it onto the one at the propagated state.
+/// Φ M equals Φ evaluated with the first estimates in place of the current ones.
+Mat15 fej_transition(const ImuState& lin, const ImuState& cur);
 
 class State {
  public:
@@ -120,7 +143,10 @@ class State {
   // ---- Means -----------------------------------------------------------------------------------
   const ImuState& imu() const { return imu_; }
   /// Replaces the IMU mean (the initializer; propagate() does it during normal operation).
-  void set_imu(const ImuState& imu) { imu_ = imu; }
+  void set_imu(const ImuState& imu) { imu_ = imu_lin_ = imu; }
+  /// The IMU state the next propagation's Φ is linearized at: with first-estimate Jacobians the
+  /// last propagated value (before the updates since), else the current one.
+  const ImuState& imu_linearization() const { return imu_lin_; }
   const Mat3& R_ItoC() const { return R_ItoC_; }
   const Vec3& p_IinC() const { return p_IinC_; }
   /// t_imu = t_cam + time_offset, seconds (docs/conventions.md).
@@ -155,7 +181,9 @@ class State {
 
   // ---- EKF operations --------------------------------------------------------------------------
   /// Covariance propagation on the IMU block: P_II ← Φ P_II Φᵀ + Q, P_Ix ← Φ P_Ix;
-  /// the IMU mean becomes `imu_new` (computed by the propagator with the same linearization).
+  /// the IMU mean becomes `imu_new` (computed by the propagator with the same linearization from
+  /// the current IMU state). With first-estimate Jacobians Φ is re-linearized at
+  /// imu_linearization() first (fej_transition), and imu_new becomes the next linearization point.
   void propagate(const ImuState& imu_new, const Mat15& Phi, const Mat15& Q);
 
   /// Stochastic cloning of the current IMU pose under key `t_cam`. If the time offset is
@@ -182,13 +210,15 @@ class State {
   /// the rest (independent of the point) are chi²-gated (`multiplier`) and used as an update. If
   /// H_f is square and invertible the point is initialized without gating. Returns
   /// `accepted == false` (state untouched) if the gate rejects or H_f is rank-deficient.
+  /// `p_FinG_lin` is the point the Jacobians were evaluated at, the point's linearization point
+  /// from then on with first-estimate Jacobians (default: `p_FinG`).
   UpdateResult add_point(long id, const Vec3& p_FinG, const std::vector<const Variable*>& vars,
                          const MatX& H_x, const MatX& H_f, const VecX& r, double sigma2,
-                         double multiplier = 1.0);
+                         double multiplier = 1.0, const std::optional<Vec3>& p_FinG_lin = std::nullopt);
   /// Same for a plane in closest-point form ^G Π.
   UpdateResult add_plane(long id, const Vec3& Pi_G, const std::vector<const Variable*>& vars,
                          const MatX& H_x, const MatX& H_f, const VecX& r, double sigma2,
-                         double multiplier = 1.0);
+                         double multiplier = 1.0, const std::optional<Vec3>& Pi_G_lin = std::nullopt);
 
   /// Removes a clone / point / plane with its covariance rows and columns.
   void marginalize_clone(Timestamp t_cam);
@@ -219,6 +249,7 @@ class State {
 
   StateOptions options_;
   ImuState imu_;
+  ImuState imu_lin_;  // see imu_linearization()
   Mat3 R_ItoC_ = Mat3::Identity();
   Vec3 p_IinC_ = Vec3::Zero();
   double time_offset_ = 0.0;
