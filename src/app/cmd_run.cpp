@@ -2,6 +2,7 @@
 // truth's frame) and summary.json. Progress with the real-time factor goes to stderr.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,6 +34,7 @@ struct RunArgs {
   std::string out;
   std::string output_frame = "auto";
   bool quiet = false;
+  bool state_log = false;
 };
 
 /// Log lines on stderr; a pending progress line is ended first so they do not interleave.
@@ -114,6 +116,47 @@ class TumStreamWriter {
   std::size_t rows_ = 0;
 };
 
+/// state.txt: after every processed frame, the IMU state, the calibration and the 1σ of the
+/// pose, one row (header in the file). For checking bias and calibration convergence.
+class StateLogWriter {
+ public:
+  explicit StateLogWriter(const fs::path& file) : f_(file) {
+    if (!f_) throw InputError(file.string(), 0, "cannot create the state log");
+    f_ << "# t_imu px py pz qx qy qz qw vx vy vz bgx bgy bgz bax bay baz"
+          " q_ItoC_x q_ItoC_y q_ItoC_z q_ItoC_w p_IinC_x p_IinC_y p_IinC_z time_offset fx fy cx cy"
+          " sigma_theta_x sigma_theta_y sigma_theta_z sigma_px sigma_py sigma_pz"
+          " sigma_bgx sigma_bgy sigma_bgz sigma_bax sigma_bay sigma_baz slam_points\n";
+  }
+  void write(const State& st) {
+    const ImuState& x = st.imu();
+    const Eigen::Quaterniond q(x.R_ItoG()), qc(st.R_ItoC());
+    const Timestamp a = x.t < 0 ? -x.t : x.t;
+    std::string row = fmt::format("{}{}.{:09d}", x.t < 0 ? "-" : "", a / kNanosPerSecond, a % kNanosPerSecond);
+    auto add = [&row](double v) { row += fmt::format(" {:.9g}", v); };
+    for (double v : {x.p_IinG.x(), x.p_IinG.y(), x.p_IinG.z(), q.x(), q.y(), q.z(), q.w(), x.v_IinG.x(),
+                     x.v_IinG.y(), x.v_IinG.z(), x.bg.x(), x.bg.y(), x.bg.z(), x.ba.x(), x.ba.y(), x.ba.z(),
+                     qc.x(), qc.y(), qc.z(), qc.w(), st.p_IinC().x(), st.p_IinC().y(), st.p_IinC().z(),
+                     st.time_offset(), st.camera().fx, st.camera().fy, st.camera().cx, st.camera().cy})
+      add(v);
+    auto sigmas = [&](const Variable& var, int first, int n) {
+      for (int i = first; i < first + n; ++i)
+        add(var.active() ? std::sqrt(std::max(0.0, st.covariance()(var.offset + i, var.offset + i))) : 0.0);
+    };
+    sigmas(st.imu_pose_var(), 0, 6);
+    sigmas(st.imu_bg_var(), 0, 3);
+    sigmas(st.imu_ba_var(), 0, 3);
+    row += fmt::format(" {}\n", st.points().size());
+    f_ << row;
+  }
+  void finish(const fs::path& file) {
+    f_.close();
+    if (!f_) throw InputError(file.string(), 0, "failed writing the state log");
+  }
+
+ private:
+  std::ofstream f_;
+};
+
 std::string progress_line(long frames, long total, double data_s, double wall_s) {
   char buf[160];
   const double rtf = wall_s > 0 ? data_s / wall_s : 0.0;
@@ -175,6 +218,8 @@ int run(const RunArgs& args) {
   StderrLogger logger;
   Estimator est(opts, source->calibration(), &logger);
   TumStreamWriter traj(out / "trajectory.tum");
+  std::unique_ptr<StateLogWriter> state_log;
+  if (args.state_log) state_log = std::make_unique<StateLogWriter>(out / "state.txt");
   const long total = source->frame_count();
   // The bar redraws one line: only on a terminal (a log file would get every redraw).
   const bool show_progress = !args.quiet && isatty(fileno(stderr));
@@ -189,6 +234,7 @@ int run(const RunArgs& args) {
     for (const PoseEstimate& p : est.process(*ev)) {
       const Mat3 R_BtoW = imu_frame ? p.R_GtoI.transpose() : p.R_GtoC.transpose();
       traj.write(p.t, imu_frame ? p.p_IinG : p.p_CinG, Eigen::Quaterniond(R_BtoW).normalized());
+      if (state_log) state_log->write(*est.state());
     }
     const auto now = Clock::now();
     if (show_progress && now - last_print > std::chrono::milliseconds(250)) {
@@ -206,6 +252,7 @@ int run(const RunArgs& args) {
     throw InputError(args.dataset, 0, "the filter never initialized: " + est.init_status());
 
   traj.finish();
+  if (state_log) state_log->finish(out / "state.txt");
   const EstimatorStats& s = est.stats();
   nlohmann::json summary = {
       {"dataset", args.dataset},
@@ -258,6 +305,9 @@ Command make_run_command(CLI::App& parent) {
   c.app->add_option("--output-frame", args->output_frame,
                     "frame of trajectory.tum: imu or camera (default: the ground truth's)");
   c.app->add_flag("--quiet", args->quiet, "no progress bar");
+  c.app->add_flag("--state-log", args->state_log,
+                  "also write state.txt: per frame the IMU state (velocity, biases), the calibration and "
+                  "the pose's 1-sigma");
   c.run = [args] { return run(*args); };
   return c;
 }

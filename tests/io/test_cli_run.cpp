@@ -1,0 +1,85 @@
+// Runs the built `pgdvio simulate` and `pgdvio run` end to end on a short office drive:
+// trajectory.tum and summary.json agree, the same input gives byte-identical output, and the
+// --state-log file holds one row per pose whose gyroscope-bias estimate agrees with the
+// simulator's true bias within its own uncertainty.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "test_util.hpp"
+
+namespace pgdvio {
+namespace {
+
+int run_pgdvio(const std::string& args) {
+  const std::string cmd = std::string(PGDVIO_BINARY_DIR) + "/src/app/pgdvio " + args + " 2>/dev/null >/dev/null";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string read_text(const std::string& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// The numeric rows of a whitespace-separated text file ('#' lines skipped).
+std::vector<std::vector<double>> read_rows(const std::string& p) {
+  std::vector<std::vector<double>> rows;
+  std::ifstream in(p);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    std::vector<double> r;
+    for (double v; ss >> v;) r.push_back(v);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+TEST(CliRun, SimulatedOfficeDriveEndToEnd) {
+  const TempDir tmp;
+  const std::string seq = tmp.path() + "/seq";
+  ASSERT_EQ(run_pgdvio("simulate --scene " + std::string(PGDVIO_SOURCE_DIR) +
+                       "/scenes/office.yaml --duration 8 --width 320 --height 240 --out " + seq),
+            0);
+  for (const char* out : {"/a", "/b"})
+    ASSERT_EQ(run_pgdvio("run --quiet --state-log --dataset " + seq + " --out " + tmp.path() + out), 0);
+  const std::string traj = read_text(tmp.path() + "/a/trajectory.tum");
+  EXPECT_EQ(traj, read_text(tmp.path() + "/b/trajectory.tum"));  // deterministic
+  EXPECT_EQ(read_text(tmp.path() + "/a/state.txt"), read_text(tmp.path() + "/b/state.txt"));
+
+  const auto summary = nlohmann::json::parse(read_text(tmp.path() + "/a/summary.json"));
+  const auto poses = read_rows(tmp.path() + "/a/trajectory.tum");
+  const auto states = read_rows(tmp.path() + "/a/state.txt");
+  EXPECT_EQ(summary["poses"].get<std::size_t>(), poses.size());
+  ASSERT_EQ(states.size(), poses.size());
+  EXPECT_GT(poses.size(), 150u);
+  const std::string header = read_text(tmp.path() + "/a/state.txt").substr(0, 200);
+  EXPECT_EQ(header.rfind("# t_imu px py pz qx qy qz qw vx vy vz bgx bgy bgz bax bay baz", 0), 0u);
+  for (const auto& r : states) ASSERT_EQ(r.size(), 42u);
+
+  // The last row's gyroscope bias against the truth at that time (imu_state_gt.txt: t p q v bg ba),
+  // within 4 of the row's own σ per axis.
+  const auto gt = read_rows(seq + "/imu_state_gt.txt");
+  const auto& last = states.back();
+  const std::vector<double>* truth = nullptr;
+  for (const auto& g : gt)
+    if (std::abs(g[0] - last[0]) < 0.0026) truth = &g;
+  ASSERT_NE(truth, nullptr);
+  for (int i = 0; i < 3; ++i) {
+    const double err = last[11 + i] - (*truth)[11 + i], sigma = last[35 + i];
+    std::printf("gyro bias axis %d: error %.2e rad/s, sigma %.2e\n", i, err, sigma);
+    EXPECT_GT(sigma, 0.0);
+    EXPECT_LT(std::abs(err), 4.0 * sigma) << "gyro bias axis " << i;
+  }
+}
+
+}  // namespace
+}  // namespace pgdvio
