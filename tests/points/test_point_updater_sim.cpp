@@ -35,16 +35,9 @@ std::string room_scene() {
          "  look_around_deg: 20\n";
 }
 
-struct Result {
-  double rms_pos = 0.0, rms_theta = 0.0, nees_pos = 0.0, nees_theta = 0.0;
-  int frames = 0, msckf = 0, slam = 0;
-};
-
-Result run(const sim::Simulation& sim, const sim::FeatureSimulator& feats, bool update,
-           bool use_depth, bool depth_rows = true) {
-  const SensorCalibration& calib = sim.true_calibration();
-  StateOptions so;  // extrinsics and time offset online (started at their true values)
-  State state(so, calib);
+/// A state at the true IMU state of the first frame (true biases) with the prior σ `sd`.
+State start_at_truth(const sim::Simulation& sim, const StateOptions& so, const Vec15& sd) {
+  State state(so, sim.true_calibration());
   const Timestamp t0 = sim.frame_capture_time(0);
   const sim::ImuStateGt gt0 = sim.imu_state_at(t0);
   ImuState imu;
@@ -55,10 +48,26 @@ Result run(const sim::Simulation& sim, const sim::FeatureSimulator& feats, bool 
   imu.bg = gt0.bg;
   imu.ba = gt0.ba;
   state.set_imu(imu);
+  state.set_imu_covariance(sd.array().square().matrix().asDiagonal());
+  return state;
+}
+
+struct Result {
+  double rms_pos = 0.0, rms_theta = 0.0, nees_pos = 0.0, nees_theta = 0.0;
+  int frames = 0, msckf = 0, slam = 0;
+};
+
+Result run(const sim::Simulation& sim, const sim::FeatureSimulator& feats, bool update,
+           bool use_depth, bool depth_rows = true) {
+  const SensorCalibration& calib = sim.true_calibration();
   Vec15 sd;
   sd << Vec3::Constant(1e-3), Vec3::Constant(1e-3), Vec3::Constant(1e-2), Vec3::Constant(1e-4),
       Vec3::Constant(1e-3);
-  state.set_imu_covariance(sd.array().square().matrix().asDiagonal());
+  // Extrinsics and time offset online (started at their true values); first-estimate Jacobians
+  // except in mono, as the estimator's defaults (estimator.mono_first_estimate_jacobians).
+  StateOptions so;
+  so.first_estimate_jacobians = use_depth;
+  State state = start_at_truth(sim, so, sd);
   Propagator prop(calib.imu, calib.gravity);
   for (const ImuSample& s : sim.imu()) prop.feed(s);
   PointUpdaterOptions po;
@@ -129,7 +138,8 @@ TEST(PointUpdaterSim, HandheldRoomWithOnlineCalibration) {
   EXPECT_GT(with.frames, 100);
   EXPECT_GT(with.msckf, 500);
   EXPECT_GT(with.slam, 50);
-  // Measured on this scene: 2.4 mm, 17.8 mm (2D only), 8.0 mm (mono), 78 mm (IMU only).
+  // Measured on this scene: 2.9 mm, 6.4 mm (2D only), 22.9 mm (mono), 78 mm (IMU only); before
+  // first-estimate Jacobians 2.9 mm and 16.9 mm (2D only).
   EXPECT_LT(with.rms_pos, 0.1 * none.rms_pos);
   EXPECT_LT(with.rms_pos, 0.5 * mono.rms_pos);
   EXPECT_LT(paper.rms_pos, 0.4 * none.rms_pos);
@@ -180,19 +190,10 @@ TEST(PointUpdaterSim, FirstEstimateUpdateAddsNoInformationOnYawOrPosition) {
   auto information_gain = [&](bool fej) {
     StateOptions so;
     so.first_estimate_jacobians = fej;
-    State state(so, calib);
-    const Timestamp t0 = simulation.frame_capture_time(0);
-    const sim::ImuStateGt gt0 = simulation.imu_state_at(t0);
-    ImuState imu;
-    imu.t = t0;
-    imu.R_GtoI = gt0.R_ItoG.transpose();
-    imu.p_IinG = gt0.p_IinG;
-    imu.v_IinG = gt0.v_IinG;
-    state.set_imu(imu);
     Vec15 sd;
     sd << Vec3::Constant(1e-2), Vec3::Constant(1e-2), Vec3::Constant(1e-2), Vec3::Constant(1e-3),
         Vec3::Constant(1e-2);
-    state.set_imu_covariance(sd.array().square().matrix().asDiagonal());
+    State state = start_at_truth(simulation, so, sd);
     Propagator prop(calib.imu, calib.gravity);
     for (const ImuSample& s : simulation.imu()) prop.feed(s);
     PointUpdaterOptions po;
