@@ -4,15 +4,6 @@
 
 namespace pgdvio {
 
-CameraPose camera_pose(const Mat3& R_GtoI, const Vec3& p_IinG, const Mat3& R_ItoC,
-                       const Vec3& p_IinC) {
-  // p_FinC = R_GtoC (f − p_CinG) = R_ItoC R_GtoI (f − p_IinG) + p_IinC.
-  CameraPose c;
-  c.R_GtoC = R_ItoC * R_GtoI;
-  c.p_CinG = p_IinG - c.R_GtoC.transpose() * p_IinC;
-  return c;
-}
-
 std::optional<Vec2> project_point(const Mat3& R_GtoI, const Vec3& p_IinG, const Mat3& R_ItoC,
                                   const Vec3& p_IinC, const CameraModel& camera,
                                   const Vec3& p_FinG, PointProjectionJacobians* J,

@@ -9,16 +9,9 @@
 #include <optional>
 
 #include "pgdvio/core/camera.hpp"
+#include "pgdvio/core/camera_pose.hpp"  // CameraPose, camera_pose()
 
 namespace pgdvio {
-
-/// A camera pose from an IMU pose and the extrinsics.
-struct CameraPose {
-  Eigen::Matrix3d R_GtoC;
-  Eigen::Vector3d p_CinG;
-};
-CameraPose camera_pose(const Eigen::Matrix3d& R_GtoI, const Eigen::Vector3d& p_IinG,
-                       const Eigen::Matrix3d& R_ItoC, const Eigen::Vector3d& p_IinC);
 
 struct PointProjectionJacobians {
   Eigen::Matrix<double, 2, 6> d_pose;        ///< w.r.t. the clone [δθ, δp]
