@@ -17,3 +17,8 @@ target_compile_definitions(bench_sim PRIVATE PGDVIO_SOURCE_DIR="${PROJECT_SOURCE
 add_executable(bench_estimator estimator_frame.cpp)
 target_link_libraries(bench_estimator PRIVATE pgdvio::estimator pgdvio::sim benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
 target_compile_definitions(bench_estimator PRIVATE PGDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Plane extraction (src/planes), on the real fr3/cabinet key frames when present.
+add_executable(bench_planes planes_extract.cpp)
+target_link_libraries(bench_planes PRIVATE pgdvio::planes opencv_imgcodecs benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
+target_compile_definitions(bench_planes PRIVATE PGDVIO_SHARED_DATA="${PGDVIO_SHARED_DATA}")

@@ -1,0 +1,176 @@
+#pragma once
+// Plane detection in an organized depth image by agglomerative hierarchical clustering (AHC,
+// Feng, Taguchi & Kamat, ICRA 2014), the detector of the paper's Sec. III-C; each plane is then
+// fitted by least squares on its points (Sec. III-E) with the measurement covariance of (n, d).
+//
+// Steps: back-project every pixel along its undistorted ray; split the image into square blocks;
+// reject blocks with missing depth, depth discontinuities or a poor plane fit; link 4-neighbour
+// blocks into a graph; repeatedly take the node with the smallest fit MSE from a min-heap and
+// merge it with the neighbour whose union fits best, while the union stays planar (MSE below the
+// depth-dependent tolerance) and the normals agree; a node that cannot merge any more is a plane
+// when it is large enough. Optionally the blocks on a plane's border are refined pixel by pixel.
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+#include <optional>
+#include <vector>
+
+#include "pgdvio/core/camera.hpp"
+#include "pgdvio/planes/plane_fit.hpp"
+
+namespace pgdvio {
+
+struct PlaneExtractorOptions {
+  int block_size = 10;              ///< side of the square blocks (graph nodes), pixels
+  double min_depth = 0.3;           ///< nearer depth counts as missing, m
+  double max_depth = 6.0;           ///< farther depth counts as missing, m
+  double max_missing_ratio = 0.1;   ///< share of missing pixels above which a block is rejected
+  double depth_jump_ratio = 0.04;   ///< neighbour depth step / depth that marks a discontinuity
+  double mse_sigma = 1.6e-3;        ///< Feng's tolerance √T_MSE = mse_sigma·z² + mse_eps: z² term, 1/m
+  double mse_eps = 0.004;           ///< Feng's tolerance √T_MSE: constant term, m
+  double merge_mse_scale = 1.0;     ///< a merge needs MSE ≤ merge_mse_scale·T_MSE(z of the union)
+  double merge_max_angle_deg = 15.0;  ///< a merge needs the two normals within this angle, degrees
+  int min_plane_points = 1000;      ///< smaller planes are dropped, points
+  double min_plane_area = 0.05;     ///< smaller planes are dropped (pixel footprints), m²
+  bool refine = true;               ///< re-assign the pixels of border blocks one by one
+  double refine_dist_scale = 2.0;   ///< a pixel joins a plane within this many √T_MSE(z), –
+  double depth_sigma_const = 0.0012;  ///< depth noise σ_z = const + quad·z² (for the covariance), m
+  double depth_sigma_quad = 0.0019;   ///< depth noise σ_z: z² coefficient, 1/m
+
+  template <class V>
+  void visit(V& v) {
+    v("block_size", block_size, "side of the square blocks of the AHC graph, pixels");
+    v("min_depth", min_depth, "nearer depth counts as missing, m");
+    v("max_depth", max_depth, "farther depth counts as missing, m");
+    v("max_missing_ratio", max_missing_ratio, "share of missing pixels that rejects a block");
+    v("depth_jump_ratio", depth_jump_ratio, "neighbour depth step / depth that marks a discontinuity");
+    v("mse_sigma", mse_sigma, "plane tolerance sqrt(T_MSE) = mse_sigma*z^2 + mse_eps: z^2 term, 1/m");
+    v("mse_eps", mse_eps, "plane tolerance sqrt(T_MSE): constant term, m");
+    v("merge_mse_scale", merge_mse_scale, "a merge needs MSE <= merge_mse_scale*T_MSE(z)");
+    v("merge_max_angle_deg", merge_max_angle_deg, "a merge needs normals within this angle, degrees");
+    v("min_plane_points", min_plane_points, "smaller planes are dropped, points");
+    v("min_plane_area", min_plane_area, "smaller planes are dropped, m^2");
+    v("refine", refine, "re-assign the pixels of border blocks one by one");
+    v("refine_dist_scale", refine_dist_scale, "a pixel joins a plane within this many sqrt(T_MSE(z))");
+    v("depth_sigma_const", depth_sigma_const, "depth noise sigma_z = const + quad*z^2: constant, m");
+    v("depth_sigma_quad", depth_sigma_quad, "depth noise sigma_z: z^2 coefficient, 1/m");
+  }
+};
+
+/// A plane seen in one depth image, in the camera frame {C}.
+/// Convention (docs/conventions.md): n·x = d for x on the plane with d ≥ 0, so the unit normal
+/// points from the camera centre towards the plane (n·centroid > 0); Π = n·d is the closest point.
+struct PlaneObservation {
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();  ///< unit normal in {C}
+  double d = 0.0;                                ///< distance of the plane from the camera, m
+  Eigen::Vector3d Pi_C = Eigen::Vector3d::Zero();  ///< closest point Π = n·d, m
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< mean of the member points, m
+  int num_points = 0;            ///< member pixels with depth
+  double area = 0.0;             ///< sum of the pixels' footprints on the plane, m²
+  double rms = 0.0;              ///< RMS point-to-plane distance of the members, m
+  PlaneSums sums;                ///< N, Σp, Σppᵀ of the members (for re-fitting and merging)
+  /// Covariance of (n, d) (4x4, rank 3: no variance along n), from the point scatter and the depth
+  /// noise model; see plane_extractor.cpp, plane_covariance().
+  Eigen::Matrix4d cov_nd = Eigen::Matrix4d::Zero();
+  Eigen::Matrix3d cov_Pi = Eigen::Matrix3d::Zero();  ///< covariance of Π = n·d, m²
+  std::vector<int> blocks;       ///< member blocks (row-major index in the block grid)
+  /// Convex hull of the member points projected into the plane, counter-clockwise in (u, v),
+  /// in plane coordinates (u, v) about Π: the 3D corner is Π + u·axis_u + v·axis_v.
+  std::vector<Eigen::Vector2d> hull;
+  Eigen::Vector3d axis_u = Eigen::Vector3d::UnitX();  ///< in-plane unit axis, ⊥ n
+  Eigen::Vector3d axis_v = Eigen::Vector3d::UnitY();  ///< n × axis_u: (u, v, n) is right-handed
+
+  /// Hull corner i in {C}.
+  Eigen::Vector3d hull_point(std::size_t i) const { return Pi_C + hull[i].x() * axis_u + hull[i].y() * axis_v; }
+};
+
+/// Counters of one extraction.
+struct PlaneExtractorStats {
+  int blocks_total = 0;          ///< blocks in the grid
+  int blocks_missing = 0;        ///< rejected: too many pixels without depth
+  int blocks_discontinuous = 0;  ///< rejected: a depth step inside the block
+  int blocks_nonplanar = 0;      ///< rejected: fit MSE above the tolerance
+  int merges = 0;                ///< AHC merges
+  int clusters_small = 0;        ///< final AHC nodes dropped as too small
+  int planes = 0;                ///< planes returned
+  double ms_blocks = 0.0;        ///< back-projection and block fits, ms
+  double ms_ahc = 0.0;           ///< graph and clustering, ms
+  double ms_refine = 0.0;        ///< pixel labels and border refinement, ms
+  double ms_fit = 0.0;           ///< final fits, covariances and hulls, ms
+  double ms_total = 0.0;         ///< whole extraction, ms
+};
+
+/// Holds the ray table of one camera and scratch buffers reused from frame to frame.
+/// Not safe to call from two threads at once; use one extractor per thread.
+class PlaneExtractor {
+ public:
+  PlaneExtractor(const CameraModel& cam, const PlaneExtractorOptions& opt);
+
+  /// `depth_m`: CV_32FC1 depth along the optical axis in metres (0 or NaN = missing), the
+  /// camera's size. `labels` (optional) receives CV_32SC1 plane indices per pixel, −1 = none.
+  std::vector<PlaneObservation> extract(const cv::Mat& depth_m, PlaneExtractorStats* stats = nullptr,
+                                        cv::Mat* labels = nullptr);
+
+  const PlaneExtractorOptions& options() const { return opt_; }
+
+  /// Fit of one block of the grid.
+  struct Block {
+    PlaneSums sums;
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+    double mse = 0.0;  ///< m²
+    bool ok = false;   ///< planar block: a node of the AHC graph
+  };
+  /// A node of the AHC graph: a set of blocks, its sums and fit, and its neighbour nodes.
+  struct Node {
+    PlaneSums sums;
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+    double mse = 0.0;      ///< m²
+    int version = 0;       ///< bumped on each merge; older heap entries are stale
+    bool alive = false;
+    int head = -1, tail = -1;  ///< member blocks as a list through block_next_
+    std::vector<int> nbrs;     ///< adjacent alive nodes
+  };
+
+ private:
+  void fit_blocks(const cv::Mat& depth, PlaneExtractorStats& st);
+  void fit_one_block(const cv::Mat& depth, int bx, int by, Block& b, PlaneExtractorStats& st) const;
+  std::vector<int> cluster(PlaneExtractorStats& st);
+  int best_merge(int vi, double cos_max, PlaneSums* sums, PlaneFit* fit) const;
+  void finish_node(int id, std::vector<int>& planes, PlaneExtractorStats& st);
+  void merge_nodes(int vi, int ui, const PlaneSums& sums, const PlaneFit& fit);
+  void assign_block_labels(const std::vector<int>& clusters);
+  void merge_touching(std::vector<int>& clusters, PlaneExtractorStats& st);
+  void label_pixels(const cv::Mat& depth);
+  void refine_borders(const cv::Mat& depth, const std::vector<int>& clusters);
+  void claim_pixels(const cv::Mat& depth, int block, int k, const PlaneFit& fit);
+  std::vector<PlaneSums> final_sums(const cv::Mat& depth, const std::vector<int>& clusters) const;
+  void relabel(const std::vector<int>& index);
+  void fill_hulls(const cv::Mat& depth, std::vector<PlaneObservation>& planes) const;
+  std::optional<PlaneObservation> make_observation(const PlaneSums& s, int cluster_root) const;
+  bool large_enough(const PlaneSums& s, const Eigen::Vector3d& n) const;
+  double footprint_area(const PlaneSums& s, double d) const;
+  double tolerance_mse(const PlaneSums& s) const;
+
+  CameraModel cam_;
+  PlaneExtractorOptions opt_;
+  int bw_ = 0, bh_ = 0;                 ///< block grid size
+  std::vector<float> ray_x_, ray_y_;    ///< undistorted normalized coordinates per pixel
+  std::vector<Block> blocks_;
+  std::vector<Node> nodes_;
+  std::vector<int> block_next_;         ///< member list of a node: next block, −1 = end
+  std::vector<int> block_label_;        ///< plane index per block, −1 = none
+  std::vector<char> block_redo_;        ///< border block whose pixels are labelled one by one
+  cv::Mat labels_;                      ///< CV_32SC1 plane index per pixel
+  cv::Mat best_dist_;                   ///< CV_32FC1 distance to the labelled plane (refinement)
+};
+
+/// One-shot extraction (builds the ray table each call; keep a PlaneExtractor for a stream).
+std::vector<PlaneObservation> extract_planes(const cv::Mat& depth_m, const CameraModel& cam,
+                                             const PlaneExtractorOptions& opt,
+                                             PlaneExtractorStats* stats = nullptr);
+
+/// Covariance of (n, d) of a least-squares plane through points with isotropic point-to-plane
+/// noise σ² (m²): the inverse of the Fisher information Σ [p; −1][p; −1]ᵀ/σ² restricted to the
+/// 3 degrees of freedom (δn ⊥ n, δd); see the .cpp for the derivation.
+Eigen::Matrix4d plane_covariance(const PlaneSums& s, const Eigen::Vector3d& n, double sigma2);
+
+}  // namespace pgdvio

@@ -1,0 +1,600 @@
+#include "pgdvio/planes/plane_extractor.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <queue>
+
+#include "pgdvio/core/assert.hpp"
+
+namespace pgdvio {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+/// A node waiting in the AHC min-heap; stale once the node has merged again (version differs).
+struct HeapItem {
+  double mse;
+  int node;
+  int version;
+  bool operator>(const HeapItem& o) const { return mse > o.mse; }
+};
+
+bool in_range(float z, float lo, float hi) { return z >= lo && z <= hi; }  // false for NaN
+
+void erase_value(std::vector<int>& v, int x) {
+  const auto it = std::find(v.begin(), v.end(), x);
+  if (it == v.end()) return;
+  *it = v.back();
+  v.pop_back();
+}
+
+bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+/// A unit vector orthogonal to n (built from the coordinate axis least aligned with it).
+Eigen::Vector3d orthogonal_unit(const Eigen::Vector3d& n) {
+  Eigen::Vector3d e = Eigen::Vector3d::Zero();
+  Eigen::Index i;
+  n.cwiseAbs().minCoeff(&i);
+  e[i] = 1.0;
+  return n.cross(e).normalized();
+}
+
+/// Blocks a node needs before its neighbours are ranked by the distance bound.
+constexpr double kBoundBlocks = 4.0;
+/// Planes whose blocks come this close (in blocks) may be joined after the clustering.
+constexpr int kTouchBlocks = 2;
+
+/// Σ (n·p − d)² over a point set, from its sums.
+double squared_distance_sum(const PlaneSums& s, const Eigen::Vector3d& n, double d) {
+  const double nSn = n.dot(s.sum_outer() * n);
+  return std::max(nSn - 2.0 * d * n.dot(s.sum()) + s.n * d * d, 0.0);
+}
+
+}  // namespace
+
+PlaneExtractor::PlaneExtractor(const CameraModel& cam, const PlaneExtractorOptions& opt)
+    : cam_(cam), opt_(opt) {
+  PGDVIO_ASSERT(opt_.block_size >= 2);
+  PGDVIO_ASSERT(cam_.width > 0 && cam_.height > 0 && cam_.fx > 0.0 && cam_.fy > 0.0);
+  bw_ = cam_.width / opt_.block_size;  // pixels beyond the last whole block are not used
+  bh_ = cam_.height / opt_.block_size;
+  const int w = cam_.width, h = cam_.height;
+  ray_x_.resize(static_cast<std::size_t>(w) * h);
+  ray_y_.resize(ray_x_.size());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Eigen::Vector2d r = cam_.has_distortion()
+                                    ? cam_.undistort(Eigen::Vector2d(x, y))
+                                    : Eigen::Vector2d((x - cam_.cx) / cam_.fx, (y - cam_.cy) / cam_.fy);
+      ray_x_[y * w + x] = static_cast<float>(r.x());
+      ray_y_[y * w + x] = static_cast<float>(r.y());
+    }
+  const std::size_t nb = static_cast<std::size_t>(bw_) * bh_;
+  blocks_.resize(nb);
+  nodes_.resize(nb);
+  block_next_.resize(nb);
+  block_label_.resize(nb);
+  block_redo_.resize(nb);
+}
+
+double PlaneExtractor::tolerance_mse(const PlaneSums& s) const {
+  // Feng et al. Sec. IV-A: the RMS a plane may show grows with the depth noise, ∝ z² (Kinect):
+  // T_MSE(z) = (σ z² + ε)². A set of points at different depths may show the mean of T_MSE(z_i)
+  // over its points: σ² Σz⁴/N + 2σε Σz²/N + ε².
+  const double sg = opt_.mse_sigma, e = opt_.mse_eps;
+  return (sg * sg * s.szzzz + 2.0 * sg * e * s.szz) / s.n + e * e;
+}
+
+void PlaneExtractor::fit_one_block(const cv::Mat& depth, int bx, int by, Block& b,
+                                   PlaneExtractorStats& st) const {
+  const int s = opt_.block_size, w = cam_.width;
+  const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
+  const float jump = static_cast<float>(opt_.depth_jump_ratio);
+  PlaneSums acc;
+  bool step = false;
+  for (int y = by * s; y < (by + 1) * s; ++y) {
+    const float* z = depth.ptr<float>(y);
+    const float* zu = y > by * s ? depth.ptr<float>(y - 1) : nullptr;
+    const float* rx = ray_x_.data() + static_cast<std::size_t>(y) * w;
+    const float* ry = ray_y_.data() + static_cast<std::size_t>(y) * w;
+    float prev = 0.0f;
+    for (int x = bx * s; x < (bx + 1) * s; ++x) {
+      const float zi = z[x];
+      if (!in_range(zi, lo, hi)) {
+        prev = 0.0f;
+        continue;
+      }
+      // A step to the left or upper neighbour larger than the ratio of depth: two surfaces.
+      const float tol = jump * zi;
+      if (prev > 0.0f && std::abs(zi - prev) > tol) step = true;
+      if (zu && in_range(zu[x], lo, hi) && std::abs(zi - zu[x]) > tol) step = true;
+      prev = zi;
+      acc.add_point(rx[x] * zi, ry[x] * zi, zi);
+    }
+  }
+  b.sums = acc;
+  b.ok = false;
+  if (acc.n < (1.0 - opt_.max_missing_ratio) * s * s) {
+    ++st.blocks_missing;
+    return;
+  }
+  if (step) {
+    ++st.blocks_discontinuous;
+    return;
+  }
+  const PlaneFit f = fit_plane(acc);
+  if (!f.valid || f.mse > tolerance_mse(acc)) {
+    ++st.blocks_nonplanar;
+    return;
+  }
+  b.normal = f.normal;
+  b.mse = f.mse;
+  b.ok = true;
+}
+
+void PlaneExtractor::fit_blocks(const cv::Mat& depth, PlaneExtractorStats& st) {
+  for (int by = 0; by < bh_; ++by)
+    for (int bx = 0; bx < bw_; ++bx) fit_one_block(depth, bx, by, blocks_[by * bw_ + bx], st);
+}
+
+std::vector<int> PlaneExtractor::cluster(PlaneExtractorStats& st) {
+  const int nb = bw_ * bh_;
+  // Graph initialization (Feng Sec. III-B): planar blocks are nodes, 4-neighbours are edges.
+  std::priority_queue<HeapItem, std::vector<HeapItem>, std::greater<>> heap;
+  for (int i = 0; i < nb; ++i) {
+    Node& nd = nodes_[i];
+    nd.nbrs.clear();
+    nd.alive = blocks_[i].ok;
+    block_next_[i] = -1;
+    if (!nd.alive) continue;
+    nd.sums = blocks_[i].sums;
+    nd.normal = blocks_[i].normal;
+    nd.mse = blocks_[i].mse;
+    nd.version = 0;
+    nd.head = nd.tail = i;
+  }
+  for (int i = 0; i < nb; ++i) {
+    if (!nodes_[i].alive) continue;
+    const int bx = i % bw_;
+    for (int j : {bx + 1 < bw_ ? i + 1 : -1, i + bw_ < nb ? i + bw_ : -1}) {
+      if (j < 0 || !nodes_[j].alive) continue;
+      nodes_[i].nbrs.push_back(j);
+      nodes_[j].nbrs.push_back(i);
+    }
+    heap.push({nodes_[i].mse, i, 0});
+  }
+  // Merging (Feng Sec. III-C): the best-fitting node merges with the neighbour whose union fits
+  // best; a node with no acceptable merge leaves the graph, as a plane when it is large enough.
+  const double cos_max = std::cos(opt_.merge_max_angle_deg * std::numbers::pi / 180.0);
+  std::vector<int> planes;
+  while (!heap.empty()) {
+    const HeapItem top = heap.top();
+    heap.pop();
+    Node& v = nodes_[top.node];
+    if (!v.alive || v.version != top.version) continue;
+    PlaneSums best_sums;
+    PlaneFit best_fit;
+    const int best = best_merge(top.node, cos_max, &best_sums, &best_fit);
+    if (best < 0) {
+      finish_node(top.node, planes, st);
+      continue;
+    }
+    merge_nodes(top.node, best, best_sums, best_fit);
+    ++st.merges;
+    heap.push({v.mse, top.node, v.version});
+  }
+  return planes;
+}
+
+int PlaneExtractor::best_merge(int vi, double cos_max, PlaneSums* sums, PlaneFit* fit) const {
+  const Node& v = nodes_[vi];
+  // A node of several blocks has a well-determined plane: the mean squared distance of the union
+  // to that plane bounds the union's own fit MSE from above and ranks the neighbours without an
+  // eigen-decomposition each; only the best one is re-fitted. Small nodes are ranked exactly.
+  const bool by_bound = v.sums.n >= kBoundBlocks * opt_.block_size * opt_.block_size;  // see above
+  const double dv = v.normal.dot(v.sums.mean());
+  int best = -1;
+  double best_score = std::numeric_limits<double>::infinity();
+  PlaneFit f;
+  const double big = kBoundBlocks * opt_.block_size * opt_.block_size;
+  for (int u : v.nbrs) {
+    const Node& nu = nodes_[u];
+    // The normals of single noisy blocks scatter by degrees at a few metres; the angle test
+    // separates surfaces meeting at a shallow crease, where both sides are nodes of several blocks.
+    if (v.sums.n >= big && nu.sums.n >= big && v.normal.dot(nu.normal) < cos_max) continue;
+    const PlaneSums s = v.sums + nu.sums;
+    double score;
+    if (by_bound) {
+      score = (v.mse * v.sums.n + squared_distance_sum(nu.sums, v.normal, dv)) / s.n;
+    } else {
+      f = fit_plane(s);
+      if (!f.valid) continue;
+      score = f.mse;
+    }
+    if (score >= best_score || score > opt_.merge_mse_scale * tolerance_mse(s)) continue;
+    best = u, best_score = score, *sums = s;
+    if (!by_bound) *fit = f;
+  }
+  if (best >= 0 && by_bound) {
+    *fit = fit_plane(*sums);  // its MSE is at most the bound, so the merge stays acceptable
+    if (!fit->valid) return -1;
+  }
+  return best;
+}
+
+bool PlaneExtractor::large_enough(const PlaneSums& s, const Eigen::Vector3d& n) const {
+  if (s.n < opt_.min_plane_points) return false;
+  return footprint_area(s, n.dot(s.mean())) >= opt_.min_plane_area;
+}
+
+double PlaneExtractor::footprint_area(const PlaneSums& s, double d) const {
+  // A pixel sees dA = z²/(fx·fy·cos) of a plane at depth z, and n·p = d gives cos-term z·(n·r) = d:
+  // dA = z³/(fx·fy·d), exact for a pinhole camera, so the area is Σz³/(fx·fy·d).
+  return s.szzz / (cam_.fx * cam_.fy * std::max(d, 1e-6));
+}
+
+void PlaneExtractor::finish_node(int id, std::vector<int>& planes, PlaneExtractorStats& st) {
+  Node& v = nodes_[id];
+  v.alive = false;
+  for (int x : v.nbrs) erase_value(nodes_[x].nbrs, id);
+  v.nbrs.clear();
+  if (large_enough(v.sums, v.normal))
+    planes.push_back(id);
+  else
+    ++st.clusters_small;
+}
+
+void PlaneExtractor::merge_nodes(int vi, int ui, const PlaneSums& sums, const PlaneFit& fit) {
+  Node& v = nodes_[vi];
+  Node& u = nodes_[ui];
+  v.sums = sums;  // Σp and Σppᵀ add: the merge is O(1) apart from the neighbour lists
+  v.normal = fit.normal;
+  v.mse = fit.mse;
+  ++v.version;
+  block_next_[v.tail] = u.head;
+  v.tail = u.tail;
+  erase_value(v.nbrs, ui);
+  for (int x : u.nbrs) {
+    if (x == vi) continue;
+    std::vector<int>& xn = nodes_[x].nbrs;
+    erase_value(xn, ui);
+    if (!contains(xn, vi)) {
+      xn.push_back(vi);
+      v.nbrs.push_back(x);
+    }
+  }
+  u.alive = false;
+  u.nbrs.clear();
+}
+
+void PlaneExtractor::assign_block_labels(const std::vector<int>& clusters) {
+  std::fill(block_label_.begin(), block_label_.end(), -1);
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    for (int b = nodes_[clusters[k]].head; b >= 0; b = block_next_[b]) block_label_[b] = static_cast<int>(k);
+}
+
+void PlaneExtractor::merge_touching(std::vector<int>& clusters, PlaneExtractorStats& st) {
+  // AHC takes a node out of the graph as soon as no neighbour fits it at that moment, so a noisy
+  // surface (far away, σ_z ∝ z²) can end as several planes that were never adjacent nodes
+  // together. Planes whose blocks come within kTouchBlocks of each other and that fit one plane
+  // (the same MSE and angle tests as a merge) are joined, best-fitting pair first.
+  const int nc = static_cast<int>(clusters.size());
+  if (nc < 2) return;
+  std::vector<char> touch(static_cast<std::size_t>(nc) * nc, 0);
+  for (int b = 0; b < bw_ * bh_; ++b) {
+    const int k = block_label_[b];
+    if (k < 0) continue;
+    const int bx = b % bw_, by = b / bw_;
+    for (int y = std::max(by - kTouchBlocks, 0); y <= std::min(by + kTouchBlocks, bh_ - 1); ++y)
+      for (int x = std::max(bx - kTouchBlocks, 0); x <= std::min(bx + kTouchBlocks, bw_ - 1); ++x) {
+        const int q = block_label_[y * bw_ + x];
+        if (q > k) touch[k * nc + q] = 1;
+      }
+  }
+  const double cos_max = std::cos(opt_.merge_max_angle_deg * std::numbers::pi / 180.0);
+  std::vector<int> alive(clusters);  // root node per plane, −1 once joined to another
+  for (;;) {
+    int bi = -1, bj = -1;
+    PlaneSums best_sums;
+    PlaneFit best_fit;
+    for (int i = 0; i < nc; ++i)
+      for (int j = i + 1; j < nc; ++j) {
+        if (!touch[i * nc + j] || alive[i] < 0 || alive[j] < 0) continue;
+        const Node& a = nodes_[alive[i]];
+        const Node& c = nodes_[alive[j]];
+        if (a.normal.dot(c.normal) < cos_max) continue;
+        const PlaneSums s = a.sums + c.sums;
+        const PlaneFit f = fit_plane(s);
+        if (!f.valid || f.mse > opt_.merge_mse_scale * tolerance_mse(s)) continue;
+        if (bi < 0 || f.mse < best_fit.mse) bi = i, bj = j, best_sums = s, best_fit = f;
+      }
+    if (bi < 0) break;
+    merge_nodes(alive[bi], alive[bj], best_sums, best_fit);
+    ++st.merges;
+    alive[bj] = -1;
+    for (int q = 0; q < nc; ++q) {  // the union touches what either part touched
+      const int lo = std::min(q, bj), hi = std::max(q, bj);
+      if (q == bj || !touch[lo * nc + hi]) continue;
+      touch[std::min(q, bi) * nc + std::max(q, bi)] = 1;
+    }
+  }
+  std::erase(alive, -1);
+  clusters = std::move(alive);
+}
+
+void PlaneExtractor::label_pixels(const cv::Mat& depth) {
+  labels_.create(cam_.height, cam_.width, CV_32SC1);
+  labels_.setTo(-1);
+  const int s = opt_.block_size;
+  const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
+  for (int b = 0; b < bw_ * bh_; ++b) {
+    const int k = block_label_[b];
+    if (k < 0) continue;
+    const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
+    for (int y = y0; y < y0 + s; ++y) {
+      const float* z = depth.ptr<float>(y);
+      int* l = labels_.ptr<int>(y);
+      for (int x = x0; x < x0 + s; ++x)
+        if (in_range(z[x], lo, hi)) l[x] = k;
+    }
+  }
+}
+
+}  // namespace pgdvio
+
+namespace pgdvio {
+
+void PlaneExtractor::claim_pixels(const cv::Mat& depth, int b, int k, const PlaneFit& fit) {
+  const int s = opt_.block_size, w = cam_.width;
+  const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
+  const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
+  const float nx = static_cast<float>(fit.normal.x()), ny = static_cast<float>(fit.normal.y());
+  const float nz = static_cast<float>(fit.normal.z()), d = static_cast<float>(fit.d);
+  const float scale = static_cast<float>(opt_.refine_dist_scale);
+  const float sig = static_cast<float>(opt_.mse_sigma), eps = static_cast<float>(opt_.mse_eps);
+  for (int y = y0; y < y0 + s; ++y) {
+    const float* z = depth.ptr<float>(y);
+    int* l = labels_.ptr<int>(y);
+    float* bd = best_dist_.ptr<float>(y);
+    const float* rx = ray_x_.data() + static_cast<std::size_t>(y) * w;
+    const float* ry = ray_y_.data() + static_cast<std::size_t>(y) * w;
+    for (int x = x0; x < x0 + s; ++x) {
+      const float zi = z[x];
+      if (!in_range(zi, lo, hi)) continue;
+      const float e = std::abs(zi * (nx * rx[x] + ny * ry[x] + nz) - d);
+      if (e < scale * (sig * zi * zi + eps) && e < bd[x]) l[x] = k, bd[x] = e;
+    }
+  }
+}
+
+void PlaneExtractor::refine_borders(const cv::Mat& depth, const std::vector<int>& clusters) {
+  // Feng Sec. III-D: blocks on a plane's border may hold pixels of the next surface, and the
+  // rejected blocks next to it pixels of this one; those blocks are re-decided pixel by pixel.
+  const int nb = bw_ * bh_;
+  std::fill(block_redo_.begin(), block_redo_.end(), 0);
+  const auto for_neighbours = [&](int b, bool diagonal, auto&& f) {
+    const int bx = b % bw_, by = b / bw_;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx == 0 && dy == 0) || (!diagonal && dx != 0 && dy != 0)) continue;
+        const int x = bx + dx, y = by + dy;
+        if (x >= 0 && y >= 0 && x < bw_ && y < bh_) f(y * bw_ + x);
+      }
+  };
+  for (int b = 0; b < nb; ++b) {
+    const int k = block_label_[b];
+    if (k >= 0)
+      for_neighbours(b, false, [&](int j) { if (block_label_[j] != k) block_redo_[b] = 1; });
+  }
+  for (int b = 0; b < nb; ++b)
+    if (block_redo_[b] == 1)
+      for_neighbours(b, true, [&](int j) { if (block_label_[j] < 0) block_redo_[j] = 2; });
+  best_dist_.create(cam_.height, cam_.width, CV_32FC1);
+  const int s = opt_.block_size;
+  for (int b = 0; b < nb; ++b) {
+    if (!block_redo_[b]) continue;
+    const cv::Rect r((b % bw_) * s, (b / bw_) * s, s, s);
+    labels_(r).setTo(-1);
+    best_dist_(r).setTo(std::numeric_limits<float>::infinity());
+  }
+  // Each plane claims the pixels near it in its border blocks and their re-decided neighbours;
+  // a pixel near two planes goes to the nearer one.
+  std::vector<int> stamp(nb, -1);
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    const int ki = static_cast<int>(k);
+    const PlaneFit fit = fit_plane(nodes_[clusters[k]].sums);
+    for (int b = nodes_[clusters[k]].head; b >= 0; b = block_next_[b]) {
+      if (block_redo_[b] != 1) continue;
+      const auto visit = [&](int j) {
+        if (block_redo_[j] == 0 || stamp[j] == ki) return;
+        stamp[j] = ki;
+        claim_pixels(depth, j, ki, fit);
+      };
+      visit(b);
+      for_neighbours(b, true, visit);
+    }
+  }
+}
+
+std::vector<PlaneSums> PlaneExtractor::final_sums(const cv::Mat& depth, const std::vector<int>& clusters) const {
+  std::vector<PlaneSums> sums(clusters.size());
+  if (!opt_.refine) {
+    for (std::size_t k = 0; k < clusters.size(); ++k) sums[k] = nodes_[clusters[k]].sums;
+    return sums;
+  }
+  const int s = opt_.block_size, w = cam_.width;
+  for (int b = 0; b < bw_ * bh_; ++b) {
+    const int k = block_label_[b];
+    if (!block_redo_[b]) {
+      if (k >= 0) sums[k] += blocks_[b].sums;  // interior block: all its pixels stay
+      continue;
+    }
+    const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
+    for (int y = y0; y < y0 + s; ++y) {
+      const float* z = depth.ptr<float>(y);
+      const int* l = labels_.ptr<int>(y);
+      const float* rx = ray_x_.data() + static_cast<std::size_t>(y) * w;
+      const float* ry = ray_y_.data() + static_cast<std::size_t>(y) * w;
+      for (int x = x0; x < x0 + s; ++x)
+        if (l[x] >= 0) sums[l[x]].add_point(rx[x] * z[x], ry[x] * z[x], z[x]);
+    }
+  }
+  return sums;
+}
+
+Eigen::Matrix4d plane_covariance(const PlaneSums& s, const Eigen::Vector3d& n, double sigma2) {
+  // Residual of point i: e_i = n·p_i − d with variance σ². Fisher information of θ = (n, d):
+  // F = Σ [p_i; −1][p_i; −1]ᵀ / σ² = [Σppᵀ, −Σp; −Σpᵀ, N] / σ². The unit norm of n leaves three
+  // degrees of freedom θ = θ̂ + B φ, B = [u v 0; 0 0 1] with u, v ⊥ n, so
+  // Cov(θ) = B (Bᵀ F B)⁻¹ Bᵀ (Cramér-Rao bound, reached by the least-squares fit).
+  Eigen::Matrix4d f;
+  f.topLeftCorner<3, 3>() = s.sum_outer();
+  f.topRightCorner<3, 1>() = -s.sum();
+  f.bottomLeftCorner<1, 3>() = -s.sum().transpose();
+  f(3, 3) = s.n;
+  f /= sigma2;
+  const Eigen::Vector3d u = orthogonal_unit(n), v = n.cross(u);
+  Eigen::Matrix<double, 4, 3> b = Eigen::Matrix<double, 4, 3>::Zero();
+  b.block<3, 1>(0, 0) = u;
+  b.block<3, 1>(0, 1) = v;
+  b(3, 2) = 1.0;
+  const Eigen::Matrix3d info = b.transpose() * f * b;
+  const Eigen::Matrix<double, 3, 4> x = info.ldlt().solve(b.transpose());
+  const Eigen::Matrix4d cov = b * x;
+  return 0.5 * (cov + cov.transpose());
+}
+
+std::optional<PlaneObservation> PlaneExtractor::make_observation(const PlaneSums& s, int root) const {
+  const PlaneFit fit = fit_plane(s);  // Sec. III-E: least squares on all member points
+  if (!fit.valid || fit.d <= 0.0 || !large_enough(s, fit.normal)) return std::nullopt;
+  PlaneObservation o;
+  o.n = fit.normal;
+  o.d = fit.d;
+  o.Pi_C = o.n * o.d;
+  o.centroid = s.mean();
+  o.num_points = static_cast<int>(s.n);
+  o.area = footprint_area(s, o.d);
+  o.rms = std::sqrt(fit.mse);
+  o.sums = s;
+  // Point-to-plane noise: depth noise σ_z along the ray r = p/z projects onto n as (n·r)σ_z =
+  // (d/z)σ_z, taken at the centroid depth; the fit's own MSE bounds it from below where the
+  // surface is less flat than the noise model says.
+  const double zc = o.centroid.z();
+  const double sz = opt_.depth_sigma_const + opt_.depth_sigma_quad * zc * zc;
+  const double model = (o.d / zc) * (o.d / zc) * sz * sz;
+  o.cov_nd = plane_covariance(s, o.n, std::max(model, fit.mse));
+  Eigen::Matrix<double, 3, 4> j;  // Π = n·d: ∂Π/∂n = d·I, ∂Π/∂d = n
+  j.leftCols<3>() = o.d * Eigen::Matrix3d::Identity();
+  j.col(3) = o.n;
+  o.cov_Pi = j * o.cov_nd * j.transpose();
+  for (int b = nodes_[root].head; b >= 0; b = block_next_[b]) o.blocks.push_back(b);
+  std::sort(o.blocks.begin(), o.blocks.end());
+  o.axis_u = orthogonal_unit(o.n);
+  o.axis_v = o.n.cross(o.axis_u);
+  return o;
+}
+
+void PlaneExtractor::fill_hulls(const cv::Mat& depth, std::vector<PlaneObservation>& planes) const {
+  // The image of a plane is a projective map of it, which keeps convex hulls: the hull of the
+  // leftmost and rightmost member pixel of each row is the hull of all members.
+  const int w = cam_.width, h = cam_.height, np = static_cast<int>(planes.size());
+  std::vector<int> x_min(static_cast<std::size_t>(np) * h, w), x_max(static_cast<std::size_t>(np) * h, -1);
+  for (int y = 0; y < h; ++y) {
+    const int* l = labels_.ptr<int>(y);
+    for (int x = 0; x < w; ++x) {
+      if (l[x] < 0) continue;
+      const std::size_t i = static_cast<std::size_t>(l[x]) * h + y;
+      x_min[i] = std::min(x_min[i], x);
+      x_max[i] = std::max(x_max[i], x);
+    }
+  }
+  std::vector<cv::Point2f> pts, hull;
+  for (int k = 0; k < np; ++k) {
+    PlaneObservation& o = planes[k];
+    pts.clear();
+    for (int y = 0; y < h; ++y) {
+      const std::size_t i = static_cast<std::size_t>(k) * h + y;
+      if (x_max[i] < 0) continue;
+      for (int x : {x_min[i], x_max[i]}) {
+        const float z = depth.at<float>(y, x);
+        const Eigen::Vector3d p(ray_x_[y * w + x] * z, ray_y_[y * w + x] * z, z);
+        const Eigen::Vector3d q = p - o.Pi_C;  // its projection into the plane, about Π
+        pts.emplace_back(static_cast<float>(q.dot(o.axis_u)), static_cast<float>(q.dot(o.axis_v)));
+      }
+    }
+    if (pts.size() < 3) continue;
+    cv::convexHull(pts, hull, /*clockwise=*/false);
+    o.hull.clear();
+    for (const cv::Point2f& c : hull) o.hull.emplace_back(c.x, c.y);
+  }
+}
+
+std::vector<PlaneObservation> PlaneExtractor::extract(const cv::Mat& depth, PlaneExtractorStats* stats,
+                                                      cv::Mat* labels) {
+  const auto t0 = Clock::now();
+  PlaneExtractorStats st;
+  st.blocks_total = bw_ * bh_;
+  std::vector<PlaneObservation> planes;
+  if (depth.empty()) {  // no depth this frame: no planes (counted by the caller)
+    if (labels) labels->release();
+    if (stats) *stats = st;
+    return planes;
+  }
+  PGDVIO_ASSERT(depth.type() == CV_32FC1 && depth.cols == cam_.width && depth.rows == cam_.height);
+  fit_blocks(depth, st);
+  st.ms_blocks = ms_since(t0);
+  auto t = Clock::now();
+  std::vector<int> clusters = cluster(st);
+  assign_block_labels(clusters);
+  merge_touching(clusters, st);
+  std::sort(clusters.begin(), clusters.end(),
+            [&](int a, int b) { return nodes_[a].sums.n > nodes_[b].sums.n; });  // biggest first
+  assign_block_labels(clusters);
+  label_pixels(depth);
+  st.ms_ahc = ms_since(t);
+  t = Clock::now();
+  if (opt_.refine) refine_borders(depth, clusters);
+  const std::vector<PlaneSums> sums = final_sums(depth, clusters);
+  st.ms_refine = ms_since(t);
+  t = Clock::now();
+  std::vector<int> index(clusters.size(), -1);
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    std::optional<PlaneObservation> o = make_observation(sums[k], clusters[k]);
+    if (!o) continue;
+    index[k] = static_cast<int>(planes.size());
+    planes.push_back(std::move(*o));
+  }
+  if (planes.size() != clusters.size()) relabel(index);
+  fill_hulls(depth, planes);
+  st.planes = static_cast<int>(planes.size());
+  st.ms_fit = ms_since(t);
+  st.ms_total = ms_since(t0);
+  if (labels) labels_.copyTo(*labels);
+  if (stats) *stats = st;
+  return planes;
+}
+
+void PlaneExtractor::relabel(const std::vector<int>& index) {
+  for (int y = 0; y < labels_.rows; ++y) {
+    int* l = labels_.ptr<int>(y);
+    for (int x = 0; x < labels_.cols; ++x)
+      if (l[x] >= 0) l[x] = index[l[x]];
+  }
+}
+
+std::vector<PlaneObservation> extract_planes(const cv::Mat& depth_m, const CameraModel& cam,
+                                             const PlaneExtractorOptions& opt, PlaneExtractorStats* stats) {
+  PlaneExtractor ex(cam, opt);
+  return ex.extract(depth_m, stats);
+}
+
+}  // namespace pgdvio

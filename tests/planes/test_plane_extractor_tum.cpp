@@ -1,0 +1,154 @@
+// AHC plane extraction on real Kinect depth: the TUM fr3/cabinet key frames (CC BY 4.0, Sturm
+// et al. IROS 2012). The floor and the cabinet's faces are found, and a plane seen in two
+// consecutive key frames agrees after moving it with the true relative pose.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "pgdvio/planes/plane_extractor.hpp"
+
+namespace pgdvio {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kDir = fs::path(PGDVIO_SHARED_DATA) / "tum_fr3_cabinet_keyframes";
+
+CameraModel tum3_camera() {
+  CameraModel c;
+  c.fx = 535.4, c.fy = 539.2, c.cx = 320.1, c.cy = 247.6;
+  return c;
+}
+
+cv::Mat load_depth(int i) {
+  char name[64];
+  std::snprintf(name, sizeof name, "%04d_depth_raw.png", i);
+  const cv::Mat raw = cv::imread((kDir / "depth" / name).string(), cv::IMREAD_UNCHANGED);
+  cv::Mat z;
+  if (raw.empty()) return z;
+  raw.convertTo(z, CV_32FC1, 1.0 / 5000.0);  // metres × 5000
+  return z;
+}
+
+struct Pose {
+  Eigen::Matrix3d R_CtoW;
+  Eigen::Vector3d p_CinW;
+};
+
+std::vector<Pose> load_poses() {
+  std::ifstream in(kDir / "truth_cam_poses.txt");
+  std::vector<Pose> poses;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream ss(line);
+    double t, x, y, z, qx, qy, qz, qw;
+    if (!(ss >> t >> x >> y >> z >> qx >> qy >> qz >> qw)) continue;
+    poses.push_back({Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix(), {x, y, z}});
+  }
+  return poses;
+}
+
+double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
+/// Plane (n, d) of {C} in {W}: n_W = R n, d_W = d + n_W·p (n·x = d in both frames).
+std::pair<Eigen::Vector3d, double> to_world(const PlaneObservation& o, const Pose& T) {
+  const Eigen::Vector3d n = T.R_CtoW * o.n;
+  return {n, o.d + n.dot(T.p_CinW)};
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
+}
+
+class PlaneExtractorTum : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kDir / "truth_cam_poses.txt")) GTEST_SKIP() << "no " << kDir << ": real-data test skipped";
+    poses_ = load_poses();
+    PlaneExtractor ex(tum3_camera(), PlaneExtractorOptions{});
+    for (std::size_t i = 0; i < poses_.size(); ++i) {
+      const cv::Mat z = load_depth(static_cast<int>(i));
+      ASSERT_FALSE(z.empty()) << "key frame " << i;
+      planes_.push_back(ex.extract(z));
+    }
+  }
+  std::vector<Pose> poses_;
+  std::vector<std::vector<PlaneObservation>> planes_;
+};
+
+// In the mocap frame of fr3 z is up and the floor is z ≈ 0; the cabinet is a box about 0.55 m
+// high with vertical faces. A plane's normal points away from the camera, so the floor and the
+// cabinet top, seen from above, have n_W ≈ (0, 0, −1). Key frame 0 sees both 0.10 m lower than
+// the others do (floor d_W −0.104, top −0.666; their separation the same 0.56 m): its true pose
+// is off in height, hence the 0.15 m margin.
+bool is_floor(const Eigen::Vector3d& nw, double dw) { return nw.z() < -0.985 && std::abs(dw) < 0.15; }
+bool is_cabinet_top(const Eigen::Vector3d& nw, double dw) { return nw.z() < -0.985 && std::abs(dw + 0.55) < 0.15; }
+bool is_vertical(const Eigen::Vector3d& nw) { return std::abs(nw.z()) < 0.1; }
+
+TEST_F(PlaneExtractorTum, FloorAndCabinetFacesInEveryKeyFrame) {
+  int floors = 0, tops = 0, faces = 0;
+  for (std::size_t i = 0; i < planes_.size(); ++i) {
+    bool floor = false, top = false, face = false;
+    std::ostringstream seen;
+    for (const PlaneObservation& o : planes_[i]) {
+      const auto [nw, dw] = to_world(o, poses_[i]);
+      seen << " [" << o.num_points << " px, n_W " << nw.transpose() << ", d_W " << dw << "]";
+      floor |= is_floor(nw, dw);
+      top |= is_cabinet_top(nw, dw);
+      face |= is_vertical(nw) && o.num_points > 5000;
+    }
+    EXPECT_TRUE(floor && face) << "key frame " << i << ": floor " << floor << " face " << face << ":" << seen.str();
+    floors += floor, tops += top, faces += face;
+  }
+  std::printf("%zu key frames: floor in %d, cabinet top in %d, a cabinet face in %d\n", planes_.size(), floors,
+              tops, faces);
+  EXPECT_GE(tops, static_cast<int>(planes_.size()) - 3);
+}
+
+TEST_F(PlaneExtractorTum, ConsecutiveKeyFramesAgreeThroughTheTruePose) {
+  // Each plane of ≥ 10000 px in key frame k, moved to {W} with the true pose, against the
+  // nearest-normal plane of key frame k+1 moved likewise (same surface: within 10° and 10 cm).
+  std::vector<double> angles, dists;
+  int unmatched = 0;
+  for (std::size_t k = 0; k + 1 < planes_.size(); ++k)
+    for (const PlaneObservation& a : planes_[k]) {
+      if (a.num_points < 10000) continue;
+      const auto [na, da] = to_world(a, poses_[k]);
+      double best_angle = 1e9, best_dist = 0.0;
+      for (const PlaneObservation& b : planes_[k + 1]) {
+        const auto [nb, db] = to_world(b, poses_[k + 1]);
+        const double ang = angle_deg(na, nb), dist = std::abs(da - db);
+        if (ang < 10.0 && dist < 0.1 && ang < best_angle) best_angle = ang, best_dist = dist;
+      }
+      if (best_angle > 1e8) {
+        ++unmatched;
+        continue;
+      }
+      angles.push_back(best_angle);
+      dists.push_back(best_dist);
+    }
+  std::printf("%zu pairs, %d unmatched: angle median %.2f p90 %.2f max %.2f deg; distance median %.4f p90 "
+              "%.4f max %.4f m\n",
+              angles.size(), unmatched, quantile(angles, 0.5), quantile(angles, 0.9), quantile(angles, 1.0),
+              quantile(dists, 0.5), quantile(dists, 0.9), quantile(dists, 1.0));
+  EXPECT_GT(angles.size(), 100u);
+  EXPECT_LE(unmatched, 5);
+  EXPECT_LT(quantile(angles, 0.5), 1.0);
+  EXPECT_LT(quantile(angles, 0.9), 2.0);
+  EXPECT_LT(quantile(dists, 0.5), 0.01);
+  EXPECT_LT(quantile(dists, 0.9), 0.03);
+}
+
+}  // namespace
+}  // namespace pgdvio
