@@ -10,5 +10,9 @@ target_link_libraries(pgdvio_planes
   PUBLIC pgdvio::core opencv_core
   PRIVATE opencv_imgproc pgdvio::warnings)
 add_library(pgdvio::planes ALIAS pgdvio_planes)
-# The per-pixel loops: sqrt and friends need not set errno (IEEE results unchanged).
-set_source_files_properties(plane_extractor.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# The per-pixel loops are written to vectorize (baseline x86-64, no -march): sqrt need not set
+# errno; -fno-trapping-math lets GCC if-convert the float compares; -fassociative-math (with
+# -fno-signed-zeros) lets it split the float sums of a block into SIMD lanes (the order of
+# additions changes, deterministically for a given build).
+set_source_files_properties(plane_extractor.cpp PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-fno-trapping-math;-fassociative-math;-fno-signed-zeros")

@@ -97,37 +97,62 @@ double PlaneExtractor::tolerance_mse(const PlaneSums& s) const {
 void PlaneExtractor::fit_one_block(const cv::Mat& depth, int bx, int by, Block& b,
                                    PlaneExtractorStats& st) const {
   const int s = opt_.block_size, w = cam_.width;
+  const int x0 = bx * s, y0 = by * s;
   const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
   const float jump = static_cast<float>(opt_.depth_jump_ratio);
-  PlaneSums acc;
-  bool step = false;
-  for (int y = by * s; y < (by + 1) * s; ++y) {
+  // Sums in float about a point o of the block (its centre pixel's ray at that depth), so that
+  // the second moments keep their precision; a missing pixel enters with weight 0. The loops are
+  // branch-free so that they vectorize.
+  const std::size_t ic = static_cast<std::size_t>(y0 + s / 2) * w + x0 + s / 2;
+  const float zc = depth.ptr<float>(y0 + s / 2)[x0 + s / 2];
+  const float zo = in_range(zc, lo, hi) ? zc : 0.5f * (lo + hi);
+  const float ox = ray_x_[ic] * zo, oy = ray_y_[ic] * zo;
+  float n = 0, qx = 0, qy = 0, qz = 0, qxx = 0, qxy = 0, qxz = 0, qyy = 0, qyz = 0, qzz = 0, z3 = 0, z4 = 0;
+  int step = 0;
+  for (int y = y0; y < y0 + s; ++y) {
     const float* z = depth.ptr<float>(y);
-    const float* zu = y > by * s ? depth.ptr<float>(y - 1) : nullptr;
+    const float* zu = depth.ptr<float>(y > y0 ? y - 1 : y);  // the first row has no upper neighbour
     const float* rx = ray_x_.data() + static_cast<std::size_t>(y) * w;
     const float* ry = ray_y_.data() + static_cast<std::size_t>(y) * w;
-    float prev = 0.0f;
-    for (int x = bx * s; x < (bx + 1) * s; ++x) {
+    for (int x = x0; x < x0 + s; ++x) {
       const float zi = z[x];
-      if (!in_range(zi, lo, hi)) {
-        prev = 0.0f;
-        continue;
-      }
+      const bool ok = zi >= lo && zi <= hi;  // false for NaN
       // A step to the left or upper neighbour larger than the ratio of depth: two surfaces.
+      const float zl = z[x > x0 ? x - 1 : x], zt = zu[x];
+      const bool ok_l = zl >= lo && zl <= hi, ok_t = zt >= lo && zt <= hi;
       const float tol = jump * zi;
-      if (prev > 0.0f && std::abs(zi - prev) > tol) step = true;
-      if (zu && in_range(zu[x], lo, hi) && std::abs(zi - zu[x]) > tol) step = true;
-      prev = zi;
-      acc.add_point(rx[x] * zi, ry[x] * zi, zi);
+      step |= (ok & ok_l & (std::abs(zi - zl) > tol)) | (ok & ok_t & (std::abs(zi - zt) > tol));
+      const float m = ok ? 1.0f : 0.0f;
+      const float zm = ok ? zi : 0.0f;
+      const float dx = rx[x] * zm - m * ox, dy = ry[x] * zm - m * oy, dz = zm - m * zo;
+      n += m;
+      qx += dx, qy += dy, qz += dz;
+      qxx += dx * dx, qxy += dx * dy, qxz += dx * dz;
+      qyy += dy * dy, qyz += dy * dz, qzz += dz * dz;
+      const float zz = zm * zm;
+      z3 += zz * zm, z4 += zz * zz;
     }
   }
+  // Back to sums of p = o + q: Σp = Σq + N·o, Σppᵀ = Σqqᵀ + Σq·oᵀ + o·Σqᵀ + N·o·oᵀ.
+  PlaneSums acc;
+  const double o[3] = {ox, oy, zo};
+  acc.n = n;
+  acc.sx = qx + n * o[0], acc.sy = qy + n * o[1], acc.sz = qz + n * o[2];
+  acc.sxx = qxx + 2.0 * qx * o[0] + n * o[0] * o[0];
+  acc.sxy = qxy + qx * o[1] + qy * o[0] + n * o[0] * o[1];
+  acc.sxz = qxz + qx * o[2] + qz * o[0] + n * o[0] * o[2];
+  acc.syy = qyy + 2.0 * qy * o[1] + n * o[1] * o[1];
+  acc.syz = qyz + qy * o[2] + qz * o[1] + n * o[1] * o[2];
+  acc.szz = qzz + 2.0 * qz * o[2] + n * o[2] * o[2];
+  acc.szzz = z3, acc.szzzz = z4;
+  const bool discontinuous = step != 0;
   b.sums = acc;
   b.ok = false;
   if (acc.n < (1.0 - opt_.max_missing_ratio) * s * s) {
     ++st.blocks_missing;
     return;
   }
-  if (step) {
+  if (discontinuous) {
     ++st.blocks_discontinuous;
     return;
   }
@@ -331,24 +356,6 @@ void PlaneExtractor::merge_touching(std::vector<int>& clusters, PlaneExtractorSt
   clusters = std::move(alive);
 }
 
-void PlaneExtractor::label_pixels(const cv::Mat& depth) {
-  labels_.create(cam_.height, cam_.width, CV_32SC1);
-  labels_.setTo(-1);
-  const int s = opt_.block_size;
-  const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
-  for (int b = 0; b < bw_ * bh_; ++b) {
-    const int k = block_label_[b];
-    if (k < 0) continue;
-    const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
-    for (int y = y0; y < y0 + s; ++y) {
-      const float* z = depth.ptr<float>(y);
-      int* l = labels_.ptr<int>(y);
-      for (int x = x0; x < x0 + s; ++x)
-        if (in_range(z[x], lo, hi)) l[x] = k;
-    }
-  }
-}
-
 }  // namespace pgdvio
 
 namespace pgdvio {
@@ -503,38 +510,73 @@ std::optional<PlaneObservation> PlaneExtractor::make_observation(const PlaneSums
   return o;
 }
 
-void PlaneExtractor::fill_hulls(const cv::Mat& depth, std::vector<PlaneObservation>& planes) const {
-  // The image of a plane is a projective map of it, which keeps convex hulls: the hull of the
-  // leftmost and rightmost member pixel of each row is the hull of all members.
-  const int w = cam_.width, h = cam_.height, np = static_cast<int>(planes.size());
-  std::vector<int> x_min(static_cast<std::size_t>(np) * h, w), x_max(static_cast<std::size_t>(np) * h, -1);
-  for (int y = 0; y < h; ++y) {
-    const int* l = labels_.ptr<int>(y);
-    for (int x = 0; x < w; ++x) {
-      if (l[x] < 0) continue;
-      const std::size_t i = static_cast<std::size_t>(l[x]) * h + y;
-      x_min[i] = std::min(x_min[i], x);
-      x_max[i] = std::max(x_max[i], x);
+void PlaneExtractor::fill_hulls(const cv::Mat& depth, const std::vector<int>& index,
+                                std::vector<PlaneObservation>& planes) const {
+  // The image of a plane is a projective map of it, which keeps convex hulls, so the hull of a
+  // plane's points is that of a few of them: the corner pixels of its interior blocks (whole
+  // squares of its pixels) and the ends of each run of its pixels in re-decided blocks.
+  const int s = opt_.block_size, w = cam_.width;
+  std::vector<std::vector<Eigen::Vector3f>> pts(planes.size());
+  const auto add = [&](int k, int y, int x) {
+    const float z = depth.ptr<float>(y)[x];
+    const std::size_t i = static_cast<std::size_t>(y) * w + x;
+    pts[k].emplace_back(ray_x_[i] * z, ray_y_[i] * z, z);
+  };
+  const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
+  for (int b = 0; b < bw_ * bh_; ++b) {
+    const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
+    if (!block_redo_[b]) {
+      const int k = block_label_[b] < 0 ? -1 : index[block_label_[b]];
+      if (k < 0) continue;
+      for (int y : {y0, y0 + s - 1})
+        for (int x : {x0, x0 + s - 1})
+          if (in_range(depth.ptr<float>(y)[x], lo, hi)) add(k, y, x);
+      continue;
     }
-  }
-  std::vector<cv::Point2f> pts, hull;
-  for (int k = 0; k < np; ++k) {
-    PlaneObservation& o = planes[k];
-    pts.clear();
-    for (int y = 0; y < h; ++y) {
-      const std::size_t i = static_cast<std::size_t>(k) * h + y;
-      if (x_max[i] < 0) continue;
-      for (int x : {x_min[i], x_max[i]}) {
-        const float z = depth.at<float>(y, x);
-        const Eigen::Vector3d p(ray_x_[y * w + x] * z, ray_y_[y * w + x] * z, z);
-        const Eigen::Vector3d q = p - o.Pi_C;  // its projection into the plane, about Π
-        pts.emplace_back(static_cast<float>(q.dot(o.axis_u)), static_cast<float>(q.dot(o.axis_v)));
+    for (int y = y0; y < y0 + s; ++y) {
+      const int* l = labels_.ptr<int>(y);
+      for (int x = x0; x < x0 + s; ++x) {
+        const int li = l[x];
+        if (li < 0 || index[li] < 0) continue;
+        if (x == x0 || x == x0 + s - 1 || l[x - 1] != li || l[x + 1] != li) add(index[li], y, x);
       }
     }
-    if (pts.size() < 3) continue;
-    cv::convexHull(pts, hull, /*clockwise=*/false);
+  }
+  std::vector<cv::Point2f> uv, hull;
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    PlaneObservation& o = planes[k];
+    uv.clear();
+    for (const Eigen::Vector3f& p : pts[k]) {
+      const Eigen::Vector3d q = p.cast<double>() - o.Pi_C;  // its projection into the plane, about Π
+      uv.emplace_back(static_cast<float>(q.dot(o.axis_u)), static_cast<float>(q.dot(o.axis_v)));
+    }
+    if (uv.size() < 3) continue;
+    cv::convexHull(uv, hull, /*clockwise=*/false);
     o.hull.clear();
     for (const cv::Point2f& c : hull) o.hull.emplace_back(c.x, c.y);
+  }
+}
+
+void PlaneExtractor::write_labels(const cv::Mat& depth, const std::vector<int>& index, cv::Mat& out) const {
+  out.create(cam_.height, cam_.width, CV_32SC1);
+  out.setTo(-1);
+  const int s = opt_.block_size;
+  const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
+  for (int b = 0; b < bw_ * bh_; ++b) {
+    const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
+    const int k = block_label_[b] < 0 ? -1 : index[block_label_[b]];
+    if (!block_redo_[b] && k < 0) continue;
+    for (int y = y0; y < y0 + s; ++y) {
+      const float* z = depth.ptr<float>(y);
+      const int* l = labels_.ptr<int>(y);
+      int* o = out.ptr<int>(y);
+      for (int x = x0; x < x0 + s; ++x) {
+        if (block_redo_[b])
+          o[x] = l[x] < 0 ? -1 : index[l[x]];
+        else if (in_range(z[x], lo, hi))
+          o[x] = k;
+      }
+    }
   }
 }
 
@@ -559,36 +601,30 @@ std::vector<PlaneObservation> PlaneExtractor::extract(const cv::Mat& depth, Plan
   std::sort(clusters.begin(), clusters.end(),
             [&](int a, int b) { return nodes_[a].sums.n > nodes_[b].sums.n; });  // biggest first
   assign_block_labels(clusters);
-  label_pixels(depth);
   st.ms_ahc = ms_since(t);
   t = Clock::now();
-  if (opt_.refine) refine_borders(depth, clusters);
+  labels_.create(cam_.height, cam_.width, CV_32SC1);  // written in re-decided blocks only
+  if (opt_.refine)
+    refine_borders(depth, clusters);
+  else
+    std::fill(block_redo_.begin(), block_redo_.end(), 0);
   const std::vector<PlaneSums> sums = final_sums(depth, clusters);
   st.ms_refine = ms_since(t);
   t = Clock::now();
-  std::vector<int> index(clusters.size(), -1);
+  std::vector<int> index(clusters.size(), -1);  // cluster -> plane returned, −1 = dropped
   for (std::size_t k = 0; k < clusters.size(); ++k) {
     std::optional<PlaneObservation> o = make_observation(sums[k], clusters[k]);
     if (!o) continue;
     index[k] = static_cast<int>(planes.size());
     planes.push_back(std::move(*o));
   }
-  if (planes.size() != clusters.size()) relabel(index);
-  fill_hulls(depth, planes);
+  fill_hulls(depth, index, planes);
   st.planes = static_cast<int>(planes.size());
   st.ms_fit = ms_since(t);
   st.ms_total = ms_since(t0);
-  if (labels) labels_.copyTo(*labels);
+  if (labels) write_labels(depth, index, *labels);
   if (stats) *stats = st;
   return planes;
-}
-
-void PlaneExtractor::relabel(const std::vector<int>& index) {
-  for (int y = 0; y < labels_.rows; ++y) {
-    int* l = labels_.ptr<int>(y);
-    for (int x = 0; x < labels_.cols; ++x)
-      if (l[x] >= 0) l[x] = index[l[x]];
-  }
 }
 
 std::vector<PlaneObservation> extract_planes(const cv::Mat& depth_m, const CameraModel& cam,

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 namespace pgdvio {
 
@@ -18,16 +17,30 @@ Eigen::Matrix3d PlaneSums::covariance() const {
 }
 
 bool smallest_eigenpair(const Eigen::Matrix3d& a, double* lambda, Eigen::Vector3d* v) {
-  // Characteristic cubic in the shifted matrix B = (A − qI)/p, whose eigenvalues are 2cos(φ + 2πk/3).
-  const double q = a.trace() / 3.0;
-  const Eigen::Matrix3d b = a - q * Eigen::Matrix3d::Identity();
-  const double p2 = (b(0, 0) * b(0, 0) + b(1, 1) * b(1, 1) + b(2, 2) * b(2, 2) +
-                     2.0 * (b(0, 1) * b(0, 1) + b(0, 2) * b(0, 2) + b(1, 2) * b(1, 2))) / 6.0;
-  const double p = std::sqrt(p2);
-  if (!(p > 1e-14 * std::max(std::abs(q), 1e-300))) return false;  // isotropic: no direction
-  const double r = std::clamp((b / p).determinant() / 2.0, -1.0, 1.0);
-  const double phi = std::acos(r) / 3.0;
-  const double lam = q + 2.0 * p * std::cos(phi + 2.0 * std::numbers::pi / 3.0);
+  // Characteristic cubic f(λ) = λ³ − c2 λ² + c1 λ − c0 = Π(λ − λi) of the (PSD) matrix. Below
+  // its smallest root f is increasing and concave, so Newton's method started at 0 climbs to
+  // λ_min without overshooting; for a plane-like scatter (λ_min ≪ λ_mid) two or three steps
+  // reach full precision, with no trigonometric calls and no √ε loss near repeated roots.
+  const double c2 = a.trace();
+  const double c1 = a(0, 0) * a(1, 1) + a(0, 0) * a(2, 2) + a(1, 1) * a(2, 2) - a(0, 1) * a(0, 1) -
+                    a(0, 2) * a(0, 2) - a(1, 2) * a(1, 2);
+  const double c0 = a.determinant();
+  if (!(c2 > 0.0)) return false;
+  double lam = 0.0;
+  for (int it = 0; it < 50; ++it) {
+    const double f = ((lam - c2) * lam + c1) * lam - c0;
+    const double df = (3.0 * lam - 2.0 * c2) * lam + c1;
+    if (!(df > 0.0)) break;  // at a repeated root (or rounding past it): stop here
+    const double step = -f / df;
+    lam += step;
+    if (!(std::abs(step) > 1e-15 * c2)) break;
+  }
+  // The other two roots from their sum and product; λ_min must be a simple root, else the
+  // direction is free (collinear points).
+  const double sum = c2 - lam, prod = c1 - lam * sum;
+  const double disc = std::sqrt(std::max(sum * sum - 4.0 * prod, 0.0));
+  const double lam_mid = 0.5 * (sum - disc), lam_max = 0.5 * (sum + disc);
+  if (!(lam_mid - lam > 1e-6 * (lam_max - lam))) return false;
   // The eigenvector is orthogonal to the rows of A − λI: take the best-conditioned cross product.
   const Eigen::Matrix3d m = a - lam * Eigen::Matrix3d::Identity();
   const Eigen::Vector3d r0 = m.row(0), r1 = m.row(1), r2 = m.row(2);
@@ -38,11 +51,7 @@ bool smallest_eigenpair(const Eigen::Matrix3d& a, double* lambda, Eigen::Vector3
     const double n2 = c[i].squaredNorm();
     if (n2 > best_n2) best_n2 = n2, best = i;
   }
-  // λ_min must be a simple root: a repeated one (collinear points) leaves the direction free.
-  // Near a repeated root the trigonometric form is accurate to ~√ε·p only, hence the margin.
-  const double lam_max = q + 2.0 * p * std::cos(phi);
-  const double lam_mid = 3.0 * q - lam_max - lam;
-  if (!(lam_mid - lam > 1e-6 * (lam_max - lam)) || !(best_n2 > 0.0)) return false;
+  if (!(best_n2 > 0.0)) return false;
   *lambda = lam;
   *v = c[best] / std::sqrt(best_n2);
   return true;

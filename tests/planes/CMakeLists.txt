@@ -1,4 +1,4 @@
 pgdvio_add_test(test_plane_measurement SOURCES test_plane_measurement.cpp LIBS pgdvio::planes)
 pgdvio_add_test(test_planes
   SOURCES test_plane_fit.cpp test_plane_extractor_sim.cpp test_plane_extractor_tum.cpp
-  LIBS pgdvio::planes pgdvio::sim opencv_imgcodecs)
+  LIBS pgdvio::planes pgdvio::sim opencv_imgproc opencv_imgcodecs)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <numbers>
 
 #include "pgdvio/planes/plane_extractor.hpp"
@@ -73,7 +74,38 @@ struct Result {
   double worst_precision = 1.0;  // over those planes with at least `min_pixels` pixels
   double worst_recall = 1.0;     // over the big truth planes
   int big_planes = 0, fragments = 0;  // fragments: further planes matched to a truth plane
+  double hull_ratio_min = 1e9;  // hull area / pixel footprint area
+  int outside_hull = 0;         // member pixels more than 1 cm outside their plane's hull
 };
+
+/// Shoelace area of a polygon.
+double polygon_area(const std::vector<Eigen::Vector2d>& p) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Vector2d& q = p[(i + 1) % p.size()];
+    a += p[i].x() * q.y() - q.x() * p[i].y();
+  }
+  return 0.5 * a;  // positive when counter-clockwise
+}
+
+/// Member pixels of plane k whose point, projected into the plane, is over 1 cm outside its hull.
+int pixels_outside_hull(const PlaneObservation& o, int k, const cv::Mat& labels, const cv::Mat& depth,
+                        const CameraModel& cam) {
+  std::vector<cv::Point2f> hull;
+  for (std::size_t i = 0; i < o.hull.size(); ++i) {
+    EXPECT_NEAR(o.n.dot(o.hull_point(i)), o.d, 1e-9);  // hull corners lie in the plane
+    hull.emplace_back(static_cast<float>(o.hull[i].x()), static_cast<float>(o.hull[i].y()));
+  }
+  int outside = 0;
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) {
+      if (labels.at<int>(y, x) != k) continue;
+      const Eigen::Vector3d q = cam.unproject(Eigen::Vector2d(x, y), depth.at<float>(y, x)) - o.Pi_C;
+      const cv::Point2f uv(static_cast<float>(q.dot(o.axis_u)), static_cast<float>(q.dot(o.axis_v)));
+      outside += cv::pointPolygonTest(hull, uv, true) < -0.01;
+    }
+  return outside;
+}
 
 /// Extracts planes from one view and scores them against the truth. A truth plane with at least
 /// `min_pixels` measured pixels is big and must be found: some extracted plane has most of its
@@ -122,6 +154,8 @@ Result score_view(const sim::Scene& scene, const View& v, bool use_true_depth, i
     for (std::size_t k = 0; k < planes.size(); ++k) {  // planes come largest first
       if (match[k] != id) continue;
       if (found++ == 0) {
+        r.hull_ratio_min = std::min(r.hull_ratio_min, polygon_area(planes[k].hull) / planes[k].area);
+        r.outside_hull += pixels_outside_hull(planes[k], static_cast<int>(k), labels, depth, cam);
         r.worst_angle_deg = std::max(r.worst_angle_deg, angle_deg(planes[k].n, t.n));
         r.worst_d = std::max(r.worst_d, std::abs(planes[k].d - t.d));
       } else {
@@ -148,9 +182,10 @@ const View kViews[] = {
 };
 
 void print(const char* what, const Result& r) {
-  std::printf("%s: planes %d fragments %d  angle %.4f deg  d %.5f m  precision %.4f (worst %.4f)  recall %.4f\n",
+  std::printf("%s: planes %d fragments %d  angle %.4f deg  d %.5f m  precision %.4f (worst %.4f)  recall %.4f"
+              "  hull/area >= %.3f, %d px outside\n",
               what, r.big_planes, r.fragments, r.worst_angle_deg, r.worst_d, r.precision, r.worst_precision,
-              r.worst_recall);
+              r.worst_recall, r.hull_ratio_min, r.outside_hull);
 }
 
 TEST(PlaneExtractorSim, ExactDepthFindsEveryBigPlane) {
@@ -167,6 +202,10 @@ TEST(PlaneExtractorSim, ExactDepthFindsEveryBigPlane) {
     EXPECT_GT(r.precision, 0.995);
     EXPECT_GT(r.worst_precision, 0.97);
     EXPECT_GT(r.worst_recall, 0.92);  // the smallest big plane (a 3200 px box top) loses its rim
+    // The hull holds every member (occluded parts make it larger than the footprint, never
+    // smaller but for the half-pixel rim the footprint adds around the pixel centres).
+    EXPECT_EQ(r.outside_hull, 0);
+    EXPECT_GT(r.hull_ratio_min, 0.95);
   }
 }
 

@@ -73,18 +73,20 @@ double quantile(std::vector<double> v, double q) {
 
 class PlaneExtractorTum : public ::testing::Test {
  protected:
-  void SetUp() override {
-    if (!fs::exists(kDir / "truth_cam_poses.txt")) GTEST_SKIP() << "no " << kDir << ": real-data test skipped";
+  static void SetUpTestSuite() {  // extract the key frames once for both tests
+    if (!fs::exists(kDir / "truth_cam_poses.txt")) return;
     poses_ = load_poses();
     PlaneExtractor ex(tum3_camera(), PlaneExtractorOptions{});
-    for (std::size_t i = 0; i < poses_.size(); ++i) {
-      const cv::Mat z = load_depth(static_cast<int>(i));
-      ASSERT_FALSE(z.empty()) << "key frame " << i;
-      planes_.push_back(ex.extract(z));
-    }
+    for (std::size_t i = 0; i < poses_.size(); ++i) planes_.push_back(ex.extract(load_depth(static_cast<int>(i))));
   }
-  std::vector<Pose> poses_;
-  std::vector<std::vector<PlaneObservation>> planes_;
+  void SetUp() override {
+    if (poses_.empty()) GTEST_SKIP() << "no " << kDir << ": real-data test skipped";
+    for (std::size_t i = 0; i < poses_.size(); ++i)
+      ASSERT_TRUE(fs::exists(kDir / "depth" / (std::string(4 - std::to_string(i).size(), '0') + std::to_string(i) + "_depth_raw.png")))
+          << "key frame " << i;
+  }
+  static inline std::vector<Pose> poses_;
+  static inline std::vector<std::vector<PlaneObservation>> planes_;
 };
 
 // In the mocap frame of fr3 z is up and the floor is z ≈ 0; the cabinet is a box about 0.55 m

@@ -139,12 +139,11 @@ class PlaneExtractor {
   void merge_nodes(int vi, int ui, const PlaneSums& sums, const PlaneFit& fit);
   void assign_block_labels(const std::vector<int>& clusters);
   void merge_touching(std::vector<int>& clusters, PlaneExtractorStats& st);
-  void label_pixels(const cv::Mat& depth);
   void refine_borders(const cv::Mat& depth, const std::vector<int>& clusters);
   void claim_pixels(const cv::Mat& depth, int block, int k, const PlaneFit& fit);
   std::vector<PlaneSums> final_sums(const cv::Mat& depth, const std::vector<int>& clusters) const;
-  void relabel(const std::vector<int>& index);
-  void fill_hulls(const cv::Mat& depth, std::vector<PlaneObservation>& planes) const;
+  void fill_hulls(const cv::Mat& depth, const std::vector<int>& index, std::vector<PlaneObservation>& planes) const;
+  void write_labels(const cv::Mat& depth, const std::vector<int>& index, cv::Mat& out) const;
   std::optional<PlaneObservation> make_observation(const PlaneSums& s, int cluster_root) const;
   bool large_enough(const PlaneSums& s, const Eigen::Vector3d& n) const;
   double footprint_area(const PlaneSums& s, double d) const;
@@ -159,7 +158,7 @@ class PlaneExtractor {
   std::vector<int> block_next_;         ///< member list of a node: next block, −1 = end
   std::vector<int> block_label_;        ///< plane index per block, −1 = none
   std::vector<char> block_redo_;        ///< border block whose pixels are labelled one by one
-  cv::Mat labels_;                      ///< CV_32SC1 plane index per pixel
+  cv::Mat labels_;                      ///< CV_32SC1 cluster per pixel, in re-decided blocks only
   cv::Mat best_dist_;                   ///< CV_32FC1 distance to the labelled plane (refinement)
 };
 

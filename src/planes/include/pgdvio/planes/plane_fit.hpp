@@ -55,8 +55,8 @@ struct PlaneFit {
 
 PlaneFit fit_plane(const PlaneSums& s);
 
-/// Smallest eigenvalue and its unit eigenvector of a symmetric 3x3 matrix (closed form: the
-/// trigonometric solution of the characteristic cubic, then the widest cross product of the rows
+/// Smallest eigenvalue and its unit eigenvector of a symmetric positive semi-definite 3x3 matrix
+/// (Newton's method on the characteristic cubic from 0, then the widest cross product of the rows
 /// of A − λI). Returns false when the eigenvector is not determined (λ_min repeated).
 bool smallest_eigenpair(const Eigen::Matrix3d& a, double* lambda, Eigen::Vector3d* v);
 
