@@ -374,11 +374,14 @@ void PlaneExtractor::claim_pixels(const cv::Mat& depth, int b, int k, const Plan
     float* bd = best_dist_.ptr<float>(y);
     const float* rx = ray_x_.data() + static_cast<std::size_t>(y) * w;
     const float* ry = ray_y_.data() + static_cast<std::size_t>(y) * w;
-    for (int x = x0; x < x0 + s; ++x) {
-      const float zi = z[x];
-      if (!in_range(zi, lo, hi)) continue;
+    for (int x = x0; x < x0 + s; ++x) {  // branch-free, so that it vectorizes
+      const float zi = z[x], b0 = bd[x];
+      const int l0 = l[x];
       const float e = std::abs(zi * (nx * rx[x] + ny * ry[x] + nz) - d);
-      if (e < scale * (sig * zi * zi + eps) && e < bd[x]) l[x] = k, bd[x] = e;
+      const float lim = std::min(scale * (sig * zi * zi + eps), b0);
+      const bool take = (zi >= lo) & (zi <= hi) & (e < lim);
+      l[x] = take ? k : l0;
+      bd[x] = take ? e : b0;
     }
   }
 }
@@ -432,13 +435,17 @@ void PlaneExtractor::refine_borders(const cv::Mat& depth, const std::vector<int>
   }
 }
 
-std::vector<PlaneSums> PlaneExtractor::final_sums(const cv::Mat& depth, const std::vector<int>& clusters) const {
+std::vector<PlaneSums> PlaneExtractor::final_sums(const cv::Mat& depth, const std::vector<int>& clusters) {
   std::vector<PlaneSums> sums(clusters.size());
+  std::vector<std::vector<Eigen::Vector3f>>& pts = hull_points_;  // see fill_hulls()
+  if (pts.size() < clusters.size()) pts.resize(clusters.size());
+  for (std::size_t k = 0; k < clusters.size(); ++k) pts[k].clear();
   if (!opt_.refine) {
     for (std::size_t k = 0; k < clusters.size(); ++k) sums[k] = nodes_[clusters[k]].sums;
     return sums;
   }
   const int s = opt_.block_size, w = cam_.width;
+  std::vector<int> first(clusters.size(), -1), last(clusters.size(), -1), seen;
   for (int b = 0; b < bw_ * bh_; ++b) {
     const int k = block_label_[b];
     if (!block_redo_[b]) {
@@ -451,8 +458,19 @@ std::vector<PlaneSums> PlaneExtractor::final_sums(const cv::Mat& depth, const st
       const int* l = labels_.ptr<int>(y);
       const float* rx = ray_x_.data() + static_cast<std::size_t>(y) * w;
       const float* ry = ray_y_.data() + static_cast<std::size_t>(y) * w;
-      for (int x = x0; x < x0 + s; ++x)
-        if (l[x] >= 0) sums[l[x]].add_point(rx[x] * z[x], ry[x] * z[x], z[x]);
+      for (int x = x0; x < x0 + s; ++x) {
+        const int li = l[x];
+        if (li < 0) continue;
+        sums[li].add_point(rx[x] * z[x], ry[x] * z[x], z[x]);
+        if (first[li] < 0) first[li] = x, seen.push_back(li);
+        last[li] = x;
+      }
+      // A plane's first and last pixel in this row of the block: candidates for its hull.
+      for (int li : seen) {
+        for (int x : {first[li], last[li]}) pts[li].emplace_back(rx[x] * z[x], ry[x] * z[x], z[x]);
+        first[li] = -1;
+      }
+      seen.clear();
     }
   }
   return sums;
@@ -511,43 +529,44 @@ std::optional<PlaneObservation> PlaneExtractor::make_observation(const PlaneSums
 }
 
 void PlaneExtractor::fill_hulls(const cv::Mat& depth, const std::vector<int>& index,
-                                std::vector<PlaneObservation>& planes) const {
+                                std::vector<PlaneObservation>& planes) {
   // The image of a plane is a projective map of it, which keeps convex hulls, so the hull of a
   // plane's points is that of a few of them: the corner pixels of its interior blocks (whole
-  // squares of its pixels) and the ends of each run of its pixels in re-decided blocks.
+  // squares of its pixels) and its first and last pixel in each row of a re-decided block.
+  // A block whose 8 neighbours all belong to its plane lies inside the hull of theirs: skipped.
   const int s = opt_.block_size, w = cam_.width;
-  std::vector<std::vector<Eigen::Vector3f>> pts(planes.size());
-  const auto add = [&](int k, int y, int x) {
-    const float z = depth.ptr<float>(y)[x];
-    const std::size_t i = static_cast<std::size_t>(y) * w + x;
-    pts[k].emplace_back(ray_x_[i] * z, ray_y_[i] * z, z);
+  std::vector<std::vector<Eigen::Vector3f>>& pts = hull_points_;  // per cluster, from final_sums()
+  const auto enclosed = [&](int b) {
+    const int bx = b % bw_, by = b / bw_, l = block_label_[b];
+    if (bx == 0 || by == 0 || bx == bw_ - 1 || by == bh_ - 1) return false;
+    for (int j : {b - bw_ - 1, b - bw_ + 1, b + bw_ - 1, b + bw_ + 1})  // 4-neighbours: not redo
+      if (block_label_[j] != l) return false;
+    return true;
   };
   const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
   for (int b = 0; b < bw_ * bh_; ++b) {
+    const int k = block_label_[b];
+    if (block_redo_[b] || k < 0 || index[k] < 0 || enclosed(b)) continue;
     const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
-    if (!block_redo_[b]) {
-      const int k = block_label_[b] < 0 ? -1 : index[block_label_[b]];
-      if (k < 0) continue;
-      for (int y : {y0, y0 + s - 1})
-        for (int x : {x0, x0 + s - 1})
-          if (in_range(depth.ptr<float>(y)[x], lo, hi)) add(k, y, x);
-      continue;
-    }
-    for (int y = y0; y < y0 + s; ++y) {
-      const int* l = labels_.ptr<int>(y);
-      for (int x = x0; x < x0 + s; ++x) {
-        const int li = l[x];
-        if (li < 0 || index[li] < 0) continue;
-        if (x == x0 || x == x0 + s - 1 || l[x - 1] != li || l[x + 1] != li) add(index[li], y, x);
+    for (int y : {y0, y0 + s - 1})
+      for (int x : {x0, x0 + s - 1}) {
+        const float z = depth.ptr<float>(y)[x];
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        if (in_range(z, lo, hi)) pts[k].emplace_back(ray_x_[i] * z, ray_y_[i] * z, z);
       }
-    }
   }
   std::vector<cv::Point2f> uv, hull;
-  for (std::size_t k = 0; k < planes.size(); ++k) {
-    PlaneObservation& o = planes[k];
+  for (std::size_t k = 0; k < index.size(); ++k) {
+    if (index[k] < 0) continue;
+    PlaneObservation& o = planes[index[k]];
     uv.clear();
     for (const Eigen::Vector3f& p : pts[k]) {
-      const Eigen::Vector3d q = p.cast<double>() - o.Pi_C;  // its projection into the plane, about Π
+      // Where the pixel's ray meets the plane (not the noisy point's foot): the hull then holds
+      // the ray intersections of all members exactly.
+      const Eigen::Vector3d r = p.cast<double>() / static_cast<double>(p.z());
+      const double nr = o.n.dot(r);
+      if (!(nr > 1e-6)) continue;
+      const Eigen::Vector3d q = r * (o.d / nr) - o.Pi_C;
       uv.emplace_back(static_cast<float>(q.dot(o.axis_u)), static_cast<float>(q.dot(o.axis_v)));
     }
     if (uv.size() < 3) continue;

@@ -75,7 +75,7 @@ struct Result {
   double worst_recall = 1.0;     // over the big truth planes
   int big_planes = 0, fragments = 0;  // fragments: further planes matched to a truth plane
   double hull_ratio_min = 1e9;  // hull area / pixel footprint area
-  int outside_hull = 0;         // member pixels more than 1 cm outside their plane's hull
+  int outside_hull = 0;         // member pixels whose ray meets the plane > 1 cm outside its hull
 };
 
 /// Shoelace area of a polygon.
@@ -88,7 +88,7 @@ double polygon_area(const std::vector<Eigen::Vector2d>& p) {
   return 0.5 * a;  // positive when counter-clockwise
 }
 
-/// Member pixels of plane k whose point, projected into the plane, is over 1 cm outside its hull.
+/// Member pixels of plane k whose ray meets the plane over 1 cm outside its hull.
 int pixels_outside_hull(const PlaneObservation& o, int k, const cv::Mat& labels, const cv::Mat& depth,
                         const CameraModel& cam) {
   std::vector<cv::Point2f> hull;
@@ -100,7 +100,8 @@ int pixels_outside_hull(const PlaneObservation& o, int k, const cv::Mat& labels,
   for (int y = 0; y < depth.rows; ++y)
     for (int x = 0; x < depth.cols; ++x) {
       if (labels.at<int>(y, x) != k) continue;
-      const Eigen::Vector3d q = cam.unproject(Eigen::Vector2d(x, y), depth.at<float>(y, x)) - o.Pi_C;
+      const Eigen::Vector3d r = cam.unproject(Eigen::Vector2d(x, y), 1.0);  // ray at z = 1
+      const Eigen::Vector3d q = r * (o.d / o.n.dot(r)) - o.Pi_C;              // meets the plane
       const cv::Point2f uv(static_cast<float>(q.dot(o.axis_u)), static_cast<float>(q.dot(o.axis_v)));
       outside += cv::pointPolygonTest(hull, uv, true) < -0.01;
     }
@@ -230,6 +231,7 @@ TEST(PlaneExtractorSim, NoisyDepthFindsEveryBigPlane) {
     EXPECT_GT(r.precision, 0.975);
     EXPECT_GT(r.worst_precision, 0.94);
     EXPECT_GT(r.worst_recall, 0.85);
+    EXPECT_EQ(r.outside_hull, 0);
   }
 }
 

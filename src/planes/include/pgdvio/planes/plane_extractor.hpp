@@ -73,7 +73,7 @@ struct PlaneObservation {
   Eigen::Matrix4d cov_nd = Eigen::Matrix4d::Zero();
   Eigen::Matrix3d cov_Pi = Eigen::Matrix3d::Zero();  ///< covariance of Π = n·d, m²
   std::vector<int> blocks;       ///< member blocks (row-major index in the block grid)
-  /// Convex hull of the member points projected into the plane, counter-clockwise in (u, v),
+  /// Convex hull of the members in the plane (where their pixels' rays meet it), counter-clockwise
   /// in plane coordinates (u, v) about Π: the 3D corner is Π + u·axis_u + v·axis_v.
   std::vector<Eigen::Vector2d> hull;
   Eigen::Vector3d axis_u = Eigen::Vector3d::UnitX();  ///< in-plane unit axis, ⊥ n
@@ -141,8 +141,8 @@ class PlaneExtractor {
   void merge_touching(std::vector<int>& clusters, PlaneExtractorStats& st);
   void refine_borders(const cv::Mat& depth, const std::vector<int>& clusters);
   void claim_pixels(const cv::Mat& depth, int block, int k, const PlaneFit& fit);
-  std::vector<PlaneSums> final_sums(const cv::Mat& depth, const std::vector<int>& clusters) const;
-  void fill_hulls(const cv::Mat& depth, const std::vector<int>& index, std::vector<PlaneObservation>& planes) const;
+  std::vector<PlaneSums> final_sums(const cv::Mat& depth, const std::vector<int>& clusters);
+  void fill_hulls(const cv::Mat& depth, const std::vector<int>& index, std::vector<PlaneObservation>& planes);
   void write_labels(const cv::Mat& depth, const std::vector<int>& index, cv::Mat& out) const;
   std::optional<PlaneObservation> make_observation(const PlaneSums& s, int cluster_root) const;
   bool large_enough(const PlaneSums& s, const Eigen::Vector3d& n) const;
@@ -159,6 +159,7 @@ class PlaneExtractor {
   std::vector<int> block_label_;        ///< plane index per block, −1 = none
   std::vector<char> block_redo_;        ///< border block whose pixels are labelled one by one
   cv::Mat labels_;                      ///< CV_32SC1 cluster per pixel, in re-decided blocks only
+  std::vector<std::vector<Eigen::Vector3f>> hull_points_;  ///< per cluster, candidates for its hull
   cv::Mat best_dist_;                   ///< CV_32FC1 distance to the labelled plane (refinement)
 };
 
