@@ -437,9 +437,9 @@ void PlaneExtractor::refine_borders(const cv::Mat& depth, const std::vector<int>
 
 std::vector<PlaneSums> PlaneExtractor::final_sums(const cv::Mat& depth, const std::vector<int>& clusters) {
   std::vector<PlaneSums> sums(clusters.size());
-  std::vector<std::vector<Eigen::Vector3f>>& pts = hull_points_;  // see fill_hulls()
-  if (pts.size() < clusters.size()) pts.resize(clusters.size());
-  for (std::size_t k = 0; k < clusters.size(); ++k) pts[k].clear();
+  const int h = cam_.height;
+  row_min_.assign(clusters.size() * h, cam_.width);  // see fill_hulls()
+  row_max_.assign(clusters.size() * h, -1);
   if (!opt_.refine) {
     for (std::size_t k = 0; k < clusters.size(); ++k) sums[k] = nodes_[clusters[k]].sums;
     return sums;
@@ -467,7 +467,9 @@ std::vector<PlaneSums> PlaneExtractor::final_sums(const cv::Mat& depth, const st
       }
       // A plane's first and last pixel in this row of the block: candidates for its hull.
       for (int li : seen) {
-        for (int x : {first[li], last[li]}) pts[li].emplace_back(rx[x] * z[x], ry[x] * z[x], z[x]);
+        const std::size_t i = static_cast<std::size_t>(li) * h + y;
+        row_min_[i] = std::min(row_min_[i], first[li]);
+        row_max_[i] = std::max(row_max_[i], last[li]);
         first[li] = -1;
       }
       seen.clear();
@@ -530,12 +532,12 @@ std::optional<PlaneObservation> PlaneExtractor::make_observation(const PlaneSums
 
 void PlaneExtractor::fill_hulls(const cv::Mat& depth, const std::vector<int>& index,
                                 std::vector<PlaneObservation>& planes) {
-  // The image of a plane is a projective map of it, which keeps convex hulls, so the hull of a
-  // plane's points is that of a few of them: the corner pixels of its interior blocks (whole
-  // squares of its pixels) and its first and last pixel in each row of a re-decided block.
-  // A block whose 8 neighbours all belong to its plane lies inside the hull of theirs: skipped.
-  const int s = opt_.block_size, w = cam_.width;
-  std::vector<std::vector<Eigen::Vector3f>>& pts = hull_points_;  // per cluster, from final_sums()
+  // The image of a plane is a projective map of it, which keeps convex hulls, so the hull of its
+  // members is the hull of its leftmost and rightmost member pixel in each image row, taken where
+  // their rays meet the plane. Candidates: the corners of its interior blocks (squares of its
+  // pixels; a block whose 8 neighbours are all its own lies inside theirs and is skipped) and
+  // its first and last pixel in each row of a re-decided block (final_sums()).
+  const int s = opt_.block_size, w = cam_.width, h = cam_.height;
   const auto enclosed = [&](int b) {
     const int bx = b % bw_, by = b / bw_, l = block_label_[b];
     if (bx == 0 || by == 0 || bx == bw_ - 1 || by == bh_ - 1) return false;
@@ -550,9 +552,10 @@ void PlaneExtractor::fill_hulls(const cv::Mat& depth, const std::vector<int>& in
     const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
     for (int y : {y0, y0 + s - 1})
       for (int x : {x0, x0 + s - 1}) {
-        const float z = depth.ptr<float>(y)[x];
-        const std::size_t i = static_cast<std::size_t>(y) * w + x;
-        if (in_range(z, lo, hi)) pts[k].emplace_back(ray_x_[i] * z, ray_y_[i] * z, z);
+        if (!in_range(depth.ptr<float>(y)[x], lo, hi)) continue;
+        const std::size_t i = static_cast<std::size_t>(k) * h + y;
+        row_min_[i] = std::min(row_min_[i], x);
+        row_max_[i] = std::max(row_max_[i], x);
       }
   }
   std::vector<cv::Point2f> uv, hull;
@@ -560,14 +563,17 @@ void PlaneExtractor::fill_hulls(const cv::Mat& depth, const std::vector<int>& in
     if (index[k] < 0) continue;
     PlaneObservation& o = planes[index[k]];
     uv.clear();
-    for (const Eigen::Vector3f& p : pts[k]) {
-      // Where the pixel's ray meets the plane (not the noisy point's foot): the hull then holds
-      // the ray intersections of all members exactly.
-      const Eigen::Vector3d r = p.cast<double>() / static_cast<double>(p.z());
-      const double nr = o.n.dot(r);
-      if (!(nr > 1e-6)) continue;
-      const Eigen::Vector3d q = r * (o.d / nr) - o.Pi_C;
-      uv.emplace_back(static_cast<float>(q.dot(o.axis_u)), static_cast<float>(q.dot(o.axis_v)));
+    for (int y = 0; y < h; ++y) {
+      const std::size_t i = k * h + y;
+      if (row_max_[i] < 0) continue;
+      for (int x : {row_min_[i], row_max_[i]}) {
+        const std::size_t j = static_cast<std::size_t>(y) * w + x;
+        const Eigen::Vector3d r(ray_x_[j], ray_y_[j], 1.0);
+        const double nr = o.n.dot(r);
+        if (!(nr > 1e-6)) continue;
+        const Eigen::Vector3d q = r * (o.d / nr) - o.Pi_C;  // the ray meets the plane, about Π
+        uv.emplace_back(static_cast<float>(q.dot(o.axis_u)), static_cast<float>(q.dot(o.axis_v)));
+      }
     }
     if (uv.size() < 3) continue;
     cv::convexHull(uv, hull, /*clockwise=*/false);

@@ -159,7 +159,7 @@ class PlaneExtractor {
   std::vector<int> block_label_;        ///< plane index per block, −1 = none
   std::vector<char> block_redo_;        ///< border block whose pixels are labelled one by one
   cv::Mat labels_;                      ///< CV_32SC1 cluster per pixel, in re-decided blocks only
-  std::vector<std::vector<Eigen::Vector3f>> hull_points_;  ///< per cluster, candidates for its hull
+  std::vector<int> row_min_, row_max_;  ///< per cluster and image row: member column range (hulls)
   cv::Mat best_dist_;                   ///< CV_32FC1 distance to the labelled plane (refinement)
 };
 
