@@ -18,15 +18,16 @@ Eigen::Matrix3d PlaneSums::covariance() const {
 
 bool smallest_eigenpair(const Eigen::Matrix3d& a, double* lambda, Eigen::Vector3d* v) {
   // Characteristic cubic f(λ) = λ³ − c2 λ² + c1 λ − c0 = Π(λ − λi) of the (PSD) matrix. Below
-  // its smallest root f is increasing and concave, so Newton's method started at 0 climbs to
-  // λ_min without overshooting; for a plane-like scatter (λ_min ≪ λ_mid) two or three steps
-  // reach full precision, with no trigonometric calls and no √ε loss near repeated roots.
+  // its smallest root f is increasing and concave, so Newton's method started below λ_min climbs
+  // to it without overshooting. The start c0/c1 = λ1λ2λ3/(λ1λ2 + λ1λ3 + λ2λ3) ≤ λ1 is already
+  // within a factor 1 + λ1/λ2 of it for a plane-like scatter: one or two steps reach full
+  // precision, with no trigonometric calls and no √ε loss near repeated roots.
   const double c2 = a.trace();
   const double c1 = a(0, 0) * a(1, 1) + a(0, 0) * a(2, 2) + a(1, 1) * a(2, 2) - a(0, 1) * a(0, 1) -
                     a(0, 2) * a(0, 2) - a(1, 2) * a(1, 2);
   const double c0 = a.determinant();
   if (!(c2 > 0.0)) return false;
-  double lam = 0.0;
+  double lam = c1 > 0.0 ? std::max(c0 / c1, 0.0) : 0.0;
   for (int it = 0; it < 50; ++it) {
     const double f = ((lam - c2) * lam + c1) * lam - c0;
     const double df = (3.0 * lam - 2.0 * c2) * lam + c1;

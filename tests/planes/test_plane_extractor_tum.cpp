@@ -121,7 +121,7 @@ TEST_F(PlaneExtractorTum, FloorAndCabinetFacesInEveryKeyFrame) {
 TEST_F(PlaneExtractorTum, ConsecutiveKeyFramesAgreeThroughTheTruePose) {
   // Each plane of ≥ 10000 px in key frame k, moved to {W} with the true pose, against the
   // nearest-normal plane of key frame k+1 moved likewise (same surface: within 10° and 10 cm).
-  std::vector<double> angles, dists;
+  std::vector<double> angles, dists, sigma_n, sigma_d;
   int unmatched = 0;
   for (std::size_t k = 0; k + 1 < planes_.size(); ++k)
     for (const PlaneObservation& a : planes_[k]) {
@@ -139,11 +139,16 @@ TEST_F(PlaneExtractorTum, ConsecutiveKeyFramesAgreeThroughTheTruePose) {
       }
       angles.push_back(best_angle);
       dists.push_back(best_dist);
+      // The fit's own uncertainty, for comparison: σ of the normal direction and of d.
+      sigma_n.push_back(std::sqrt(a.cov_nd.topLeftCorner<3, 3>().trace()) * 180.0 / std::numbers::pi);
+      sigma_d.push_back(std::sqrt(a.cov_nd(3, 3)));
     }
   std::printf("%zu pairs, %d unmatched: angle median %.2f p90 %.2f max %.2f deg; distance median %.4f p90 "
               "%.4f max %.4f m\n",
               angles.size(), unmatched, quantile(angles, 0.5), quantile(angles, 0.9), quantile(angles, 1.0),
               quantile(dists, 0.5), quantile(dists, 0.9), quantile(dists, 1.0));
+  std::printf("fit sigma (cov_nd) of those planes: normal median %.3f deg, d median %.5f m\n", quantile(sigma_n, 0.5),
+              quantile(sigma_d, 0.5));
   EXPECT_GT(angles.size(), 100u);
   EXPECT_LE(unmatched, 5);
   EXPECT_LT(quantile(angles, 0.5), 1.0);
