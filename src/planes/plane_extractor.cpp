@@ -3,6 +3,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -57,6 +59,46 @@ constexpr int kTouchBlocks = 2;
 double squared_distance_sum(const PlaneSums& s, const Eigen::Vector3d& n, double d) {
   const double nSn = n.dot(s.sum_outer() * n);
   return std::max(nSn - 2.0 * d * n.dot(s.sum()) + s.n * d * d, 0.0);
+}
+
+/// Float sums q = p − o over the pixels of a block labelled `k`, about a point o of the block,
+/// returned as the double sums of p (Σp = Σq + N·o, Σppᵀ = Σqqᵀ + Σq·oᵀ + o·Σqᵀ + N·o·oᵀ).
+/// Branch-free, so that it vectorizes; another pixel enters with weight 0.
+PlaneSums labelled_block_sums(const cv::Mat& depth, const cv::Mat& labels, int k, const float* ray_x,
+                              const float* ray_y, int x0, int y0, int s, const Eigen::Vector3f& o) {
+  const int w = depth.cols;
+  float n = 0, qx = 0, qy = 0, qz = 0, qxx = 0, qxy = 0, qxz = 0, qyy = 0, qyz = 0, qzz = 0, z3 = 0, z4 = 0;
+  for (int y = y0; y < y0 + s; ++y) {
+    const float* z = depth.ptr<float>(y);
+    const int* l = labels.ptr<int>(y);
+    const float* rx = ray_x + static_cast<std::size_t>(y) * w;
+    const float* ry = ray_y + static_cast<std::size_t>(y) * w;
+    for (int x = x0; x < x0 + s; ++x) {
+      // Masked by bits (all ones or zero), which vectorizes; depth elsewhere may be NaN.
+      const std::int32_t mask = -static_cast<std::int32_t>(l[x] == k);
+      const float m = std::bit_cast<float>(std::bit_cast<std::int32_t>(1.0f) & mask);
+      const float zm = std::bit_cast<float>(std::bit_cast<std::int32_t>(z[x]) & mask);
+      const float dx = rx[x] * zm - m * o.x(), dy = ry[x] * zm - m * o.y(), dz = zm - m * o.z();
+      n += m;
+      qx += dx, qy += dy, qz += dz;
+      qxx += dx * dx, qxy += dx * dy, qxz += dx * dz;
+      qyy += dy * dy, qyz += dy * dz, qzz += dz * dz;
+      const float zz = zm * zm;
+      z3 += zz * zm, z4 += zz * zz;
+    }
+  }
+  PlaneSums acc;
+  const double ox = o.x(), oy = o.y(), oz = o.z();
+  acc.n = n;
+  acc.sx = qx + n * ox, acc.sy = qy + n * oy, acc.sz = qz + n * oz;
+  acc.sxx = qxx + 2.0 * qx * ox + n * ox * ox;
+  acc.sxy = qxy + qx * oy + qy * ox + n * ox * oy;
+  acc.sxz = qxz + qx * oz + qz * ox + n * ox * oz;
+  acc.syy = qyy + 2.0 * qy * oy + n * oy * oy;
+  acc.syz = qyz + qy * oz + qz * oy + n * oy * oz;
+  acc.szz = qzz + 2.0 * qz * oz + n * oz * oz;
+  acc.szzz = z3, acc.szzzz = z4;
+  return acc;
 }
 
 }  // namespace
@@ -444,8 +486,9 @@ std::vector<PlaneSums> PlaneExtractor::final_sums(const cv::Mat& depth, const st
     for (std::size_t k = 0; k < clusters.size(); ++k) sums[k] = nodes_[clusters[k]].sums;
     return sums;
   }
-  const int s = opt_.block_size, w = cam_.width;
-  std::vector<int> first(clusters.size(), -1), last(clusters.size(), -1), seen;
+  const int s = opt_.block_size;
+  std::vector<int> first(clusters.size(), -1), last(clusters.size(), -1), seen, present;
+  std::vector<char> in_block(clusters.size(), 0);
   for (int b = 0; b < bw_ * bh_; ++b) {
     const int k = block_label_[b];
     if (!block_redo_[b]) {
@@ -454,14 +497,10 @@ std::vector<PlaneSums> PlaneExtractor::final_sums(const cv::Mat& depth, const st
     }
     const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
     for (int y = y0; y < y0 + s; ++y) {
-      const float* z = depth.ptr<float>(y);
       const int* l = labels_.ptr<int>(y);
-      const float* rx = ray_x_.data() + static_cast<std::size_t>(y) * w;
-      const float* ry = ray_y_.data() + static_cast<std::size_t>(y) * w;
       for (int x = x0; x < x0 + s; ++x) {
         const int li = l[x];
         if (li < 0) continue;
-        sums[li].add_point(rx[x] * z[x], ry[x] * z[x], z[x]);
         if (first[li] < 0) first[li] = x, seen.push_back(li);
         last[li] = x;
       }
@@ -471,9 +510,17 @@ std::vector<PlaneSums> PlaneExtractor::final_sums(const cv::Mat& depth, const st
         row_min_[i] = std::min(row_min_[i], first[li]);
         row_max_[i] = std::max(row_max_[i], last[li]);
         first[li] = -1;
+        if (!in_block[li]) in_block[li] = 1, present.push_back(li);
       }
       seen.clear();
     }
+    // The sums of each plane's pixels in the block, about the block's own mean point.
+    const Eigen::Vector3f o = (blocks_[b].sums.n > 0 ? blocks_[b].sums.mean() : Eigen::Vector3d::Zero()).cast<float>();
+    for (int li : present) {
+      sums[li] += labelled_block_sums(depth, labels_, li, ray_x_.data(), ray_y_.data(), x0, y0, s, o);
+      in_block[li] = 0;
+    }
+    present.clear();
   }
   return sums;
 }
