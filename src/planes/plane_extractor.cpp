@@ -50,7 +50,7 @@ Eigen::Vector3d orthogonal_unit(const Eigen::Vector3d& n) {
   return n.cross(e).normalized();
 }
 
-/// Blocks a node needs before its neighbours are ranked by the distance bound.
+/// Blocks a node needs before its plane is trusted: the angle test applies, and no exact fits.
 constexpr double kBoundBlocks = 4.0;
 /// Planes whose blocks come this close (in blocks) may be joined after the clustering.
 constexpr int kTouchBlocks = 2;
@@ -263,16 +263,26 @@ std::vector<int> PlaneExtractor::cluster(PlaneExtractorStats& st) {
 }
 
 int PlaneExtractor::best_merge(int vi, double cos_max, PlaneSums* sums, PlaneFit* fit) const {
+  // The mean squared distance of the union to either node's own plane bounds the union's fit
+  // MSE from above: a neighbour whose bound is within the tolerance can be merged for sure, and
+  // the bound ranks the neighbours without an eigen-decomposition each. Only when no bound
+  // passes (small noisy nodes, whose planes are poor) are the unions fitted exactly.
+  const int best = best_merge_pass(vi, cos_max, /*exact=*/false, sums, fit);
+  if (best >= 0) {
+    *fit = fit_plane(*sums);  // its MSE is at most the bound, so the merge stays acceptable
+    return fit->valid ? best : -1;
+  }
+  if (nodes_[vi].sums.n >= kBoundBlocks * opt_.block_size * opt_.block_size) return -1;
+  return best_merge_pass(vi, cos_max, /*exact=*/true, sums, fit);
+}
+
+int PlaneExtractor::best_merge_pass(int vi, double cos_max, bool exact, PlaneSums* sums, PlaneFit* fit) const {
   const Node& v = nodes_[vi];
-  // A node of several blocks has a well-determined plane: the mean squared distance of the union
-  // to that plane bounds the union's own fit MSE from above and ranks the neighbours without an
-  // eigen-decomposition each; only the best one is re-fitted. Small nodes are ranked exactly.
-  const bool by_bound = v.sums.n >= kBoundBlocks * opt_.block_size * opt_.block_size;  // see above
   const double dv = v.normal.dot(v.sums.mean());
+  const double big = kBoundBlocks * opt_.block_size * opt_.block_size;
   int best = -1;
   double best_score = std::numeric_limits<double>::infinity();
   PlaneFit f;
-  const double big = kBoundBlocks * opt_.block_size * opt_.block_size;
   for (int u : v.nbrs) {
     const Node& nu = nodes_[u];
     // The normals of single noisy blocks scatter by degrees at a few metres; the angle test
@@ -280,20 +290,18 @@ int PlaneExtractor::best_merge(int vi, double cos_max, PlaneSums* sums, PlaneFit
     if (v.sums.n >= big && nu.sums.n >= big && v.normal.dot(nu.normal) < cos_max) continue;
     const PlaneSums s = v.sums + nu.sums;
     double score;
-    if (by_bound) {
-      score = (v.mse * v.sums.n + squared_distance_sum(nu.sums, v.normal, dv)) / s.n;
-    } else {
+    if (exact) {
       f = fit_plane(s);
       if (!f.valid) continue;
       score = f.mse;
+    } else {
+      const double du = nu.normal.dot(nu.sums.mean());
+      score = std::min(v.mse * v.sums.n + squared_distance_sum(nu.sums, v.normal, dv),
+                       nu.mse * nu.sums.n + squared_distance_sum(v.sums, nu.normal, du)) / s.n;
     }
     if (score >= best_score || score > opt_.merge_mse_scale * tolerance_mse(s)) continue;
     best = u, best_score = score, *sums = s;
-    if (!by_bound) *fit = f;
-  }
-  if (best >= 0 && by_bound) {
-    *fit = fit_plane(*sums);  // its MSE is at most the bound, so the merge stays acceptable
-    if (!fit->valid) return -1;
+    if (exact) *fit = f;
   }
   return best;
 }
@@ -577,29 +585,28 @@ std::optional<PlaneObservation> PlaneExtractor::make_observation(const PlaneSums
   return o;
 }
 
-void PlaneExtractor::fill_hulls(const cv::Mat& depth, const std::vector<int>& index,
+void PlaneExtractor::fill_hulls(const std::vector<int>& index,
                                 std::vector<PlaneObservation>& planes) {
   // The image of a plane is a projective map of it, which keeps convex hulls, so the hull of its
   // members is the hull of its leftmost and rightmost member pixel in each image row, taken where
   // their rays meet the plane. Candidates: the corners of its interior blocks (squares of its
-  // pixels; a block whose 8 neighbours are all its own lies inside theirs and is skipped) and
+  // pixels; a block whose 8 neighbours are all interior blocks of its own is off the outline of
+  // their union and is skipped) and
   // its first and last pixel in each row of a re-decided block (final_sums()).
   const int s = opt_.block_size, w = cam_.width, h = cam_.height;
-  const auto enclosed = [&](int b) {
+  const auto enclosed = [&](int b) {  // inside the union of interior squares: not on its outline
     const int bx = b % bw_, by = b / bw_, l = block_label_[b];
     if (bx == 0 || by == 0 || bx == bw_ - 1 || by == bh_ - 1) return false;
-    for (int j : {b - bw_ - 1, b - bw_ + 1, b + bw_ - 1, b + bw_ + 1})  // 4-neighbours: not redo
-      if (block_label_[j] != l) return false;
+    for (int j : {b - bw_ - 1, b - bw_, b - bw_ + 1, b - 1, b + 1, b + bw_ - 1, b + bw_, b + bw_ + 1})
+      if (block_label_[j] != l || block_redo_[j]) return false;
     return true;
   };
-  const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
   for (int b = 0; b < bw_ * bh_; ++b) {
     const int k = block_label_[b];
     if (block_redo_[b] || k < 0 || index[k] < 0 || enclosed(b)) continue;
     const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
-    for (int y : {y0, y0 + s - 1})
+    for (int y : {y0, y0 + s - 1})  // the corner rays bound the block's square, depth or not
       for (int x : {x0, x0 + s - 1}) {
-        if (!in_range(depth.ptr<float>(y)[x], lo, hi)) continue;
         const std::size_t i = static_cast<std::size_t>(k) * h + y;
         row_min_[i] = std::min(row_min_[i], x);
         row_max_[i] = std::max(row_max_[i], x);
@@ -690,7 +697,7 @@ std::vector<PlaneObservation> PlaneExtractor::extract(const cv::Mat& depth, Plan
     index[k] = static_cast<int>(planes.size());
     planes.push_back(std::move(*o));
   }
-  fill_hulls(depth, index, planes);
+  fill_hulls(index, planes);
   st.planes = static_cast<int>(planes.size());
   st.ms_fit = ms_since(t);
   st.ms_total = ms_since(t0);

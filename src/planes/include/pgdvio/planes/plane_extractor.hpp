@@ -135,6 +135,7 @@ class PlaneExtractor {
   void fit_one_block(const cv::Mat& depth, int bx, int by, Block& b, PlaneExtractorStats& st) const;
   std::vector<int> cluster(PlaneExtractorStats& st);
   int best_merge(int vi, double cos_max, PlaneSums* sums, PlaneFit* fit) const;
+  int best_merge_pass(int vi, double cos_max, bool exact, PlaneSums* sums, PlaneFit* fit) const;
   void finish_node(int id, std::vector<int>& planes, PlaneExtractorStats& st);
   void merge_nodes(int vi, int ui, const PlaneSums& sums, const PlaneFit& fit);
   void assign_block_labels(const std::vector<int>& clusters);
@@ -142,7 +143,7 @@ class PlaneExtractor {
   void refine_borders(const cv::Mat& depth, const std::vector<int>& clusters);
   void claim_pixels(const cv::Mat& depth, int block, int k, const PlaneFit& fit);
   std::vector<PlaneSums> final_sums(const cv::Mat& depth, const std::vector<int>& clusters);
-  void fill_hulls(const cv::Mat& depth, const std::vector<int>& index, std::vector<PlaneObservation>& planes);
+  void fill_hulls(const std::vector<int>& index, std::vector<PlaneObservation>& planes);
   void write_labels(const cv::Mat& depth, const std::vector<int>& index, cv::Mat& out) const;
   std::optional<PlaneObservation> make_observation(const PlaneSums& s, int cluster_root) const;
   bool large_enough(const PlaneSums& s, const Eigen::Vector3d& n) const;
