@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <numbers>
 
+#include "pgdvio/core/options.hpp"
 #include "pgdvio/planes/plane_extractor.hpp"
 #include "pgdvio/sim/renderer.hpp"
 #include "pgdvio/sim/simulation.hpp"
@@ -18,7 +19,7 @@ namespace pgdvio {
 namespace {
 
 /// A 5 m x 4 m room with one box; the camera sees two walls, the floor and two box faces.
-sim::Scene room(bool noise) {
+sim::Scene room(bool noise, bool distortion = false) {
   const std::string yaml =
       "name: planes_room\n"
       "seed: 3\n"
@@ -34,8 +35,9 @@ sim::Scene room(bool noise) {
       "trajectory:\n"
       "  kind: wheeled\n"
       "  waypoints: [[1, 1], [2, 1], [2, 3], [1, 3], [1, 1]]\n"
-      "  speed: 0.5\n" +
-      std::string(noise ? "" : "sensors: {depth: {noise: false}}\n");
+      "  speed: 0.5\n"
+      "sensors: {depth: {noise: " + std::string(noise ? "true" : "false") + "}, camera: {distortion: " +
+      (distortion ? "true" : "false") + "}}\n";
   return sim::parse_scene(yaml, "planes_room.yaml");
 }
 
@@ -233,6 +235,62 @@ TEST(PlaneExtractorSim, NoisyDepthFindsEveryBigPlane) {
     EXPECT_GT(r.worst_recall, 0.85);
     EXPECT_EQ(r.outside_hull, 0);
   }
+}
+
+TEST(PlaneExtractorSim, ExactDepthWith20PixelBlocks) {
+  // Coarser blocks need whole 20 px squares inside a face: "big" is 8000 px here (a 3500 px box
+  // top is two or three such squares wide).
+  PlaneExtractorOptions opt;
+  opt.block_size = 20;
+  for (const View& v : kViews) {
+    const Result r = score_view(room(false), v, /*use_true_depth=*/true, 8000, opt);
+    print("exact, 20 px", r);
+    EXPECT_GE(r.big_planes, 4);
+    EXPECT_LT(r.worst_angle_deg, 0.5);
+    EXPECT_LT(r.worst_d, 0.006);
+    EXPECT_GT(r.precision, 0.99);
+    EXPECT_GT(r.worst_recall, 0.85);
+    EXPECT_EQ(r.outside_hull, 0);
+  }
+}
+
+TEST(PlaneExtractorSim, ExactDepthWithoutRefinement) {
+  // Without the pixel refinement a block across a convex crease (no depth step) that fits within
+  // the tolerance (≈ 1 cm RMS at 2 m) stays in the plane and tilts the final fit: d is off by up
+  // to 2 cm, and recall is that of whole blocks.
+  PlaneExtractorOptions opt;
+  opt.refine = false;
+  for (const View& v : kViews) {
+    const Result r = score_view(room(false), v, /*use_true_depth=*/true, 3000, opt);
+    print("exact, no refinement", r);
+    EXPECT_GE(r.big_planes, 5);
+    EXPECT_LT(r.worst_angle_deg, 0.6);
+    EXPECT_LT(r.worst_d, 0.025);
+    EXPECT_GT(r.precision, 0.985);
+    EXPECT_GT(r.worst_recall, 0.65);
+    EXPECT_EQ(r.outside_hull, 0);
+  }
+}
+
+TEST(PlaneExtractorSim, ExactDepthThroughRadtanDistortion) {
+  // The rays of a distorted camera are undistorted once in the ray table: same accuracy.
+  for (const View& v : kViews) {
+    const Result r = score_view(room(false, /*distortion=*/true), v, /*use_true_depth=*/true, 3000);
+    print("exact, radtan", r);
+    EXPECT_GE(r.big_planes, 5);
+    EXPECT_EQ(r.fragments, 0);
+    EXPECT_LT(r.worst_angle_deg, 0.5);
+    EXPECT_LT(r.worst_d, 0.005);
+    EXPECT_GT(r.precision, 0.995);
+    EXPECT_GT(r.worst_recall, 0.92);
+    EXPECT_EQ(r.outside_hull, 0);
+  }
+}
+
+TEST(PlaneExtractorSim, OptionsListEveryFieldWithADoc) {
+  const std::vector<OptionField> fields = list_options(PlaneExtractorOptions{});
+  EXPECT_EQ(fields.size(), 15u);
+  for (const OptionField& f : fields) EXPECT_FALSE(f.doc.empty()) << f.path;
 }
 
 TEST(PlaneExtractorSim, EmptyAndZeroDepthGiveNoPlanes) {
