@@ -248,6 +248,14 @@ std::vector<int> PlaneExtractor::cluster(PlaneExtractorStats& st) {
     heap.pop();
     Node& v = nodes_[top.node];
     if (!v.alive || v.version != top.version) continue;
+    if (v.sums.n >= kBoundBlocks * opt_.block_size * opt_.block_size) {
+      const int absorbed = absorb_neighbours(top.node, cos_max);
+      st.merges += absorbed;
+      if (absorbed > 0) {
+        heap.push({v.mse, top.node, v.version});
+        continue;
+      }
+    }
     PlaneSums best_sums;
     PlaneFit best_fit;
     const int best = best_merge(top.node, cos_max, &best_sums, &best_fit);
@@ -260,6 +268,43 @@ std::vector<int> PlaneExtractor::cluster(PlaneExtractorStats& st) {
     heap.push({v.mse, top.node, v.version});
   }
   return planes;
+}
+
+int PlaneExtractor::absorb_neighbours(int vi, double cos_max) {
+  // A node of several blocks has a well-determined plane. Merging its neighbours one per heap
+  // pop would rescan its whole (growing) neighbour list each time, O(perimeter) per block; its
+  // neighbours whose points fit its plane are taken at once instead, best first, while the
+  // union's MSE about that plane (a bound of its fitted MSE) stays within the tolerance.
+  Node& v = nodes_[vi];
+  const double dv = v.normal.dot(v.sums.mean());
+  const double big = kBoundBlocks * opt_.block_size * opt_.block_size;
+  std::vector<std::pair<double, int>>& cand = absorb_scratch_;
+  cand.clear();
+  for (int u : v.nbrs) {
+    const Node& nu = nodes_[u];
+    if (nu.sums.n >= big && v.normal.dot(nu.normal) < cos_max) continue;
+    // The neighbour's own points must fit the plane as closely as a planar block must fit its
+    // own, so that a block across a crease is left to the one-by-one merging.
+    const double dist2 = squared_distance_sum(nu.sums, v.normal, dv);
+    if (dist2 > nu.sums.n * tolerance_mse(nu.sums)) continue;
+    cand.emplace_back(dist2, u);
+  }
+  std::sort(cand.begin(), cand.end());
+  PlaneSums s = v.sums;
+  double sq = v.mse * v.sums.n;  // Σ (n·p − d)² of the union about v's plane
+  int absorbed = 0;
+  const PlaneFit keep{v.normal, dv, v.mse, true};
+  for (const auto& [dist2, u] : cand) {
+    const PlaneSums t = s + nodes_[u].sums;
+    if ((sq + dist2) / t.n > opt_.merge_mse_scale * tolerance_mse(t)) break;
+    merge_nodes(vi, u, t, keep);  // the plane is re-fitted once, below
+    s = t, sq += dist2, ++absorbed;
+  }
+  if (absorbed > 0) {
+    const PlaneFit f = fit_plane(s);
+    if (f.valid) v.normal = f.normal, v.mse = f.mse;
+  }
+  return absorbed;
 }
 
 int PlaneExtractor::best_merge(int vi, double cos_max, PlaneSums* sums, PlaneFit* fit) const {

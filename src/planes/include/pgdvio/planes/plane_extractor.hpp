@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "pgdvio/core/camera.hpp"
@@ -134,6 +135,7 @@ class PlaneExtractor {
   void fit_blocks(const cv::Mat& depth, PlaneExtractorStats& st);
   void fit_one_block(const cv::Mat& depth, int bx, int by, Block& b, PlaneExtractorStats& st) const;
   std::vector<int> cluster(PlaneExtractorStats& st);
+  int absorb_neighbours(int vi, double cos_max);
   int best_merge(int vi, double cos_max, PlaneSums* sums, PlaneFit* fit) const;
   int best_merge_pass(int vi, double cos_max, bool exact, PlaneSums* sums, PlaneFit* fit) const;
   void finish_node(int id, std::vector<int>& planes, PlaneExtractorStats& st);
@@ -160,6 +162,7 @@ class PlaneExtractor {
   std::vector<int> block_label_;        ///< plane index per block, −1 = none
   std::vector<char> block_redo_;        ///< border block whose pixels are labelled one by one
   cv::Mat labels_;                      ///< CV_32SC1 cluster per pixel, in re-decided blocks only
+  std::vector<std::pair<double, int>> absorb_scratch_;  ///< (distance², node) candidates
   std::vector<int> row_min_, row_max_;  ///< per cluster and image row: member column range (hulls)
   cv::Mat best_dist_;                   ///< CV_32FC1 distance to the labelled plane (refinement)
 };
