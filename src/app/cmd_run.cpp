@@ -68,6 +68,7 @@ nlohmann::json stats_of(const TimingHistogram& h) {
 nlohmann::json timings_json(const TimingStats& t) {
   return nlohmann::json{{"propagation", stats_of(t.propagation)}, {"tracking", stats_of(t.tracking)},
                         {"update", stats_of(t.update)},           {"marginalization", stats_of(t.marginalization)},
+                        {"planes", stats_of(t.planes)},
                         {"total", stats_of(t.total)},             {"total_cpu", stats_of(t.cpu_total)}};
 }
 
@@ -189,11 +190,10 @@ nlohmann::json calibration_json(const State& st, const SensorCalibration& c0) {
 /// Checks the mode and the options the command line cannot leave to the library's asserts.
 void validate(const RunArgs& args, EstimatorOptions& opts) {
   if (!args.mode.empty()) opts.mode = args.mode;
-  if (opts.mode == "planes" || opts.mode == "full")
-    throw InputError("--mode " + opts.mode +
-                     ": the plane and drift-suppression stages are not part of this build yet; "
-                     "use --mode points or --mode mono");
-  if (opts.mode != "points" && opts.mode != "mono")
+  if (opts.mode == "full")
+    throw InputError("--mode full: the drift-suppression stage is not part of this build yet; "
+                     "use --mode planes, points or mono");
+  if (opts.mode != "points" && opts.mode != "planes" && opts.mode != "mono")
     throw InputError("--mode " + opts.mode + ": expected points, planes, full or mono");
   if (opts.max_clones < 2) throw InputError("estimator.max_clones must be at least 2");
   if (args.output_frame != "auto" && args.output_frame != "imu" && args.output_frame != "camera")
@@ -274,7 +274,13 @@ int run(const RunArgs& args) {
         {"slam_points_final", est.state()->points().size()},
         {"slam_updates", s.slam_updates},
         {"updates_rejected", s.updates_rejected},
-        {"no_triangulation", s.no_triangulation}}},
+        {"no_triangulation", s.no_triangulation},
+        {"planes_extracted", s.planes_extracted},
+        {"plane_updates", s.plane_updates},
+        {"plane_updates_rejected", s.plane_updates_rejected},
+        {"planes_added", s.planes_added},
+        {"planes_marginalized", s.planes_marginalized},
+        {"planes_final", est.state()->planes().size()}}},
       {"observations",
        {{"total", s.observations},
         {"with_depth", s.depth_valid},

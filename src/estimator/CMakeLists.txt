@@ -5,6 +5,6 @@ add_library(pgdvio_estimator
 )
 target_include_directories(pgdvio_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_estimator
-  PUBLIC pgdvio::core pgdvio::imu pgdvio::state pgdvio::points
+  PUBLIC pgdvio::core pgdvio::imu pgdvio::state pgdvio::points pgdvio::planes
   PRIVATE pgdvio::warnings)
 add_library(pgdvio::estimator ALIAS pgdvio_estimator)

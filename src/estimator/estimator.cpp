@@ -31,6 +31,11 @@ Estimator::Estimator(const EstimatorOptions& options, const SensorCalibration& c
   options_.points.triangulation.use_depth = options_.use_depth();
   if (!options_.use_depth()) options_.state.first_estimate_jacobians = options_.mono_first_estimate_jacobians;
   updater_ = std::make_unique<PointUpdater>(options_.points);
+  if (options_.use_planes()) {
+    // The depth image is registered to the colour camera (RgbdFrame), so its model is the camera's.
+    plane_extractor_ = std::make_unique<PlaneExtractor>(calib.camera, options_.plane_extractor);
+    plane_updater_ = std::make_unique<PlaneUpdater>(options_.planes);
+  }
 }
 
 Estimator::~Estimator() = default;
@@ -160,6 +165,7 @@ std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   tm.cpu_msckf = s.msckf_ms;
   tm.cpu_slam = s.slam_ms;
   tm.cpu_promotion = s.promotion_ms;
+  if (plane_updater_) update_planes(frame, tm);
 
   t0 = std::chrono::steady_clock::now();
   c0 = thread_cpu_ms();
@@ -207,6 +213,24 @@ PointUpdateStats Estimator::update_points(const FrameObservations& obs) {
   if (s.msckf_used == 0 && s.slam_updated == 0 && state_->clones().size() > 2)
     warn("no_visual_update", "frame without any point update (too few tracked features?)");
   return s;
+}
+
+void Estimator::update_planes(const RgbdFrame& frame, FrameTimings& tm) {
+  // Sec. III-E: planes of this frame's depth image update the plane landmarks at its clone.
+  const auto t0 = std::chrono::steady_clock::now();
+  double c0 = thread_cpu_ms();
+  const std::vector<PlaneObservation> planes =
+      frame.depth.empty() ? std::vector<PlaneObservation>{} : plane_extractor_->extract(frame.depth);
+  tm.cpu_plane_extraction = thread_cpu_ms() - c0;
+  c0 = thread_cpu_ms();
+  const PlaneUpdateStats s = plane_updater_->update(*state_, planes, frame.t);
+  tm.cpu_plane_update = thread_cpu_ms() - c0;
+  tm.planes = ms_since(t0);
+  stats_.planes_extracted += s.observations;
+  stats_.plane_updates += s.updated;
+  stats_.plane_updates_rejected += s.rejected;
+  stats_.planes_added += s.added;
+  stats_.planes_marginalized += s.marginalized;
 }
 
 void Estimator::marginalize() {

@@ -71,6 +71,7 @@ void TimingStats::add(const FrameTimings& t) {
   tracking.add(t.tracking);
   update.add(t.update);
   marginalization.add(t.marginalization);
+  planes.add(t.planes);
   total.add(t.total);
   cpu_total.add(t.cpu_total);
   last = t;
@@ -81,6 +82,7 @@ void TimingStats::merge(const TimingStats& other) {
   tracking.merge(other.tracking);
   update.merge(other.update);
   marginalization.merge(other.marginalization);
+  planes.merge(other.planes);
   total.merge(other.total);
   cpu_total.merge(other.cpu_total);
   if (other.frames()) last = other.last;

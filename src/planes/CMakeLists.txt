@@ -1,13 +1,14 @@
 # pgdvio_planes: plane landmarks (Sec. III-C, III-E): AHC extraction from depth, the closest-point
-# measurement and its Jacobians.
+# measurement and its Jacobians, the plane landmarks' updates in the state.
 add_library(pgdvio_planes
   plane_measurement.cpp
   plane_fit.cpp
   plane_extractor.cpp
+  plane_updater.cpp
 )
 target_include_directories(pgdvio_planes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_planes
-  PUBLIC pgdvio::core opencv_core
+  PUBLIC pgdvio::core pgdvio::state opencv_core
   PRIVATE opencv_imgproc pgdvio::warnings)
 add_library(pgdvio::planes ALIAS pgdvio_planes)
 # The per-pixel loops are written to vectorize (baseline x86-64, no -march): sqrt need not set

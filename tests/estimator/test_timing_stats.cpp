@@ -134,6 +134,11 @@ TEST(TimingStats, AddsEveryStageAndKeepsTheLastFrame) {
   EXPECT_EQ(s.marginalization.mean(), 6.0);
   EXPECT_EQ(s.total.max(), 20.0);
   EXPECT_EQ(s.last.total, 20.0);
+  FrameTimings t;
+  t.planes = 7.0;
+  s.add(t);
+  EXPECT_EQ(s.planes.max(), 7.0);
+  EXPECT_EQ(s.planes.count(), 3);
 }
 
 }  // namespace

@@ -17,6 +17,8 @@
 #include "pgdvio/estimator/estimator_options.hpp"
 #include "pgdvio/estimator/timing_stats.hpp"
 #include "pgdvio/imu/propagator.hpp"
+#include "pgdvio/planes/plane_extractor.hpp"
+#include "pgdvio/planes/plane_updater.hpp"
 #include "pgdvio/points/point_tracker.hpp"
 #include "pgdvio/points/point_updater.hpp"
 #include "pgdvio/state/state.hpp"
@@ -54,6 +56,11 @@ struct EstimatorStats {
   long depth_out_of_range = 0;    ///< depth outside the usable range
   long depth_discontinuous = 0;   ///< depth rejected at a depth edge
   long observations = 0;          ///< all observations
+  long planes_extracted = 0;      ///< planes found in the depth images (planes mode)
+  long plane_updates = 0;         ///< plane observations that updated a landmark
+  long plane_updates_rejected = 0;  ///< associated plane observations rejected by the chi² gate
+  long planes_added = 0;          ///< plane landmarks added to the state
+  long planes_marginalized = 0;   ///< small plane landmarks marginalized when long unseen
   std::map<std::string, long> warnings;  ///< warnings by kind
 };
 
@@ -88,6 +95,7 @@ class Estimator {
   std::optional<PoseEstimate> process_frame(const RgbdFrame& frame);
   bool propagate_and_clone(Timestamp t_cam);
   PointUpdateStats update_points(const FrameObservations& obs);
+  void update_planes(const RgbdFrame& frame, FrameTimings& tm);
   void marginalize();
   PoseEstimate pose_at(Timestamp t_cam) const;
   void warn(const std::string& kind, const std::string& message);
@@ -100,6 +108,8 @@ class Estimator {
   std::unique_ptr<State> state_;
   std::unique_ptr<PointTracker> tracker_;
   std::unique_ptr<PointUpdater> updater_;
+  std::unique_ptr<PlaneExtractor> plane_extractor_;  // planes mode only
+  std::unique_ptr<PlaneUpdater> plane_updater_;
   std::deque<RgbdFrame> pending_;
   std::deque<FrameObservations> init_frames_;  // tracked frames before initialization
   std::string last_init_reason_;

@@ -4,6 +4,8 @@
 
 #include "pgdvio/estimator/dynamic_initializer.hpp"
 #include "pgdvio/imu/static_initializer.hpp"
+#include "pgdvio/planes/plane_extractor.hpp"
+#include "pgdvio/planes/plane_updater.hpp"
 #include "pgdvio/points/point_tracker.hpp"
 #include "pgdvio/points/point_updater.hpp"
 #include "pgdvio/state/state.hpp"
@@ -11,7 +13,7 @@
 namespace pgdvio {
 
 struct EstimatorOptions {
-  std::string mode = "points";     ///< "points" (depth-fused points) or "mono" (no depth in triangulation)
+  std::string mode = "points";     ///< "points" (depth-fused points), "planes" (+ plane landmarks) or "mono"
   int max_clones = 11;             ///< sliding-window size, clones
   double max_frame_wait = 0.1;     ///< longest a frame waits for IMU coverage before it is dropped, s
   StateOptions state;              ///< calibration estimated online, priors
@@ -20,6 +22,8 @@ struct EstimatorOptions {
   DynamicInitOptions init_dynamic; ///< moving-start initializer
   TrackerOptions tracker;          ///< point front end
   PointUpdaterOptions points;      ///< MSCKF / SLAM point updates and their triangulation
+  PlaneExtractorOptions plane_extractor;  ///< AHC planes from the depth image (planes mode)
+  PlaneUpdaterOptions planes;      ///< plane landmarks: association, updates, marginalization
   /// state.first_estimate_jacobians in mono mode. Without depth the scale of the map is itself
   /// nearly unobservable while the velocity is constant (a robot driving straight); the first
   /// estimates then disagree in scale with the current ones, and their Jacobians feed the filter
@@ -28,10 +32,12 @@ struct EstimatorOptions {
 
   /// `points` fuses depth in triangulation (Sec. III-C); `mono` is the same filter without it.
   bool use_depth() const { return mode != "mono"; }
+  /// `planes` (and later `full`) add plane landmarks from the depth image (Sec. III-E).
+  bool use_planes() const { return mode == "planes" || mode == "full"; }
 
   template <class V>
   void visit(V& v) {
-    v("mode", mode, "points | mono (mono: no depth in triangulation)");
+    v("mode", mode, "points | planes | mono (planes: + plane landmarks; mono: no depth)");
     v("max_clones", max_clones, "sliding-window size, clones");
     v("max_frame_wait", max_frame_wait, "longest a frame waits for IMU coverage, s");
     v.section("state", state);
@@ -40,6 +46,8 @@ struct EstimatorOptions {
     v.section("init_dynamic", init_dynamic);
     v.section("tracker", tracker);
     v.section("points", points);
+    v.section("plane_extractor", plane_extractor);
+    v.section("planes", planes);
     v("mono_first_estimate_jacobians", mono_first_estimate_jacobians,
       "first-estimate Jacobians in mono mode (state.first_estimate_jacobians applies otherwise)");
   }

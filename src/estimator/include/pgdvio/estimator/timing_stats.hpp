@@ -57,6 +57,7 @@ struct FrameTimings {
   double marginalization = 0.0;  ///< wall: marginalizing the oldest clone
   double total = 0.0;            ///< wall: the whole frame
   double cpu_total = 0.0;        ///< thread CPU: the whole frame
+  double planes = 0.0;           ///< wall: plane extraction and plane updates (planes mode)
   // Thread CPU of each step (parts of cpu_total).
   double cpu_pyramid = 0.0;          ///< grey image and KLT pyramid
   double cpu_klt = 0.0;              ///< forward-backward KLT
@@ -68,6 +69,8 @@ struct FrameTimings {
   double cpu_slam = 0.0;             ///< SLAM updates and lost-point marginalization
   double cpu_promotion = 0.0;        ///< SLAM point initialization
   double cpu_marginalization = 0.0;  ///< oldest-clone marginalization
+  double cpu_plane_extraction = 0.0;  ///< AHC plane extraction
+  double cpu_plane_update = 0.0;      ///< plane association, updates, landmark management
 };
 
 /// Streaming statistics of every stage over all processed frames.
@@ -76,6 +79,7 @@ struct TimingStats {
   TimingHistogram tracking;
   TimingHistogram update;
   TimingHistogram marginalization;
+  TimingHistogram planes;
   TimingHistogram total;
   TimingHistogram cpu_total;  ///< thread CPU time per frame
   FrameTimings last;  ///< the most recent frame's times

@@ -1,0 +1,106 @@
+#pragma once
+// Plane landmarks in the filter (Sec. III-E): planes extracted from the depth image of the newest
+// clone are associated with the state's planes by the angle between their normals and the
+// difference of their distances in {G}, and update the state directly with the closest-point
+// measurement (Eq. 15). A plane the state does not hold yet is a candidate until it has been seen
+// in `min_observations` frames of the window; then all those observations initialize it as a
+// landmark (planes are always SLAM features, never MSCKF ones). Planes lost for more than
+// `marginalize_after_frames` frames are marginalized if they were small; large planes stay as
+// permanent landmarks.
+//
+//   PlaneUpdater planes(options);
+//   PlaneUpdateStats s = planes.update(state, extractor.extract(depth), t_newest_clone);
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "pgdvio/planes/plane_extractor.hpp"
+#include "pgdvio/state/state.hpp"
+
+namespace pgdvio {
+
+struct PlaneUpdaterOptions {
+  double max_normal_angle_deg = 10.0;  ///< association: normals in {G} within this angle, degrees
+  double max_distance = 0.15;          ///< association: distances in {G} within this, m
+  double min_area = 0.2;               ///< observations of a smaller area are not used, m²
+  double sigma_floor = 0.01;           ///< added in quadrature to every axis of Π's σ, m
+  double sigma_scale = 1.0;            ///< multiplies the extractor's σ of Π, unitless
+  double chi2_confidence = 0.95;       ///< chi² gate quantile of an update, probability
+  int min_observations = 3;            ///< frames a candidate is seen in before it joins the state
+  int max_planes = 40;                 ///< plane landmarks in the state at most, count
+  int marginalize_after_frames = 200;  ///< lost this many frames and small: marginalized, frames
+  double permanent_area = 2.0;         ///< planes seen this large once are never marginalized, m²
+
+  template <class V>
+  void visit(V& v) {
+    v("max_normal_angle_deg", max_normal_angle_deg, "association: angle between normals in {G}, degrees");
+    v("max_distance", max_distance, "association: difference of distances in {G}, m");
+    v("min_area", min_area, "smaller plane observations are not used, m^2");
+    v("sigma_floor", sigma_floor, "added in quadrature to each axis of the plane's sigma, m");
+    v("sigma_scale", sigma_scale, "multiplies the extractor's plane sigma");
+    v("chi2_confidence", chi2_confidence, "chi^2 gate quantile of a plane update");
+    v("min_observations", min_observations, "frames a new plane is seen in before it joins the state");
+    v("max_planes", max_planes, "plane landmarks in the state at most");
+    v("marginalize_after_frames", marginalize_after_frames, "small planes lost this many frames are marginalized");
+    v("permanent_area", permanent_area, "planes once seen this large stay in the state, m^2");
+  }
+};
+
+struct PlaneUpdateStats {
+  int observations = 0;  ///< planes extracted in the frame
+  int too_small = 0;     ///< below min_area
+  int degenerate = 0;    ///< no closest-point form in {G} (through its origin)
+  int coplanar = 0;      ///< a second patch of a plane already observed in this frame (unused)
+  int associated = 0;    ///< matched to a plane of the state
+  int updated = 0;       ///< of those, passed the chi² gate and updated the state
+  int rejected = 0;      ///< matched but failed the gate
+  int candidates = 0;    ///< candidates after this frame
+  int added = 0;         ///< candidates that joined the state
+  int add_failed = 0;    ///< initializations refused (gate or rank)
+  int marginalized = 0;  ///< planes removed as small and long unseen
+};
+
+class PlaneUpdater {
+ public:
+  explicit PlaneUpdater(const PlaneUpdaterOptions& options);
+
+  /// Uses the planes extracted from the depth image of the clone with key `t_clone` (which must
+  /// be in the state): updates, new landmarks, marginalization of old small planes.
+  PlaneUpdateStats update(State& state, const std::vector<PlaneObservation>& planes, Timestamp t_clone);
+
+  /// Landmark id → the frame count at which it was last seen (for tests and the plane map).
+  const std::map<long, long>& last_seen() const { return last_seen_; }
+
+ private:
+  struct Observation {
+    Timestamp t = 0;  ///< clone key
+    Vec3 Pi_C = Vec3::Zero();
+    Mat3 L_inv = Mat3::Identity();  ///< inverse Cholesky factor of the measurement covariance
+  };
+  struct Candidate {
+    Vec3 Pi_G = Vec3::Zero();  ///< latest estimate in {G}
+    std::vector<Observation> obs;
+    double max_area = 0.0;  ///< m²
+  };
+  std::optional<Observation> prepare(const PlaneObservation& p, Timestamp t) const;
+  /// The plane of `planes_G` (id → ^G Π) within both association gates of Pi_G, the closest.
+  std::optional<long> associate(const std::map<long, Vec3>& planes_G, const Vec3& Pi_G) const;
+  /// The whitened rows of one observation at plane value Pi_G (of `plane` when it is a landmark):
+  /// H_x over the clone and the estimated extrinsics (`vars`), H_f over ^G Π.
+  bool linearize(const State& state, const PlaneLandmark* plane, const Vec3& Pi_G, const Observation& o,
+                 std::vector<const Variable*>& vars, MatX& H_x, VecX& r, MatX* H_f) const;
+  double gate_multiplier(int dof) const;
+  bool update_landmark(State& state, long id, const Observation& o);
+  bool add_landmark(State& state, long id, const Candidate& c);
+  void promote_candidates(State& state, PlaneUpdateStats& s);
+  void marginalize_lost(State& state, PlaneUpdateStats& s);
+
+  PlaneUpdaterOptions options_;
+  long frame_ = 0;
+  long next_id_ = 0;
+  std::map<long, Candidate> candidates_;
+  std::map<long, long> last_seen_;   ///< landmark id → frame
+  std::map<long, double> max_area_;  ///< landmark id → largest observed area, m²
+};
+
+}  // namespace pgdvio

@@ -1,0 +1,257 @@
+#include "pgdvio/planes/plane_updater.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <cmath>
+
+#include "pgdvio/core/assert.hpp"
+#include "pgdvio/planes/plane_measurement.hpp"
+
+namespace pgdvio {
+
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+/// The estimated camera-model variables a plane measurement depends on (intrinsics do not enter).
+std::vector<const Variable*> extrinsic_vars(const State& s) {
+  std::vector<const Variable*> out;
+  for (const Variable* v : {&s.extrinsic_rot_var(), &s.extrinsic_pos_var()})
+    if (v->active()) out.push_back(v);
+  return out;
+}
+
+}  // namespace
+
+PlaneUpdater::PlaneUpdater(const PlaneUpdaterOptions& options) : options_(options) {
+  PGDVIO_ASSERT(options_.min_observations >= 1 && options_.sigma_scale > 0.0);
+  PGDVIO_ASSERT(options_.chi2_confidence > 0.0 && options_.chi2_confidence < 1.0);
+}
+
+std::optional<PlaneUpdater::Observation> PlaneUpdater::prepare(const PlaneObservation& p, Timestamp t) const {
+  // The extractor's covariance comes from thousands of points with independent noise; real depth
+  // errors are correlated across the plane, hence the floor.
+  const double k = options_.sigma_scale * options_.sigma_scale;
+  const Mat3 C = k * p.cov_Pi + options_.sigma_floor * options_.sigma_floor * Mat3::Identity();
+  const Eigen::LLT<Mat3> llt(C);
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  Observation o;
+  o.t = t;
+  o.Pi_C = p.Pi_C;
+  o.L_inv = llt.matrixL().solve(Mat3::Identity());
+  return o;
+}
+
+std::optional<long> PlaneUpdater::associate(const std::map<long, Vec3>& planes_G, const Vec3& Pi_G) const {
+  const Vec3 n = Pi_G.normalized();
+  const double d = Pi_G.norm();
+  const double max_angle = options_.max_normal_angle_deg * kDegToRad;
+  std::optional<long> best;
+  double best_cost = 0.0;
+  for (const auto& [id, P] : planes_G) {
+    const double angle = std::acos(std::clamp(n.dot(P.normalized()), -1.0, 1.0));
+    const double dd = std::abs(d - P.norm());
+    if (angle > max_angle || dd > options_.max_distance) continue;
+    const double cost = angle / max_angle + dd / options_.max_distance;
+    if (!best || cost < best_cost) {
+      best = id;
+      best_cost = cost;
+    }
+  }
+  return best;
+}
+
+bool PlaneUpdater::linearize(const State& state, const PlaneLandmark* plane, const Vec3& Pi_G,
+                             const Observation& o, std::vector<const Variable*>& vars, MatX& H_x,
+                             VecX& r, MatX* H_f) const {
+  const Clone* c = state.clone_at(o.t);
+  if (!c) return false;
+  // Residual at the current estimate, Jacobians at the linearization points (first estimates).
+  const Vec3 z = predict_plane(c->R_GtoI, c->p_IinG, state.R_ItoC(), state.p_IinC(), Pi_G);
+  PlaneMeasurementJacobians J;
+  predict_plane(c->R_GtoI_lin, c->p_IinG_lin, state.R_ItoC(), state.p_IinC(),
+                plane ? plane->Pi_G_lin : Pi_G, &J);
+  vars = {&c->var};
+  const std::vector<const Variable*> ext = extrinsic_vars(state);
+  vars.insert(vars.end(), ext.begin(), ext.end());
+  H_x = MatX::Zero(3, 6 + 3 * static_cast<int>(ext.size()));
+  H_x.leftCols<6>() = o.L_inv * J.d_pose;
+  int col = 6;
+  if (state.extrinsic_rot_var().active()) {
+    H_x.middleCols<3>(col) = o.L_inv * J.d_ext_rot;
+    col += 3;
+  }
+  if (state.extrinsic_pos_var().active()) H_x.middleCols<3>(col) = o.L_inv * J.d_ext_pos;
+  if (H_f) *H_f = o.L_inv * J.d_plane;
+  r = o.L_inv * (o.Pi_C - z);
+  return true;
+}
+
+double PlaneUpdater::gate_multiplier(int dof) const {
+  const boost::math::chi_squared dist(dof);
+  return boost::math::quantile(dist, options_.chi2_confidence) / State::chi2_quantile95(dof);
+}
+
+bool PlaneUpdater::update_landmark(State& state, long id, const Observation& o) {
+  const PlaneLandmark* plane = state.plane(id);
+  PGDVIO_ASSERT(plane != nullptr);
+  std::vector<const Variable*> vars;
+  MatX H_x, H_f;
+  VecX r;
+  if (!linearize(state, plane, plane->Pi_G, o, vars, H_x, r, &H_f)) return false;
+  MatX H(3, H_x.cols() + 3);
+  H << H_x, H_f;
+  vars.push_back(&plane->var);
+  const MatX I = MatX::Identity(3, 3);  // whitened
+  if (!state.chi2_test(vars, H, r, I, gate_multiplier(3)).accepted) return false;
+  state.update(vars, H, r, I);
+  return true;
+}
+
+bool PlaneUpdater::add_landmark(State& state, long id, const Candidate& c) {
+  // Every observation of the candidate on the window's clones, stacked: the first 3 rows (after
+  // QR) initialize the plane, the rest are gated and update the state (State::add_plane).
+  std::vector<const Variable*> vars;
+  std::vector<MatX> Hs;
+  std::vector<MatX> Hfs;
+  std::vector<VecX> rs;
+  for (const Observation& o : c.obs) {
+    std::vector<const Variable*> v;
+    MatX H_x, H_f;
+    VecX r;
+    if (!linearize(state, nullptr, c.Pi_G, o, v, H_x, r, &H_f)) continue;
+    vars.push_back(v.front());  // the clone; the extrinsics go last
+    Hs.push_back(std::move(H_x));
+    Hfs.push_back(std::move(H_f));
+    rs.push_back(std::move(r));
+  }
+  const int m = static_cast<int>(Hs.size());
+  if (m == 0) return false;
+  const std::vector<const Variable*> ext = extrinsic_vars(state);
+  vars.insert(vars.end(), ext.begin(), ext.end());
+  const int ext_cols = 3 * static_cast<int>(ext.size());
+  MatX H_x = MatX::Zero(3 * m, 6 * m + ext_cols), H_f(3 * m, 3);
+  VecX r(3 * m);
+  for (int k = 0; k < m; ++k) {
+    H_x.block<3, 6>(3 * k, 6 * k) = Hs[k].leftCols<6>();
+    if (ext_cols > 0) H_x.block(3 * k, 6 * m, 3, ext_cols) = Hs[k].rightCols(ext_cols);
+    H_f.middleRows<3>(3 * k) = Hfs[k];
+    r.segment<3>(3 * k) = rs[k];
+  }
+  const int dof = 3 * m - 3;
+  const double multiplier = dof > 0 ? gate_multiplier(dof) : 1.0;
+  return state.add_plane(id, c.Pi_G, vars, H_x, H_f, r, 1.0, multiplier, c.Pi_G).accepted;
+}
+
+void PlaneUpdater::marginalize_lost(State& state, PlaneUpdateStats& s) {
+  std::vector<long> drop;
+  for (const auto& [id, plane] : state.planes()) {
+    const auto seen = last_seen_.find(id);
+    if (seen == last_seen_.end() || frame_ - seen->second <= options_.marginalize_after_frames) continue;
+    if (max_area_[id] >= options_.permanent_area) continue;
+    drop.push_back(id);
+  }
+  for (long id : drop) {
+    state.marginalize_plane(id);
+    last_seen_.erase(id);
+    max_area_.erase(id);
+    ++s.marginalized;
+  }
+}
+
+PlaneUpdateStats PlaneUpdater::update(State& state, const std::vector<PlaneObservation>& planes,
+                                      Timestamp t_clone) {
+  ++frame_;
+  PlaneUpdateStats s;
+  s.observations = static_cast<int>(planes.size());
+  const Clone* clone = state.clone_at(t_clone);
+  PGDVIO_ASSERT(clone != nullptr);
+  std::map<long, Vec3> landmarks_G, candidates_G;
+  for (const auto& [id, p] : state.planes()) landmarks_G[id] = p.Pi_G;
+  for (const auto& [id, c] : candidates_) candidates_G[id] = c.Pi_G;
+  std::vector<long> taken, candidates_taken;
+  // Largest first: when two patches of one plane are seen, the larger one is used.
+  std::vector<const PlaneObservation*> order;
+  for (const PlaneObservation& p : planes) order.push_back(&p);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const PlaneObservation* a, const PlaneObservation* b) { return a->area > b->area; });
+  for (const PlaneObservation* pp : order) {
+    const PlaneObservation& p = *pp;
+    if (p.area < options_.min_area) {
+      ++s.too_small;
+      continue;
+    }
+    const auto o = prepare(p, t_clone);
+    const auto Pi_G = plane_in_global(clone->R_GtoI, clone->p_IinG, state.R_ItoC(), state.p_IinC(), p.Pi_C);
+    if (!o || !Pi_G) {
+      ++s.degenerate;
+      continue;
+    }
+    const auto taken_already = [](const std::vector<long>& ids, long id) {
+      return std::find(ids.begin(), ids.end(), id) != ids.end();
+    };
+    if (const auto id = associate(landmarks_G, *Pi_G)) {
+      // A second patch of the same plane in one frame (split by an occluder, or two coplanar
+      // surfaces) is not a new plane: only the largest is used.
+      if (taken_already(taken, *id)) {
+        ++s.coplanar;
+        continue;
+      }
+      ++s.associated;
+      taken.push_back(*id);
+      if (!update_landmark(state, *id, *o)) {
+        ++s.rejected;
+        continue;
+      }
+      ++s.updated;
+      last_seen_[*id] = frame_;
+      max_area_[*id] = std::max(max_area_[*id], p.area);
+      continue;
+    }
+    const auto cid = associate(candidates_G, *Pi_G);
+    if (cid && taken_already(candidates_taken, *cid)) {
+      ++s.coplanar;
+      continue;
+    }
+    const long key = cid ? *cid : next_id_++;
+    candidates_taken.push_back(key);
+    Candidate& c = candidates_[key];
+    c.Pi_G = *Pi_G;
+    c.obs.push_back(*o);
+    c.max_area = std::max(c.max_area, p.area);
+  }
+  promote_candidates(state, s);
+  marginalize_lost(state, s);
+  s.candidates = static_cast<int>(candidates_.size());
+  return s;
+}
+
+void PlaneUpdater::promote_candidates(State& state, PlaneUpdateStats& s) {
+  for (auto it = candidates_.begin(); it != candidates_.end();) {
+    Candidate& c = it->second;
+    // Observations on clones that left the window can no longer be linearized.
+    c.obs.erase(std::remove_if(c.obs.begin(), c.obs.end(),
+                               [&](const Observation& o) { return state.clone_at(o.t) == nullptr; }),
+                c.obs.end());
+    if (c.obs.empty()) {
+      it = candidates_.erase(it);
+      continue;
+    }
+    if (static_cast<int>(c.obs.size()) < options_.min_observations ||
+        static_cast<int>(state.planes().size()) >= options_.max_planes) {
+      ++it;
+      continue;
+    }
+    if (add_landmark(state, it->first, c)) {
+      ++s.added;
+      last_seen_[it->first] = frame_;
+      max_area_[it->first] = c.max_area;
+    } else {
+      ++s.add_failed;
+    }
+    it = candidates_.erase(it);  // a refused candidate starts over rather than retry each frame
+  }
+}
+
+}  // namespace pgdvio
