@@ -27,8 +27,15 @@ struct RunResult {
 
 /// Runs the office scene for `duration` s (every 3rd frame) with plane updates when `use_planes`;
 /// planes are fed only until `planes_until` s. `area` is the area every observation reports.
+/// The updater's options for this test: its measurements' covariance is exact, so no floor.
+PlaneUpdaterOptions exact_noise() {
+  PlaneUpdaterOptions po;
+  po.sigma_floor = 0.0;
+  return po;
+}
+
 RunResult run(const sim::Simulation& sim, const sim::FeatureSimulator& feats, bool use_planes,
-              double area, double planes_until, const PlaneUpdaterOptions& po = {}) {
+              double area, double planes_until, const PlaneUpdaterOptions& po = exact_noise()) {
   const SensorCalibration& calib = sim.true_calibration();
   StateOptions so;
   so.estimate_extrinsics = so.estimate_time_offset = false;
@@ -149,7 +156,7 @@ TEST_F(PlaneUpdaterSim, EveryLandmarkIsOneScenePlaneOnce) {
 }
 
 TEST_F(PlaneUpdaterSim, SmallPlanesAreMarginalizedWhenLongUnseen) {
-  PlaneUpdaterOptions po;
+  PlaneUpdaterOptions po = exact_noise();
   po.marginalize_after_frames = 30;
   // Planes fed for the first 8 s only: small ones go 30 frames (3 s here) later, large ones stay.
   const RunResult small = run(*simulation_, *feats_, true, 0.5, 8.0, po);

@@ -23,7 +23,11 @@ struct PlaneUpdaterOptions {
   double max_normal_angle_deg = 10.0;  ///< association: normals in {G} within this angle, degrees
   double max_distance = 0.15;          ///< association: distances in {G} within this, m
   double min_area = 0.2;               ///< observations of a smaller area are not used, m²
-  double sigma_floor = 0.01;           ///< added in quadrature to every axis of Π's σ, m
+  /// Added in quadrature to every axis of Π's σ, m. The extractor's σ, from thousands of points
+  /// with independent noise, is far below the error of a plane fitted to a partial view of a
+  /// noisy, quantized surface: on 40 s of the office scene a floor of 0.01 m had 15 % of the
+  /// associated planes rejected by the gate and 0.0122 m ATE, 0.03 m 0.0076 m, 0.05 m 0.0074 m.
+  double sigma_floor = 0.05;
   double sigma_scale = 1.0;            ///< multiplies the extractor's σ of Π, unitless
   double chi2_confidence = 0.95;       ///< chi² gate quantile of an update, probability
   int min_observations = 3;            ///< frames a candidate is seen in before it joins the state
