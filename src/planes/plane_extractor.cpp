@@ -505,11 +505,14 @@ void PlaneExtractor::refine_borders(const cv::Mat& depth, const std::vector<int>
       for_neighbours(b, true, [&](int j) { if (block_label_[j] < 0) block_redo_[j] = 2; });
   best_dist_.create(cam_.height, cam_.width, CV_32FC1);
   const int s = opt_.block_size;
+  const float inf = std::numeric_limits<float>::infinity();
   for (int b = 0; b < nb; ++b) {
     if (!block_redo_[b]) continue;
-    const cv::Rect r((b % bw_) * s, (b / bw_) * s, s, s);
-    labels_(r).setTo(-1);
-    best_dist_(r).setTo(std::numeric_limits<float>::infinity());
+    const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
+    for (int y = y0; y < y0 + s; ++y) {
+      std::fill_n(labels_.ptr<int>(y) + x0, s, -1);
+      std::fill_n(best_dist_.ptr<float>(y) + x0, s, inf);
+    }
   }
   // Each plane claims the pixels near it in its border blocks and their re-decided neighbours;
   // a pixel near two planes goes to the nearer one.

@@ -8,7 +8,13 @@
 // blocks into a graph; repeatedly take the node with the smallest fit MSE from a min-heap and
 // merge it with the neighbour whose union fits best, while the union stays planar (MSE below the
 // depth-dependent tolerance) and the normals agree; a node that cannot merge any more is a plane
-// when it is large enough. Optionally the blocks on a plane's border are refined pixel by pixel.
+// when it is large enough. Departures from Feng, for speed and for noisy far surfaces: a node
+// of several blocks ranks neighbours by an upper bound of the merged MSE (their distance to its
+// plane) and takes all that fit at once; planes that AHC left apart but that nearly touch and fit
+// one plane are joined. Optionally the blocks on a plane's border are re-decided pixel by pixel
+// (the nearer plane within 2·√T_MSE takes a pixel), then each plane is fitted on its pixels.
+//
+// Cost on 640x480 (bench_planes, TUM fr3/cabinet, one core): see bench/planes_extract.cpp.
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 #include <optional>
