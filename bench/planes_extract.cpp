@@ -2,6 +2,8 @@
 // back-projection included (the per-camera ray table is built once, outside the loop).
 // Bar (DESIGN.md): CAPE takes 1.6 ms median with 20 px cells and 2.7 ms with 10 px cells here.
 // Each iteration extracts the next key frame; `median_ms` is the median over all frames.
+// Measured 2026-12-12 (5 repetitions, machine shared, load average ~5.5), median_ms:
+//   10 px + refinement 4.32, 20 px + refinement 2.66, 10 px without 3.09, 20 px without 1.42.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/imgcodecs.hpp>
