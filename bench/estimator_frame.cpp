@@ -64,13 +64,14 @@ void write_frames(const std::vector<FrameTimings>& frames, const std::string& mo
   if (!dir) return;
   std::ofstream f(std::string(dir) + "/frames_" + mode + ".csv");
   f << "frame,wall_total,cpu_total,pyramid,klt,ransac,detection,depth,propagation,msckf,slam,"
-       "promotion,marginalization\n";
+       "promotion,marginalization,plane_extraction,plane_update\n";
   for (size_t i = 0; i < frames.size(); ++i) {
     const FrameTimings& t = frames[i];
     f << i << ',' << t.total << ',' << t.cpu_total << ',' << t.cpu_pyramid << ',' << t.cpu_klt
       << ',' << t.cpu_ransac << ',' << t.cpu_detection << ',' << t.cpu_depth << ','
       << t.cpu_propagation << ',' << t.cpu_msckf << ',' << t.cpu_slam << ',' << t.cpu_promotion
-      << ',' << t.cpu_marginalization << '\n';
+      << ',' << t.cpu_marginalization << ',' << t.cpu_plane_extraction << ',' << t.cpu_plane_update
+      << '\n';
   }
 }
 
@@ -119,6 +120,7 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode, bool on
 }
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, points, std::string("points"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, mono, std::string("mono"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_EstimatorPerFrame, planes, std::string("planes"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
 // As `pgdvio run` does by default: OpenCV's own worker threads (their CPU time is not in the
 // thread-CPU counters), so only the wall times compare; on a loaded machine its parallel KLT waits
 // for a second core.

@@ -1,12 +1,14 @@
 // Runs the built `pgdvio simulate` and `pgdvio run` end to end on a short office drive:
 // trajectory.tum and summary.json agree, the same input gives byte-identical output, and the
 // --state-log file holds one row per pose whose gyroscope-bias estimate agrees with the
-// simulator's true bias within its own uncertainty.
+// simulator's true bias within its own uncertainty. `--mode planes` keeps plane landmarks;
+// `--mode full` is refused with exit code 2 until drift suppression exists.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -51,6 +53,14 @@ TEST(CliRun, SimulatedOfficeDriveEndToEnd) {
             0);
   for (const char* out : {"/a", "/b"})
     ASSERT_EQ(run_pgdvio("run --quiet --state-log --dataset " + seq + " --out " + tmp.path() + out), 0);
+  ASSERT_EQ(run_pgdvio("run --quiet --mode planes --dataset " + seq + " --out " + tmp.path() + "/p"), 0);
+  const auto planes = nlohmann::json::parse(read_text(tmp.path() + "/p/summary.json"));
+  EXPECT_EQ(planes["mode"], "planes");
+  EXPECT_GT(planes["landmarks"]["planes_final"].get<int>(), 2);
+  EXPECT_GT(planes["landmarks"]["plane_updates"].get<int>(), 100);
+  EXPECT_EQ(planes["poses"].get<std::size_t>(), read_rows(tmp.path() + "/p/trajectory.tum").size());
+  EXPECT_EQ(run_pgdvio("run --quiet --mode full --dataset " + seq + " --out " + tmp.path() + "/f"), 2);
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() + "/f/trajectory.tum"));
   const std::string traj = read_text(tmp.path() + "/a/trajectory.tum");
   EXPECT_EQ(traj, read_text(tmp.path() + "/b/trajectory.tum"));  // deterministic
   EXPECT_EQ(read_text(tmp.path() + "/a/state.txt"), read_text(tmp.path() + "/b/state.txt"));
