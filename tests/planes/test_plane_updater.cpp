@@ -13,6 +13,7 @@
 #include "pgdvio/planes/plane_updater.hpp"
 #include "pgdvio/sim/features.hpp"
 #include "pgdvio/sim/simulation.hpp"
+#include "sim_truth.hpp"
 
 namespace pgdvio {
 namespace {
@@ -43,15 +44,7 @@ RunResult run(const sim::Simulation& sim, const sim::FeatureSimulator& feats, bo
   out.state = State(so, calib);
   State& state = out.state;
   const Timestamp t0 = sim.frame_capture_time(0);
-  const sim::ImuStateGt gt0 = sim.imu_state_at(t0);
-  ImuState imu;
-  imu.t = t0;
-  imu.R_GtoI = gt0.R_ItoG.transpose();
-  imu.p_IinG = gt0.p_IinG;
-  imu.v_IinG = gt0.v_IinG;
-  imu.bg = gt0.bg;
-  imu.ba = gt0.ba;
-  state.set_imu(imu);
+  state.set_imu(testing::true_imu_state(sim, t0));
   Vec15 sd;
   sd << Vec3::Constant(1e-3), Vec3::Constant(1e-3), Vec3::Constant(1e-2), Vec3::Constant(1e-4),
       Vec3::Constant(1e-3);

@@ -11,6 +11,7 @@
 #include "pgdvio/points/point_updater.hpp"
 #include "pgdvio/sim/features.hpp"
 #include "pgdvio/sim/simulation.hpp"
+#include "sim_truth.hpp"
 
 namespace pgdvio {
 namespace {
@@ -38,16 +39,7 @@ std::string room_scene() {
 /// A state at the true IMU state of the first frame (true biases) with the prior σ `sd`.
 State start_at_truth(const sim::Simulation& sim, const StateOptions& so, const Vec15& sd) {
   State state(so, sim.true_calibration());
-  const Timestamp t0 = sim.frame_capture_time(0);
-  const sim::ImuStateGt gt0 = sim.imu_state_at(t0);
-  ImuState imu;
-  imu.t = t0;
-  imu.R_GtoI = gt0.R_ItoG.transpose();
-  imu.p_IinG = gt0.p_IinG;
-  imu.v_IinG = gt0.v_IinG;
-  imu.bg = gt0.bg;
-  imu.ba = gt0.ba;
-  state.set_imu(imu);
+  state.set_imu(testing::true_imu_state(sim, sim.frame_capture_time(0)));
   state.set_imu_covariance(sd.array().square().matrix().asDiagonal());
   return state;
 }
