@@ -20,6 +20,7 @@
 #include "pgdvio/estimator/estimator.hpp"
 #include "pgdvio/io/config.hpp"
 #include "pgdvio/io/dataset.hpp"
+#include "pgdvio/io/plane_map_io.hpp"
 
 namespace pgdvio::app {
 namespace {
@@ -291,6 +292,11 @@ int run(const RunArgs& args) {
       {"calibration_estimate", calibration_json(*est.state(), source->calibration())},
   };
   std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+  if (opts.use_planes()) {
+    const std::vector<MapPlane> map = est.plane_map();
+    write_plane_map_json(out / "planes.json", map);
+    write_plane_map_ply(out / "planes.ply", map);
+  }
   guard.commit();
   std::fprintf(stderr, "wrote %s (%zu poses) and summary.json; %.1f s of data in %.1f s (%.2fx real time)\n",
                (out / "trajectory.tum").c_str(), traj.rows(), data, wall, wall > 0 ? data / wall : 0.0);

@@ -238,6 +238,11 @@ void Estimator::marginalize() {
     state_->marginalize_clone(*state_->oldest_clone());
 }
 
+std::vector<MapPlane> Estimator::plane_map() const {
+  if (!plane_updater_ || !state_) return {};
+  return plane_updater_->plane_map(*state_);
+}
+
 std::string Estimator::init_status() const {
   if (state_) return "";
   if (stats_.imu_samples == 0) return "no IMU readings received (the filter needs an IMU)";

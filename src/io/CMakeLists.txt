@@ -10,9 +10,10 @@ add_library(pgdvio_io
   frame_lists.cpp
   dataset.cpp
   trajectory.cpp
+  plane_map_io.cpp
 )
 target_include_directories(pgdvio_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_io
   PUBLIC pgdvio::core yaml-cpp opencv_core
-  PRIVATE pgdvio::rosbag opencv_imgproc opencv_imgcodecs fmt::fmt pgdvio::warnings)
+  PRIVATE pgdvio::rosbag opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
 add_library(pgdvio::io ALIAS pgdvio_io)

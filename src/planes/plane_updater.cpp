@@ -6,7 +6,10 @@
 #include <cmath>
 
 #include "pgdvio/core/assert.hpp"
+#include "pgdvio/core/camera_pose.hpp"
 #include "pgdvio/planes/plane_measurement.hpp"
+
+#include <opencv2/imgproc.hpp>
 
 namespace pgdvio {
 
@@ -40,6 +43,7 @@ std::optional<PlaneUpdater::Observation> PlaneUpdater::prepare(const PlaneObserv
   o.t = t;
   o.Pi_C = p.Pi_C;
   o.L_inv = llt.matrixL().solve(Mat3::Identity());
+  for (std::size_t i = 0; i < p.hull.size(); ++i) o.hull_C.push_back(p.hull_point(i));
   return o;
 }
 
@@ -149,10 +153,17 @@ void PlaneUpdater::marginalize_lost(State& state, PlaneUpdateStats& s) {
   for (const auto& [id, plane] : state.planes()) {
     const auto seen = last_seen_.find(id);
     if (seen == last_seen_.end() || frame_ - seen->second <= options_.marginalize_after_frames) continue;
-    if (max_area_[id] >= options_.permanent_area) continue;
+    const auto ol = outlines_.find(id);
+    const int seen_frames = ol == outlines_.end() ? 0 : ol->second.observations;
+    if (max_area_[id] >= options_.permanent_area && seen_frames >= options_.permanent_observations) continue;
     drop.push_back(id);
   }
   for (long id : drop) {
+    for (MapPlane& m : plane_map(state))
+      if (m.id == id) {
+        m.in_state = false;
+        retired_.push_back(std::move(m));
+      }
     state.marginalize_plane(id);
     last_seen_.erase(id);
     max_area_.erase(id);
@@ -205,6 +216,7 @@ PlaneUpdateStats PlaneUpdater::update(State& state, const std::vector<PlaneObser
         continue;
       }
       ++s.updated;
+      add_to_outline(state, *id, state.plane(*id)->Pi_G, *o);
       last_seen_[*id] = frame_;
       max_area_[*id] = std::max(max_area_[*id], p.area);
       continue;
@@ -245,6 +257,7 @@ void PlaneUpdater::promote_candidates(State& state, PlaneUpdateStats& s) {
     }
     if (add_landmark(state, it->first, c)) {
       ++s.added;
+      for (const Observation& o : c.obs) add_to_outline(state, it->first, state.plane(it->first)->Pi_G, o);
       last_seen_[it->first] = frame_;
       max_area_[it->first] = c.max_area;
     } else {
@@ -252,6 +265,61 @@ void PlaneUpdater::promote_candidates(State& state, PlaneUpdateStats& s) {
     }
     it = candidates_.erase(it);  // a refused candidate starts over rather than retry each frame
   }
+}
+
+void PlaneUpdater::add_to_outline(const State& state, long id, const Vec3& Pi_G, const Observation& o) {
+  const Clone* c = state.clone_at(o.t);
+  if (!c) return;
+  Outline& ol = outlines_[id];
+  if (ol.observations == 0) {  // the in-plane basis is fixed by the first estimate
+    const Vec3 n = Pi_G.normalized();
+    ol.origin = Pi_G;
+    ol.axis_u = n.unitOrthogonal();
+    ol.axis_v = n.cross(ol.axis_u);
+  }
+  ++ol.observations;
+  if (o.hull_C.empty()) return;
+  const CameraPose cam = camera_pose(c->R_GtoI, c->p_IinG, state.R_ItoC(), state.p_IinC());
+  std::vector<cv::Point2f> uv;
+  for (const Eigen::Vector2d& h : ol.hull) uv.emplace_back(static_cast<float>(h.x()), static_cast<float>(h.y()));
+  for (const Vec3& x_C : o.hull_C) {
+    const Vec3 x = cam.R_GtoC.transpose() * x_C + cam.p_CinG - ol.origin;
+    uv.emplace_back(static_cast<float>(x.dot(ol.axis_u)), static_cast<float>(x.dot(ol.axis_v)));
+  }
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(uv, hull, /*clockwise=*/false);
+  ol.hull.clear();
+  for (const cv::Point2f& p : hull) ol.hull.emplace_back(p.x, p.y);
+}
+
+std::vector<Vec3> PlaneUpdater::outline_points(const Outline& ol, const Vec3& Pi_G) const {
+  // The outline's corners, moved onto the plane as estimated now.
+  const Vec3 n = Pi_G.normalized();
+  std::vector<Vec3> out;
+  for (const Eigen::Vector2d& h : ol.hull) {
+    const Vec3 x = ol.origin + h.x() * ol.axis_u + h.y() * ol.axis_v;
+    out.push_back(x - (n.dot(x) - Pi_G.norm()) * n);
+  }
+  return out;
+}
+
+std::vector<MapPlane> PlaneUpdater::plane_map(const State& state) const {
+  std::vector<MapPlane> out = retired_;
+  for (const auto& [id, p] : state.planes()) {
+    MapPlane m;
+    m.id = id;
+    m.d = p.Pi_G.norm();
+    m.n = p.Pi_G / m.d;
+    m.cov_Pi = state.covariance().block<3, 3>(p.var.offset, p.var.offset);
+    const auto area = max_area_.find(id);
+    m.area = area == max_area_.end() ? 0.0 : area->second;
+    if (const auto ol = outlines_.find(id); ol != outlines_.end()) {
+      m.observations = ol->second.observations;
+      m.outline = outline_points(ol->second, p.Pi_G);
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
 }
 
 }  // namespace pgdvio

@@ -5,7 +5,7 @@ pgdvio_add_test(test_io
 pgdvio_add_test(test_io_cli_info SOURCES test_cli_info.cpp LIBS opencv_core opencv_imgcodecs)
 add_dependencies(test_io_cli_info pgdvio)
 # The built `pgdvio simulate` + `pgdvio run` end to end.
-pgdvio_add_test(test_io_cli_run SOURCES test_cli_run.cpp LIBS nlohmann_json::nlohmann_json)
+pgdvio_add_test(test_io_cli_run SOURCES test_cli_run.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 add_dependencies(test_io_cli_run pgdvio)
 # open_dataset on bags written by the bag tests' writer (tests/io/rosbag).
 pgdvio_add_test(test_io_open_bag SOURCES test_open_dataset_bag.cpp

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
@@ -59,6 +60,23 @@ TEST(CliRun, SimulatedOfficeDriveEndToEnd) {
   EXPECT_GT(planes["landmarks"]["planes_final"].get<int>(), 2);
   EXPECT_GT(planes["landmarks"]["plane_updates"].get<int>(), 100);
   EXPECT_EQ(planes["poses"].get<std::size_t>(), read_rows(tmp.path() + "/p/trajectory.tum").size());
+  // The plane map: every landmark, with an outline on its plane; the PLY has one face per outline.
+  const auto map = nlohmann::json::parse(read_text(tmp.path() + "/p/planes.json"));
+  ASSERT_GE(map["planes"].size(), planes["landmarks"]["planes_final"].get<std::size_t>());
+  int outlines = 0;
+  for (const auto& p : map["planes"]) {
+    const Eigen::Vector3d n(p["n"][0], p["n"][1], p["n"][2]);
+    EXPECT_NEAR(n.norm(), 1.0, 1e-9);
+    if (p["outline"].size() < 3) continue;
+    ++outlines;
+    for (const auto& x : p["outline"])
+      EXPECT_NEAR(n.dot(Eigen::Vector3d(x[0], x[1], x[2])), p["d"].get<double>(), 1e-6);
+  }
+  EXPECT_GT(outlines, 2);
+  const std::string ply = read_text(tmp.path() + "/p/planes.ply");
+  EXPECT_EQ(ply.rfind("ply\nformat ascii 1.0\n", 0), 0u);
+  EXPECT_NE(ply.find("element face " + std::to_string(outlines) + "\n"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() + "/a/planes.json"));  // points mode: none
   EXPECT_EQ(run_pgdvio("run --quiet --mode full --dataset " + seq + " --out " + tmp.path() + "/f"), 2);
   EXPECT_FALSE(std::filesystem::exists(tmp.path() + "/f/trajectory.tum"));
   const std::string traj = read_text(tmp.path() + "/a/trajectory.tum");

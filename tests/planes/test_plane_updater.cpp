@@ -148,17 +148,23 @@ TEST_F(PlaneUpdaterSim, EveryLandmarkIsOneScenePlaneOnce) {
   }
 }
 
-TEST_F(PlaneUpdaterSim, SmallPlanesAreMarginalizedWhenLongUnseen) {
+TEST_F(PlaneUpdaterSim, SmallOrShortTrackedPlanesAreMarginalizedWhenLongUnseen) {
   PlaneUpdaterOptions po = exact_noise();
   po.marginalize_after_frames = 30;
-  // Planes fed for the first 8 s only: small ones go 30 frames (3 s here) later, large ones stay.
+  po.permanent_observations = 5;
+  // Planes fed for the first 8 s only: small ones go 30 frames (3 s here) later, large ones seen
+  // in at least 5 frames stay; with 1000 frames asked of a permanent plane, large ones go too.
   const RunResult small = run(*simulation_, *feats_, true, 0.5, 8.0, po);
   const RunResult large = run(*simulation_, *feats_, true, 3.0, 8.0, po);
+  po.permanent_observations = 1000;
+  const RunResult short_tracked = run(*simulation_, *feats_, true, 3.0, 8.0, po);
   EXPECT_GT(small.added, 0);
   EXPECT_EQ(small.marginalized, small.added);
   EXPECT_TRUE(small.state.planes().empty());
+  EXPECT_GT(large.added, 0);
   EXPECT_EQ(large.marginalized, 0);
   EXPECT_EQ(static_cast<int>(large.state.planes().size()), large.added);
+  EXPECT_EQ(short_tracked.marginalized, short_tracked.added);
 }
 
 }  // namespace

@@ -77,6 +77,8 @@ class Estimator {
   std::vector<PoseEstimate> process(const SensorEvent& event);
 
   bool initialized() const { return state_ != nullptr; }
+  /// The plane landmarks so far, marginalized ones included (empty unless planes mode).
+  std::vector<MapPlane> plane_map() const;
   /// The filter state (nullptr before initialization).
   const State* state() const { return state_.get(); }
   /// High-rate pose: the last updated state propagated (mean only) to the newest IMU reading.

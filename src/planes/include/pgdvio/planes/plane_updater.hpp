@@ -5,8 +5,9 @@
 // measurement (Eq. 15). A plane the state does not hold yet is a candidate until it has been seen
 // in `min_observations` frames of the window; then all those observations initialize it as a
 // landmark (planes are always SLAM features, never MSCKF ones). Planes lost for more than
-// `marginalize_after_frames` frames are marginalized if they were small; large planes stay as
-// permanent landmarks.
+// `marginalize_after_frames` frames are marginalized if they were small or seen in few frames
+// (a spurious plane, e.g. a tilted fragment at the end of the depth range, can report a large
+// area once); large, long-tracked planes stay as permanent landmarks.
 //
 //   PlaneUpdater planes(options);
 //   PlaneUpdateStats s = planes.update(state, extractor.extract(depth), t_newest_clone);
@@ -14,6 +15,7 @@
 #include <optional>
 #include <vector>
 
+#include "pgdvio/core/plane_map.hpp"
 #include "pgdvio/planes/plane_extractor.hpp"
 #include "pgdvio/state/state.hpp"
 
@@ -33,7 +35,8 @@ struct PlaneUpdaterOptions {
   int min_observations = 3;            ///< frames a candidate is seen in before it joins the state
   int max_planes = 40;                 ///< plane landmarks in the state at most, count
   int marginalize_after_frames = 200;  ///< lost this many frames and small: marginalized, frames
-  double permanent_area = 2.0;         ///< planes seen this large once are never marginalized, m²
+  double permanent_area = 2.0;         ///< planes seen this large once and ...
+  int permanent_observations = 30;     ///< ... in this many frames are never marginalized, frames
 
   template <class V>
   void visit(V& v) {
@@ -46,7 +49,8 @@ struct PlaneUpdaterOptions {
     v("min_observations", min_observations, "frames a new plane is seen in before it joins the state");
     v("max_planes", max_planes, "plane landmarks in the state at most");
     v("marginalize_after_frames", marginalize_after_frames, "small planes lost this many frames are marginalized");
-    v("permanent_area", permanent_area, "planes once seen this large stay in the state, m^2");
+    v("permanent_area", permanent_area, "planes once seen this large (and long) stay in the state, m^2");
+    v("permanent_observations", permanent_observations, "planes seen in this many frames (and large) stay in the state");
   }
 };
 
@@ -75,12 +79,25 @@ class PlaneUpdater {
   /// Landmark id → the frame count at which it was last seen (for tests and the plane map).
   const std::map<long, long>& last_seen() const { return last_seen_; }
 
+  /// Every plane landmark so far: those in `state` with their current estimate, the marginalized
+  /// ones with their last.
+  std::vector<MapPlane> plane_map(const State& state) const;
+
  private:
   struct Observation {
     Timestamp t = 0;  ///< clone key
     Vec3 Pi_C = Vec3::Zero();
     Mat3 L_inv = Mat3::Identity();  ///< inverse Cholesky factor of the measurement covariance
+    std::vector<Vec3> hull_C;       ///< the extracted plane's convex hull, {C}
   };
+  /// What the map keeps of a landmark besides the state: its outline in a fixed in-plane basis.
+  struct Outline {
+    Vec3 origin = Vec3::Zero(), axis_u = Vec3::UnitX(), axis_v = Vec3::UnitY();
+    std::vector<Eigen::Vector2d> hull;  ///< convex, counter-clockwise in (u, v)
+    int observations = 0;
+  };
+  void add_to_outline(const State& state, long id, const Vec3& Pi_G, const Observation& o);
+  std::vector<Vec3> outline_points(const Outline& ol, const Vec3& Pi_G) const;
   struct Candidate {
     Vec3 Pi_G = Vec3::Zero();  ///< latest estimate in {G}
     std::vector<Observation> obs;
@@ -105,6 +122,8 @@ class PlaneUpdater {
   std::map<long, Candidate> candidates_;
   std::map<long, long> last_seen_;   ///< landmark id → frame
   std::map<long, double> max_area_;  ///< landmark id → largest observed area, m²
+  std::map<long, Outline> outlines_;  ///< landmark id → outline (kept after marginalization)
+  std::vector<MapPlane> retired_;     ///< marginalized landmarks, their last estimate
 };
 
 }  // namespace pgdvio

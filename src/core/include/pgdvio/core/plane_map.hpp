@@ -1,0 +1,21 @@
+#pragma once
+// The plane map of a run: every plane landmark the filter held, with its estimate and the outline
+// of what was seen of it, in {G}. Filled by the plane stage, written by io (planes.json/.ply).
+#include <Eigen/Core>
+#include <vector>
+
+namespace pgdvio {
+
+struct MapPlane {
+  long id = 0;
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();  ///< unit normal, {G}; n·x = d on the plane
+  double d = 0.0;                                ///< m, ≥ 0
+  Eigen::Matrix3d cov_Pi = Eigen::Matrix3d::Zero();  ///< covariance of Π = n d, m² (at the last estimate)
+  double area = 0.0;        ///< largest area seen in one frame, m²
+  int observations = 0;     ///< frames whose planes updated or initialized it
+  bool in_state = true;     ///< false: marginalized (its last estimate)
+  /// Convex outline of everything seen of the plane, on the plane, counter-clockwise about n, {G}.
+  std::vector<Eigen::Vector3d> outline;
+};
+
+}  // namespace pgdvio
