@@ -12,14 +12,17 @@
 // term and the 1 mm quantization left out. The defaults stay tuned for real sensors.
 //
 // The target is an average NEES of position and orientation in [1.5, 6] (3 is ideal). Measured
-// here: position 3.85, orientation 2.33. Without the promotion check (slam_max_relative_sigma 0),
-// tracks seen without depth and parallax while standing still became SLAM points linearized far
-// from their true place: position 4.59, orientation 57.4.
+// here: position 3.40, orientation 2.40 (3.85 / 2.33 with latest-estimate Jacobians; 5.29 / 2.79
+// with first-estimate clones but MSCKF points triangulated from the current poses). Without the
+// promotion check (slam_max_relative_sigma 0), measured before first-estimate Jacobians, tracks
+// seen without depth and parallax while standing still became SLAM points linearized far from
+// their true place: position 4.59, orientation 57.4.
 //
 // The mono filter (no depth anywhere) on the corridor-loop, a long drive at constant velocity
 // where the scale rests on parallax alone, is held to the same bounds (2 seeds, 30 s): measured
-// 3.06 / 3.48. With the 5% promotion bound of the depth modes instead of mono's 1%, the points'
-// depth errors fed it spurious scale information: 23.2 / 15.8.
+// 3.06 / 3.48, with latest-estimate Jacobians as the estimator uses in mono (with first-estimate
+// ones: 10.3 / 4.05). With the 5% promotion bound of the depth modes instead of mono's 1%, the
+// points' depth errors fed it spurious scale information: 23.2 / 15.8.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -32,6 +35,7 @@
 #include "pgdvio/sim/features.hpp"
 #include "pgdvio/sim/simulation.hpp"
 #include "pgdvio/state/state.hpp"
+#include "sim_truth.hpp"
 
 namespace pgdvio {
 namespace {
@@ -88,13 +92,7 @@ Nees run_seed(const Run& run, std::int64_t seed) {
     const sim::ImuStateGt& gt = f.imu_state;
     if (!started) {
       if (ns_to_seconds(f.t_capture) < t_start) continue;
-      ImuState x0;
-      x0.t = f.t_capture;
-      x0.R_GtoI = gt.R_ItoG.transpose();
-      x0.p_IinG = gt.p_IinG;
-      x0.v_IinG = gt.v_IinG;
-      x0.bg = gt.bg;
-      x0.ba = gt.ba;
+      ImuState x0 = testing::true_imu_state(simulation, f.t_capture);
       Vec15 sig;
       sig << Vec3::Constant(1e-3), Vec3::Constant(1e-3), Vec3::Constant(1e-2), Vec3::Constant(1e-3),
           Vec3::Constant(1e-2);
