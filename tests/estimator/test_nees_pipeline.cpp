@@ -21,7 +21,7 @@
 // The mono filter (no depth anywhere) on the corridor-loop, a long drive at constant velocity
 // where the scale rests on parallax alone, is held to the same bounds (2 seeds, 30 s): measured
 // 3.06 / 3.48, with latest-estimate Jacobians as the estimator uses in mono (with first-estimate
-// ones: 10.3 / 4.05). With the 5% promotion bound of the depth modes instead of mono's 1%, the
+// ones: 13.8 / 3.09). With the 5% promotion bound of the depth modes instead of mono's 1%, the
 // points' depth errors fed it spurious scale information: 23.2 / 15.8.
 #include <gtest/gtest.h>
 
