@@ -159,11 +159,8 @@ void PlaneUpdater::marginalize_lost(State& state, PlaneUpdateStats& s) {
     drop.push_back(id);
   }
   for (long id : drop) {
-    for (MapPlane& m : plane_map(state))
-      if (m.id == id) {
-        m.in_state = false;
-        retired_.push_back(std::move(m));
-      }
+    retired_.push_back(map_entry(state, id, *state.plane(id)));
+    retired_.back().in_state = false;
     state.marginalize_plane(id);
     last_seen_.erase(id);
     max_area_.erase(id);
@@ -303,22 +300,24 @@ std::vector<Vec3> PlaneUpdater::outline_points(const Outline& ol, const Vec3& Pi
   return out;
 }
 
+MapPlane PlaneUpdater::map_entry(const State& state, long id, const PlaneLandmark& p) const {
+  MapPlane m;
+  m.id = id;
+  m.d = p.Pi_G.norm();
+  m.n = p.Pi_G / m.d;
+  m.cov_Pi = state.covariance().block<3, 3>(p.var.offset, p.var.offset);
+  const auto area = max_area_.find(id);
+  m.area = area == max_area_.end() ? 0.0 : area->second;
+  if (const auto ol = outlines_.find(id); ol != outlines_.end()) {
+    m.observations = ol->second.observations;
+    m.outline = outline_points(ol->second, p.Pi_G);
+  }
+  return m;
+}
+
 std::vector<MapPlane> PlaneUpdater::plane_map(const State& state) const {
   std::vector<MapPlane> out = retired_;
-  for (const auto& [id, p] : state.planes()) {
-    MapPlane m;
-    m.id = id;
-    m.d = p.Pi_G.norm();
-    m.n = p.Pi_G / m.d;
-    m.cov_Pi = state.covariance().block<3, 3>(p.var.offset, p.var.offset);
-    const auto area = max_area_.find(id);
-    m.area = area == max_area_.end() ? 0.0 : area->second;
-    if (const auto ol = outlines_.find(id); ol != outlines_.end()) {
-      m.observations = ol->second.observations;
-      m.outline = outline_points(ol->second, p.Pi_G);
-    }
-    out.push_back(std::move(m));
-  }
+  for (const auto& [id, p] : state.planes()) out.push_back(map_entry(state, id, p));
   return out;
 }
 

@@ -98,6 +98,7 @@ class PlaneUpdater {
   };
   void add_to_outline(const State& state, long id, const Vec3& Pi_G, const Observation& o);
   std::vector<Vec3> outline_points(const Outline& ol, const Vec3& Pi_G) const;
+  MapPlane map_entry(const State& state, long id, const PlaneLandmark& p) const;
   struct Candidate {
     Vec3 Pi_G = Vec3::Zero();  ///< latest estimate in {G}
     std::vector<Observation> obs;
