@@ -151,19 +151,18 @@ bool PlaneUpdater::add_landmark(State& state, long id, const Candidate& c) {
 void PlaneUpdater::marginalize_lost(State& state, PlaneUpdateStats& s) {
   std::vector<long> drop;
   for (const auto& [id, plane] : state.planes()) {
-    const auto seen = last_seen_.find(id);
-    if (seen == last_seen_.end() || frame_ - seen->second <= options_.marginalize_after_frames) continue;
-    const auto ol = outlines_.find(id);
-    const int seen_frames = ol == outlines_.end() ? 0 : ol->second.observations;
-    if (max_area_[id] >= options_.permanent_area && seen_frames >= options_.permanent_observations) continue;
+    const auto l = landmarks_.find(id);
+    if (l == landmarks_.end() || frame_ - l->second.last_seen <= options_.marginalize_after_frames) continue;
+    if (l->second.max_area >= options_.permanent_area &&
+        l->second.observations >= options_.permanent_observations)
+      continue;
     drop.push_back(id);
   }
   for (long id : drop) {
     retired_.push_back(map_entry(state, id, *state.plane(id)));
     retired_.back().in_state = false;
     state.marginalize_plane(id);
-    last_seen_.erase(id);
-    max_area_.erase(id);
+    landmarks_.erase(id);
     ++s.marginalized;
   }
 }
@@ -213,9 +212,7 @@ PlaneUpdateStats PlaneUpdater::update(State& state, const std::vector<PlaneObser
         continue;
       }
       ++s.updated;
-      add_to_outline(state, *id, state.plane(*id)->Pi_G, *o);
-      last_seen_[*id] = frame_;
-      max_area_[*id] = std::max(max_area_[*id], p.area);
+      record(state, *id, state.plane(*id)->Pi_G, *o, p.area);
       continue;
     }
     const auto cid = associate(candidates_G, *Pi_G);
@@ -254,9 +251,8 @@ void PlaneUpdater::promote_candidates(State& state, PlaneUpdateStats& s) {
     }
     if (add_landmark(state, it->first, c)) {
       ++s.added;
-      for (const Observation& o : c.obs) add_to_outline(state, it->first, state.plane(it->first)->Pi_G, o);
-      last_seen_[it->first] = frame_;
-      max_area_[it->first] = c.max_area;
+      for (const Observation& o : c.obs) record(state, it->first, state.plane(it->first)->Pi_G, o, 0.0);
+      landmarks_[it->first].max_area = c.max_area;
     } else {
       ++s.add_failed;
     }
@@ -264,10 +260,12 @@ void PlaneUpdater::promote_candidates(State& state, PlaneUpdateStats& s) {
   }
 }
 
-void PlaneUpdater::add_to_outline(const State& state, long id, const Vec3& Pi_G, const Observation& o) {
+void PlaneUpdater::record(const State& state, long id, const Vec3& Pi_G, const Observation& o, double area) {
+  Landmark& ol = landmarks_[id];
+  ol.last_seen = frame_;
+  ol.max_area = std::max(ol.max_area, area);
   const Clone* c = state.clone_at(o.t);
   if (!c) return;
-  Outline& ol = outlines_[id];
   if (ol.observations == 0) {  // the in-plane basis is fixed by the first estimate
     const Vec3 n = Pi_G.normalized();
     ol.origin = Pi_G;
@@ -289,7 +287,7 @@ void PlaneUpdater::add_to_outline(const State& state, long id, const Vec3& Pi_G,
   for (const cv::Point2f& p : hull) ol.hull.emplace_back(p.x, p.y);
 }
 
-std::vector<Vec3> PlaneUpdater::outline_points(const Outline& ol, const Vec3& Pi_G) const {
+std::vector<Vec3> PlaneUpdater::outline_points(const Landmark& ol, const Vec3& Pi_G) const {
   // The outline's corners, moved onto the plane as estimated now.
   const Vec3 n = Pi_G.normalized();
   std::vector<Vec3> out;
@@ -306,11 +304,10 @@ MapPlane PlaneUpdater::map_entry(const State& state, long id, const PlaneLandmar
   m.d = p.Pi_G.norm();
   m.n = p.Pi_G / m.d;
   m.cov_Pi = state.covariance().block<3, 3>(p.var.offset, p.var.offset);
-  const auto area = max_area_.find(id);
-  m.area = area == max_area_.end() ? 0.0 : area->second;
-  if (const auto ol = outlines_.find(id); ol != outlines_.end()) {
-    m.observations = ol->second.observations;
-    m.outline = outline_points(ol->second, p.Pi_G);
+  if (const auto l = landmarks_.find(id); l != landmarks_.end()) {
+    m.area = l->second.max_area;
+    m.observations = l->second.observations;
+    m.outline = outline_points(l->second, p.Pi_G);
   }
   return m;
 }

@@ -76,9 +76,6 @@ class PlaneUpdater {
   /// be in the state): updates, new landmarks, marginalization of old small planes.
   PlaneUpdateStats update(State& state, const std::vector<PlaneObservation>& planes, Timestamp t_clone);
 
-  /// Landmark id → the frame count at which it was last seen (for tests and the plane map).
-  const std::map<long, long>& last_seen() const { return last_seen_; }
-
   /// Every plane landmark so far: those in `state` with their current estimate, the marginalized
   /// ones with their last.
   std::vector<MapPlane> plane_map(const State& state) const;
@@ -90,14 +87,18 @@ class PlaneUpdater {
     Mat3 L_inv = Mat3::Identity();  ///< inverse Cholesky factor of the measurement covariance
     std::vector<Vec3> hull_C;       ///< the extracted plane's convex hull, {C}
   };
-  /// What the map keeps of a landmark besides the state: its outline in a fixed in-plane basis.
-  struct Outline {
+  /// What the updater keeps of a landmark besides the state.
+  struct Landmark {
+    long last_seen = 0;     ///< frame count of its last update
+    double max_area = 0.0;  ///< largest observed area, m²
+    int observations = 0;   ///< frames whose planes updated or initialized it
+    /// Its outline: convex, counter-clockwise in (u, v) of a basis fixed at its first estimate.
     Vec3 origin = Vec3::Zero(), axis_u = Vec3::UnitX(), axis_v = Vec3::UnitY();
-    std::vector<Eigen::Vector2d> hull;  ///< convex, counter-clockwise in (u, v)
-    int observations = 0;
+    std::vector<Eigen::Vector2d> hull;
   };
-  void add_to_outline(const State& state, long id, const Vec3& Pi_G, const Observation& o);
-  std::vector<Vec3> outline_points(const Outline& ol, const Vec3& Pi_G) const;
+  /// Records an observation of landmark `id` (at ^G Π = Pi_G): its area, frame and outline.
+  void record(const State& state, long id, const Vec3& Pi_G, const Observation& o, double area);
+  std::vector<Vec3> outline_points(const Landmark& l, const Vec3& Pi_G) const;
   MapPlane map_entry(const State& state, long id, const PlaneLandmark& p) const;
   struct Candidate {
     Vec3 Pi_G = Vec3::Zero();  ///< latest estimate in {G}
@@ -121,10 +122,8 @@ class PlaneUpdater {
   long frame_ = 0;
   long next_id_ = 0;
   std::map<long, Candidate> candidates_;
-  std::map<long, long> last_seen_;   ///< landmark id → frame
-  std::map<long, double> max_area_;  ///< landmark id → largest observed area, m²
-  std::map<long, Outline> outlines_;  ///< landmark id → outline (kept after marginalization)
-  std::vector<MapPlane> retired_;     ///< marginalized landmarks, their last estimate
+  std::map<long, Landmark> landmarks_;  ///< by landmark id, for those in the state
+  std::vector<MapPlane> retired_;       ///< marginalized landmarks, their last estimate
 };
 
 }  // namespace pgdvio
