@@ -92,10 +92,9 @@ class TumStreamWriter {
     if (!done_) fs::remove(tmp_, ec);
   }
   void write(Timestamp t, const Vec3& p, const Eigen::Quaterniond& q) {
-    const Timestamp a = t < 0 ? -t : t;
     if (ok_)
-      ok_ = std::fputs(fmt::format("{}{}.{:09d} {} {} {} {} {} {} {}\n", t < 0 ? "-" : "", a / kNanosPerSecond,
-                                   a % kNanosPerSecond, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w())
+      ok_ = std::fputs(fmt::format("{} {} {} {} {} {} {} {}\n", seconds_text(t), p.x(), p.y(), p.z(), q.x(),
+                                   q.y(), q.z(), q.w())
                            .c_str(),
                        f_) >= 0;
     ++rows_;
@@ -132,8 +131,7 @@ class StateLogWriter {
   void write(const State& st) {
     const ImuState& x = st.imu();
     const Eigen::Quaterniond q(x.R_ItoG()), qc(st.R_ItoC());
-    const Timestamp a = x.t < 0 ? -x.t : x.t;
-    std::string row = fmt::format("{}{}.{:09d}", x.t < 0 ? "-" : "", a / kNanosPerSecond, a % kNanosPerSecond);
+    std::string row = seconds_text(x.t);
     auto add = [&row](double v) { row += fmt::format(" {:.9g}", v); };
     for (double v : {x.p_IinG.x(), x.p_IinG.y(), x.p_IinG.z(), q.x(), q.y(), q.z(), q.w(), x.v_IinG.x(),
                      x.v_IinG.y(), x.v_IinG.z(), x.bg.x(), x.bg.y(), x.bg.z(), x.ba.x(), x.ba.y(), x.ba.z(),

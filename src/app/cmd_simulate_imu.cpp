@@ -49,7 +49,7 @@ int run_simulate_imu(const ImuArgs& a) {
     f << "# t gx gy gz ax ay az (body frame of " << fs::path(a.trajectory).filename().string()
       << ", zero time offset; s, rad/s, m/s^2)\n";
     for (const ImuSample& s : imu.samples)
-      f << fmt::format("{} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f}\n", sim::seconds_text(s.t), s.gyro.x(), s.gyro.y(),
+      f << fmt::format("{} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f}\n", seconds_text(s.t), s.gyro.x(), s.gyro.y(),
                        s.gyro.z(), s.accel.x(), s.accel.y(), s.accel.z());
     f.close();
     if (!f) throw InputError(tmp.string(), 0, "write failed");

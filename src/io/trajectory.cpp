@@ -224,12 +224,10 @@ void write_tum_trajectory(const std::filesystem::path& file, const Trajectory& t
     bool ok = std::fputs("# t tx ty tz qx qy qz qw\n", f) >= 0;
     for (std::size_t i = 0; ok && i < traj.size(); ++i) {
       const Timestamp t = traj.stamps[i];
-      const Timestamp a = t < 0 ? -t : t;
       const auto& p = traj.p_BinW[i];
       const auto& q = traj.q_BtoW[i];
       // fmt's "{}" prints the shortest text that reads back to the same double.
-      const std::string row = fmt::format("{}{}.{:09d} {} {} {} {} {} {} {}\n", t < 0 ? "-" : "",
-                                          a / kNanosPerSecond, a % kNanosPerSecond, p.x(), p.y(),
+      const std::string row = fmt::format("{} {} {} {} {} {} {} {}\n", seconds_text(t), p.x(), p.y(),
                                           p.z(), q.x(), q.y(), q.z(), q.w());
       ok = std::fputs(row.c_str(), f) >= 0;
     }

@@ -65,12 +65,6 @@ void write_png(const fs::path& p, const cv::Mat& m) {
 
 }  // namespace
 
-std::string seconds_text(Timestamp t) {
-  const char* sign = t < 0 ? "-" : "";
-  const Timestamp a = t < 0 ? -t : t;
-  return fmt::format("{}{}.{:09d}", sign, a / kNanosPerSecond, a % kNanosPerSecond);
-}
-
 std::string stamp_name(Timestamp t) {
   const std::string s = seconds_text(t);
   return s.substr(0, s.size() - 3);  // whole microseconds: drop the last three digits

@@ -33,12 +33,6 @@ Timestamp to_ns(const ros::Time& t) {
   return static_cast<Timestamp>(t.sec) * kNanosPerSecond + static_cast<Timestamp>(t.nsec);
 }
 
-std::string seconds_text(Timestamp t) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.9f", ns_to_seconds(t));
-  return buffer;
-}
-
 /// Text from the bag or from ROS exceptions, made fit for a one-line message: ROS texts may span
 /// lines, and names in a damaged bag may hold any byte (ROS names are ASCII).
 std::string one_line(std::string s) {

@@ -32,7 +32,4 @@ std::string planes_json(const Simulation& sim);
 /// Stamp in seconds with 6 decimals, as used in file names (exact for whole microseconds).
 std::string stamp_name(Timestamp t);
 
-/// Stamp in seconds with 9 decimals, exact (no rounding through double).
-std::string seconds_text(Timestamp t);
-
 }  // namespace pgdvio::sim
