@@ -34,6 +34,7 @@ PlanePatch to_patch(const MapPlane& m) {
 DriftStage::DriftStage(const DriftSuppressionOptions& options, DriftDetectFn detect)
     : options_(options), detect_(std::move(detect)) {
   PGDVIO_ASSERT(options_.every_frames >= 1 && options_.local_frames >= 1);
+  PGDVIO_ASSERT(options_.revisit_frames >= options_.local_frames);
 }
 
 bool DriftStage::run(State& state, PlaneUpdater& planes, Timestamp t) {
@@ -46,8 +47,12 @@ bool DriftStage::run(State& state, PlaneUpdater& planes, Timestamp t) {
 
 bool DriftStage::detect_and_update(State& state, PlaneUpdater& planes, Timestamp t) {
   // Fewer local planes than the detector needs (the paper's 3) are counted by the detector.
-  const std::vector<MapPlane> local = planes.local_map(state, options_.local_frames);
-  const std::vector<MapPlane> global = planes.global_map(state, options_.local_frames);
+  std::vector<MapPlane> local = planes.local_map(state, options_.local_frames);
+  std::vector<MapPlane> global = planes.global_map(state, options_.revisit_frames);
+  const auto curved = [&](const MapPlane& m) { return m.normal_spread_deg > options_.max_normal_spread_deg; };
+  log_.curved_planes += std::count_if(local.begin(), local.end(), curved);
+  std::erase_if(local, curved);
+  std::erase_if(global, curved);
   std::vector<PlanePatch> local_p, global_p;
   for (const MapPlane& m : local) local_p.push_back(to_patch(m));
   for (const MapPlane& m : global) global_p.push_back(to_patch(m));

@@ -36,6 +36,7 @@ void write_plane_map_json(const std::filesystem::path& file, const std::vector<M
                             {"sigma_Pi", vec(sigma)},
                             {"area", p.area},
                             {"observations", p.observations},
+                            {"normal_spread_deg", p.normal_spread_deg},
                             {"in_state", p.in_state},
                             {"outline", outline}};
     if (p.merged_into >= 0) entry["merged_into"] = p.merged_into;  // only planes that were merged

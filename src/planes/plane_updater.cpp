@@ -171,6 +171,7 @@ void PlaneUpdater::marginalize_lost(State& state, PlaneUpdateStats& s) {
   for (long id : drop) {
     retired_.push_back(map_entry(state, id, *state.plane(id)));
     retired_.back().in_state = false;
+    retired_seen_.push_back(landmarks_.at(id).last_seen);
     state.marginalize_plane(id);
     landmarks_.erase(id);
     ++s.marginalized;
@@ -287,6 +288,8 @@ void PlaneUpdater::record(const State& state, long id, const Vec3& Pi_G, const O
   ol.latest = o;
   ol.latest_Pi_G = Pi_G;
   patch_in_global(state, *c, o.Pi_C, o.hull_C, ol.latest_Pi_G, ol.latest_hull_G);
+  ol.sum_n_G += ol.latest_Pi_G.normalized();
+  ++ol.normals;
   if (o.hull_C.empty()) return;
   extend_outline(ol, ol.latest_hull_G);
 }
@@ -327,6 +330,7 @@ MapPlane PlaneUpdater::map_entry(const State& state, long id, const PlaneLandmar
     m.observations = l->second.observations;
     m.outline = outline_points(l->second, p.Pi_G);
     m.merged_into = l->second.merge_into;
+    m.normal_spread_deg = normal_spread_deg(l->second.sum_n_G, l->second.normals);
   }
   return m;
 }
@@ -363,8 +367,8 @@ std::vector<MapPlane> PlaneUpdater::local_map(const State& state, int frames) co
 
 std::vector<MapPlane> PlaneUpdater::global_map(const State& state, int frames) const {
   std::vector<MapPlane> out;
-  for (const MapPlane& m : retired_)
-    if (m.merged_into < 0) out.push_back(m);
+  for (std::size_t i = 0; i < retired_.size(); ++i)
+    if (retired_[i].merged_into < 0 && frame_ - retired_seen_[i] >= frames) out.push_back(retired_[i]);
   for (const auto& [id, p] : state.planes()) {
     const auto l = landmarks_.find(id);
     if (l != landmarks_.end() && (l->second.merge_into >= 0 || (l->second.latest && frame_ - l->second.last_seen < frames)))
@@ -398,6 +402,7 @@ void PlaneUpdater::marginalize_merged(State& state, PlaneUpdateStats& s) {
     retired_.push_back(map_entry(state, id, p));
     retired_.back().in_state = false;
     retired_.back().merged_into = l.merge_into;
+    retired_seen_.push_back(l.last_seen);
     if (const auto r = landmarks_.find(l.merge_into); r != landmarks_.end())
       extend_outline(r->second, outline_points(l, p.Pi_G));
     state.marginalize_plane(id);

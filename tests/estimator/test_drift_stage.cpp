@@ -44,6 +44,10 @@ std::optional<DriftDetection> stand_in(const std::vector<PlanePatch>& local, con
   return det;
 }
 
+/// The default global map: planes unseen for this many frames; the room is out of sight longer.
+const int kRevisit = DriftSuppressionOptions{}.revisit_frames;
+const int kUnseen = kRevisit + 2;
+
 struct Rig {
   State state;
   PlaneUpdater planes;
@@ -122,9 +126,10 @@ TEST(DriftStage, GhostWallsAreDetectedCorrectedAndMerged) {
     for (const auto& [id, p] : rig.state.planes()) ids.insert(id);
     return ids;
   }();
-  for (int k = 0; k < 12; ++k) rig.frame(false);  // the room out of sight: not local any more
+  // The room out of sight: not local any more, and long enough to be a revisit's reference.
+  for (int k = 0; k < kUnseen; ++k) rig.frame(false);
   EXPECT_TRUE(rig.planes.local_map(rig.state, 10).empty());
-  EXPECT_EQ(rig.planes.global_map(rig.state, 10).size(), 6u);
+  EXPECT_EQ(rig.planes.global_map(rig.state, kRevisit).size(), 6u);
 
   // Drifted by 5° of yaw about the IMU and 0.5 m: R_ItoG = R_T R_ItoG,true, p = R_T p_true + t.
   const Mat3 R_T = exp_so3(Vec3(0, 0, 5 * kDeg));
@@ -198,7 +203,7 @@ TEST(DriftStage, MarginalizedReferencesAreFixedAndTakenOverByTheGhosts) {
   Rig rig(po);
   rig.set_pose(rig.R_GtoI_true, rig.p_IinG_true, 1e-3, 1e-3);
   for (int k = 0; k < 6; ++k) rig.frame(true);
-  for (int k = 0; k < 12; ++k) rig.frame(false);
+  for (int k = 0; k < kUnseen; ++k) rig.frame(false);
   ASSERT_TRUE(rig.state.planes().empty());
   const std::vector<MapPlane> retired = rig.planes.plane_map(rig.state);
   ASSERT_EQ(retired.size(), 6u);
@@ -238,6 +243,30 @@ TEST(DriftStage, MarginalizedReferencesAreFixedAndTakenOverByTheGhosts) {
   EXPECT_EQ(rig.drift.log().detections.size(), 1u);  // a reference is applied once
 }
 
+TEST(DriftStage, APlaneSeenAMomentAgoIsNoReference) {
+  // The room out of sight for 12 frames only, then seen again drifted: its walls return as
+  // ghosts, yet they are matched only once the old walls have been unseen for `revisit_frames`.
+  Rig rig;
+  rig.set_pose(rig.R_GtoI_true, rig.p_IinG_true, 1e-3, 1e-3);
+  for (int k = 0; k < 6; ++k) rig.frame(true);
+  for (int k = 0; k < 12; ++k) rig.frame(false);
+  EXPECT_EQ(rig.planes.global_map(rig.state, 10).size(), 6u);  // the paper's global map holds them
+  EXPECT_TRUE(rig.planes.global_map(rig.state, kRevisit).empty());
+  const Mat3 R_T = exp_so3(Vec3(0, 0, 5 * kDeg));
+  const Vec3 t_T = (Mat3::Identity() - R_T) * rig.p_IinG_true + Vec3(0.4, -0.3, 0.0);
+  rig.set_pose(rig.R_GtoI_true * R_T.transpose(), R_T * rig.p_IinG_true + t_T, 6 * kDeg, 0.4);
+  bool detected = false;
+  int seen = 0;
+  while (!detected && seen < kRevisit) {
+    rig.frame(true, &detected);
+    ++seen;
+  }
+  ASSERT_TRUE(detected);
+  // The old walls were last updated in frame 6; the detection runs in frame 6 + kRevisit.
+  EXPECT_EQ(6 + 12 + seen, 6 + kRevisit);
+  EXPECT_EQ(rig.drift.log().detections[0].pairs.size(), 4u);
+}
+
 TEST(DriftStage, TheDetectorFindsTheGhostRoom) {
   // The same ghost with Algorithm 1 itself (default options) instead of the stand-in, on patches
   // of 2 m x 2 m about each plane's closest point to the camera.
@@ -248,7 +277,7 @@ TEST(DriftStage, TheDetectorFindsTheGhostRoom) {
   rig.half_width = 1.0;
   rig.set_pose(rig.R_GtoI_true, rig.p_IinG_true, 1e-3, 1e-3);
   for (int k = 0; k < 6; ++k) rig.frame(true);
-  for (int k = 0; k < 12; ++k) rig.frame(false);
+  for (int k = 0; k < kUnseen; ++k) rig.frame(false);
   const Mat3 R_T = exp_so3(Vec3(0, 0, 5 * kDeg));
   const Vec3 t_T = (Mat3::Identity() - R_T) * rig.p_IinG_true + Vec3(0.4, -0.3, 0.0);
   rig.set_pose(rig.R_GtoI_true * R_T.transpose(), R_T * rig.p_IinG_true + t_T, 6 * kDeg, 0.4);
@@ -261,6 +290,35 @@ TEST(DriftStage, TheDetectorFindsTheGhostRoom) {
   const DriftRecord& d = rig.drift.log().detections[0];
   EXPECT_GE(d.pairs.size(), 3u);
   EXPECT_LT((rig.state.imu().p_IinG - rig.p_IinG_true).norm(), 0.05);
+}
+
+TEST(DriftStage, NormalSpreadIsTheAngleOfTheMeanResultant) {
+  // 21 normals 1° apart from −10° to +10° about z (a cylinder's facet seen along an arc of views):
+  // acos(R̄) is very nearly their rms angle about the mean, √(Σ k² / 21) = √(770 / 21) = 6.06°.
+  Vec3 sum = Vec3::Zero();
+  double mean_cos = 0.0;
+  for (int k = -10; k <= 10; ++k) {
+    sum += exp_so3(Vec3(0, 0, k * kDeg)) * Vec3::UnitX();
+    mean_cos += std::cos(k * kDeg) / 21.0;
+  }
+  EXPECT_NEAR(normal_spread_deg(sum, 21), std::acos(mean_cos) / kDeg, 1e-9);
+  EXPECT_NEAR(normal_spread_deg(sum, 21), std::sqrt(770.0 / 21.0), 0.01);
+  EXPECT_EQ(normal_spread_deg(Vec3::UnitX(), 1), 0.0);
+  EXPECT_EQ(normal_spread_deg(2.0 * Vec3::UnitX(), 2), 0.0);
+}
+
+TEST(DriftStage, ARoomOfPlanesSpreadsByItsNoiseOnly) {
+  // The walls seen 6 times with σ = kSigma per axis of Π_C at ~1-3 m: their normals spread by
+  // about kSigma / d rad, far below the stage's 2° bound.
+  Rig rig;
+  rig.set_pose(rig.R_GtoI_true, rig.p_IinG_true, 1e-3, 1e-3);
+  for (int k = 0; k < 6; ++k) rig.frame(true);
+  const std::vector<MapPlane> map = rig.planes.plane_map(rig.state);
+  ASSERT_EQ(map.size(), 6u);
+  for (const MapPlane& m : map) {
+    EXPECT_GT(m.normal_spread_deg, 0.0) << m.id;
+    EXPECT_LT(m.normal_spread_deg, 3.0 * kSigma / m.d / kDeg) << m.id;
+  }
 }
 
 TEST(DriftStage, PatchHullIsCounterClockwiseAboutTheNormalWithItsArea) {

@@ -28,6 +28,17 @@ struct DriftSuppressionOptions {
   /// Detection runs on every this many frames, frames. The local map changes little from one frame
   /// to the next (it spans `local_frames`), and one detection corrects the drift it finds.
   int every_frames = 5;
+  /// The global map: planes unseen for at least this many frames (≥ `local_frames`), frames. A
+  /// plane seen a moment ago carries no drift worth correcting, and matching it only adds false
+  /// matches: fits to the facets of a curved surface, whose normals turn with the viewpoint, or a
+  /// duplicate started while the first landmark was still tracked. The paper's global map is
+  /// every plane outside the local one (`revisit_frames` = `local_frames`).
+  int revisit_frames = 90;
+  /// Planes whose observed normals spread more than this are in neither map, degrees
+  /// (MapPlane::normal_spread_deg). They are fits to curved surfaces: a cylinder's facets match
+  /// their older fits well, but their normals point at the viewpoint, and aligning them turns the
+  /// pose by the change of view (1.4° on twin-rooms at 136 s).
+  double max_normal_spread_deg = 2.0;
   /// Algorithm 1's checks and the graph matcher; its `min_local_planes` (the paper's 3) is the
   /// local map's minimum.
   DriftDetectorOptions detector;
@@ -37,6 +48,8 @@ struct DriftSuppressionOptions {
   void visit(V& v) {
     v("local_frames", local_frames, "local map: planes observed in this many latest frames");
     v("every_frames", every_frames, "drift detection runs on every this many frames");
+    v("revisit_frames", revisit_frames, "global map: planes unseen for at least this many frames");
+    v("max_normal_spread_deg", max_normal_spread_deg, "planes whose observed normals spread more are in neither map, deg");
     v.section("detector", detector);
     v.section("update", update);
   }
@@ -60,6 +73,7 @@ struct DriftLog {
   DriftCheckCounts checks;   ///< what Algorithm 1 turned away
   long pairs_unusable = 0;   ///< detected pairs that were not a local landmark and a global plane
   long gated = 0;            ///< detections the de-drift update's gate refused (DeDriftOptions)
+  long curved_planes = 0;    ///< local planes left out as curved (max_normal_spread_deg), summed over attempts
   TimingHistogram ms;        ///< wall time of the stage on the frames it ran (its cadence), ms
 };
 

@@ -86,8 +86,9 @@ class PlaneUpdater {
   /// nearest observation: that frame's plane and hull moved to {G} with the clone's current
   /// estimate (with the estimate of then once the clone has left the window), not the outline.
   std::vector<MapPlane> local_map(const State& state, int frames) const;
-  /// The global map: every other plane landmark, in the state or marginalized, with its
-  /// accumulated outline. Merged planes are in neither map.
+  /// The global map: every plane landmark not observed in the last `frames` frames, in the state
+  /// or marginalized, with its accumulated outline. Merged planes are in neither map. With
+  /// `frames` above the local map's, the planes seen in between are in neither.
   std::vector<MapPlane> global_map(const State& state, int frames) const;
   /// Drift suppression found landmark `drifting` (in the state) to be a ghost of `reference`. A
   /// reference in the state absorbs it: the ghost takes no more observations and is marginalized
@@ -117,6 +118,9 @@ class PlaneUpdater {
     Vec3 latest_Pi_G = Vec3::Zero();
     std::vector<Vec3> latest_hull_G;
     long merge_into = -1;  ///< ≥ 0: a ghost of that landmark, marginalized at the next update
+    /// Σ of the observed unit normals in {G} and their count (MapPlane::normal_spread_deg).
+    Vec3 sum_n_G = Vec3::Zero();
+    int normals = 0;
   };
   /// Records an observation of landmark `id` (at ^G Π = Pi_G): its area, frame and outline.
   void record(const State& state, long id, const Vec3& Pi_G, const Observation& o, double area);
@@ -151,6 +155,7 @@ class PlaneUpdater {
   std::map<long, Candidate> candidates_;
   std::map<long, Landmark> landmarks_;  ///< by landmark id, for those in the state
   std::vector<MapPlane> retired_;       ///< marginalized landmarks, their last estimate
+  std::vector<long> retired_seen_;      ///< the frame count of each retired landmark's last update
 };
 
 }  // namespace pgdvio
