@@ -168,8 +168,9 @@ TEST(DriftDetector, RejectsTheTwinRoomsRunMatchOfParallelFaces) {
 // vertical, against older fits of the same faces (one of them 0.7 s old). This one is NOT yet
 // turned away: the set fixes the yaw and the horizontal translation, the relations agree within
 // δθ', δd', δo', and what is wrong is the cylinder itself (fits whose normals turn with the
-// viewpoint: the pairs differ by 4.7°, 0.1° and 2.0° of yaw). The test holds the configuration
-// for the check that will reject it (docs/drift.md, open).
+// viewpoint: the pairs differ by 4.7°, 0.1° and 2.0° of yaw). The detector accepts it; the drift
+// stage no longer hands these planes over (a reference seen 0.7 s before, `revisit_frames`, and
+// fits whose normals spread, `max_normal_spread_deg`: docs/drift.md, "What the stage leaves out").
 TEST(DriftDetector, TwinRoomsRunMatchOfCylinderFacetsIsStillAccepted) {
   const std::vector<PlanePatch> local = run_patches(test::kTwinRooms135sLocal), map = run_patches(test::kTwinRooms135sMap);
   const auto det = DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp);
