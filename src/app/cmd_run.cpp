@@ -17,10 +17,13 @@
 #include "command.hpp"
 #include "output_guard.hpp"
 #include "pgdvio/core/error.hpp"
+#include "pgdvio/core/options.hpp"
 #include "pgdvio/estimator/estimator.hpp"
 #include "pgdvio/io/config.hpp"
 #include "pgdvio/io/dataset.hpp"
 #include "pgdvio/io/plane_map_io.hpp"
+#include "pgdvio/report/frame_log.hpp"
+#include "pgdvio/report/report.hpp"
 
 namespace pgdvio::app {
 namespace {
@@ -36,6 +39,7 @@ struct RunArgs {
   std::string output_frame = "auto";
   bool quiet = false;
   bool state_log = false;
+  bool report = false;
 };
 
 /// Log lines on stderr; a pending progress line is ended first so they do not interleave.
@@ -249,6 +253,24 @@ void print_new_detections(const Estimator& est, std::size_t* shown, StderrLogger
   }
 }
 
+/// timings.txt's row for the frame just processed (the newest of the poses one event released).
+FrameRecord frame_record(const Estimator& est, Timestamp t, long* observations_before) {
+  const FrameTimings& tm = est.timings().last;
+  FrameRecord r{t, tm.total, tm.cpu_total, tm.tracking, tm.propagation, tm.update, tm.planes, tm.drift,
+                tm.marginalization, est.stats().observations - *observations_before,
+                static_cast<long>(est.state()->points().size()), static_cast<long>(est.state()->planes().size())};
+  *observations_before = est.stats().observations;
+  return r;
+}
+
+/// config.yaml: the configuration the run used, every estimator option resolved (`pgdvio config`).
+void write_effective_config(const fs::path& file, Config config, EstimatorOptions opts) {
+  config.estimator = YAML::Node();
+  OptionYamlWriter estimator;
+  estimator.section("estimator", opts);
+  std::ofstream(file) << config_to_yaml(config) << estimator.text();
+}
+
 /// Checks the mode and the options the command line cannot leave to the library's asserts.
 void validate(const RunArgs& args, EstimatorOptions& opts) {
   if (!args.mode.empty()) opts.mode = args.mode;
@@ -278,6 +300,8 @@ int run(const RunArgs& args) {
   Estimator est(opts, source->calibration(), &logger);
   std::size_t detections_shown = 0;
   TumStreamWriter traj(out / "trajectory.tum");
+  FrameLogWriter frame_log(out / "timings.txt");
+  long observations_logged = 0;
   std::unique_ptr<StateLogWriter> state_log;
   if (args.state_log) state_log = std::make_unique<StateLogWriter>(out / "state.txt");
   const long total = source->frame_count();
@@ -291,11 +315,13 @@ int run(const RunArgs& args) {
       if (first_t < 0) first_t = f->t;
       last_t = f->t;
     }
-    for (const PoseEstimate& p : est.process(*ev)) {
+    const std::vector<PoseEstimate> poses = est.process(*ev);
+    for (const PoseEstimate& p : poses) {
       const Mat3 R_BtoW = imu_frame ? p.R_GtoI.transpose() : p.R_GtoC.transpose();
       traj.write(p.t, imu_frame ? p.p_IinG : p.p_CinG, Eigen::Quaterniond(R_BtoW).normalized());
       if (state_log) state_log->write(*est.state());
     }
+    if (!poses.empty()) frame_log.write(frame_record(est, poses.back().t, &observations_logged));
     if (!args.quiet) print_new_detections(est, &detections_shown, logger);
     const auto now = Clock::now();
     if (show_progress && now - last_print > std::chrono::milliseconds(250)) {
@@ -314,6 +340,8 @@ int run(const RunArgs& args) {
 
   traj.finish();
   if (state_log) state_log->finish(out / "state.txt");
+  frame_log.finish();
+  write_effective_config(out / "config.yaml", config, opts);
   const EstimatorStats& s = est.stats();
   nlohmann::json summary = {
       {"dataset", args.dataset},
@@ -362,6 +390,11 @@ int run(const RunArgs& args) {
     write_plane_map_json(out / "planes.json", map);
     write_plane_map_ply(out / "planes.ply", map);
   }
+  if (args.report) {  // with the dataset's ground truth when it has one (docs/report.md)
+    const fs::path gt = find_ground_truth(out);
+    const fs::path planes_gt = gt.empty() ? fs::path() : gt.parent_path() / "planes_gt.json";
+    write_report({out, gt, fs::exists(planes_gt) ? planes_gt : fs::path()}, ReportOptions{}, out / "report.html");
+  }
   guard.commit();
   std::fprintf(stderr, "wrote %s (%zu poses) and summary.json; %.1f s of data in %.1f s (%.2fx real time)\n",
                (out / "trajectory.tum").c_str(), traj.rows(), data, wall, wall > 0 ? data / wall : 0.0);
@@ -385,6 +418,8 @@ Command make_run_command(CLI::App& parent) {
   c.app->add_flag("--state-log", args->state_log,
                   "also write state.txt: per frame the IMU state (velocity, biases), the calibration and "
                   "the pose's 1-sigma");
+  c.app->add_flag("--report", args->report,
+                  "also write report.html (pgdvio report, with the dataset's ground truth when it has one)");
   c.run = [args] { return run(*args); };
   return c;
 }

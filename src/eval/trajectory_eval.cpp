@@ -144,6 +144,7 @@ TrajectoryEvalOutcome evaluate_trajectory(const Trajectory& gt, const Trajectory
   std::vector<Mat3> est_R(p.est_R.size());
   res.est_positions_aligned.resize(p.est_p.size());
   res.translation_errors.assign(p.stamps.size(), std::numeric_limits<double>::quiet_NaN());
+  res.rotation_errors_deg.assign(p.stamps.size(), std::numeric_limits<double>::quiet_NaN());
   std::vector<double> et, er;
   for (std::size_t i = 0; i < p.stamps.size(); ++i) {
     res.est_positions_aligned[i] = T->apply(p.est_p[i]);
@@ -151,7 +152,8 @@ TrajectoryEvalOutcome evaluate_trajectory(const Trajectory& gt, const Trajectory
     if (i < r.eval_begin || i >= r.eval_end) continue;
     res.translation_errors[i] = (res.est_positions_aligned[i] - p.gt_p[i]).norm();
     et.push_back(res.translation_errors[i]);
-    er.push_back(rotation_angle_deg(p.gt_R[i].transpose() * est_R[i]));
+    res.rotation_errors_deg[i] = rotation_angle_deg(p.gt_R[i].transpose() * est_R[i]);
+    er.push_back(res.rotation_errors_deg[i]);
   }
   res.translation = compute_error_stats(std::move(et));
   res.rotation_deg = compute_error_stats(std::move(er));

@@ -62,6 +62,7 @@ struct TrajectoryEvalResult {
   std::vector<Vec3> gt_positions;
   std::vector<Vec3> est_positions_aligned;
   std::vector<double> translation_errors;  ///< m; NaN where the pair is not evaluated
+  std::vector<double> rotation_errors_deg; ///< ATE rotation angle, degrees; NaN where not evaluated
 };
 
 /// Result, or the reason there is none (no pairs, no gap in segments mode, degenerate fit).
