@@ -393,7 +393,11 @@ int run(const RunArgs& args) {
   if (args.report) {  // with the dataset's ground truth when it has one (docs/report.md)
     const fs::path gt = find_ground_truth(out);
     const fs::path planes_gt = gt.empty() ? fs::path() : gt.parent_path() / "planes_gt.json";
-    write_report({out, gt, fs::exists(planes_gt) ? planes_gt : fs::path()}, ReportOptions{}, out / "report.html");
+    try {  // a bad ground-truth file must not cost the run's own output
+      write_report({out, gt, fs::exists(planes_gt) ? planes_gt : fs::path()}, ReportOptions{}, out / "report.html");
+    } catch (const InputError& e) {
+      logger.log(LogLevel::kWarn, std::string("report.html not written: ") + e.what());
+    }
   }
   guard.commit();
   std::fprintf(stderr, "wrote %s (%zu poses) and summary.json; %.1f s of data in %.1f s (%.2fx real time)\n",

@@ -36,6 +36,7 @@ function legend(view, el) {
 }
 
 function main() {
+  const started = performance.now();  // the page parsed and the bundle evaluated
   const data = JSON.parse(document.getElementById('pgdvio-data').textContent);
   const v = data.view;
   if (location.hash === '#3d') document.body.classList.add('only-3d');
@@ -43,7 +44,9 @@ function main() {
   document.getElementById('view-frame').textContent = '(frame: ' + v.frame + ')';
   summaryTable(document.getElementById('summary'), data.summary);
   configText(document.getElementById('config'), data.config, data.warnings);
+  const parsed = performance.now();
   const view = new View3D(document.getElementById('view3d'), v);
+  const viewDrawn = performance.now();
   toolbar(view, document.getElementById('view-toolbar'));
   legend(view, document.getElementById('view-legend'));
   const b = document.body.dataset;
@@ -56,6 +59,8 @@ function main() {
   b.pathPoints = d.poses_drawn;
   b.planes = v.planes.length;
   b.readyMs = Math.round(performance.now());
+  // Where the time went, ms since navigation start: script start, data parsed, view drawn.
+  b.timesMs = [started, parsed, viewDrawn].map(Math.round).join(' ');
   b.errors = window.pgdvioErrors.length;
   b.status = 'ready';
 }

@@ -211,8 +211,9 @@ export class View3D {
   resetView() {
     const c = this.box.getCenter(new THREE.Vector3());
     const s = this.box.getSize(new THREE.Vector3());
-    const r = Math.max(1, Math.hypot(s.x, s.y, s.z)) * 0.5;
-    const dist = r / Math.tan((this.camera.fov * Math.PI) / 360) * 1.1;
+    // Half the path's diagonal, at least 2 m, with a margin for the walls around it.
+    const r = Math.max(2, 0.5 * Math.hypot(s.x, s.y, s.z));
+    const dist = (r / Math.tan((this.camera.fov * Math.PI) / 360)) * 1.25;
     this.controls.target.copy(c);
     this.camera.position.set(c.x - dist * 0.35, c.y - dist * 0.55, c.z + dist * 0.76);
     this.camera.near = Math.max(0.01, dist / 1000);
