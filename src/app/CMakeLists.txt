@@ -6,6 +6,8 @@ add_executable(pgdvio
   cmd_info.cpp
   cmd_simulate.cpp
   cmd_run.cpp
+  run_input.cpp
+  run_profile.cpp
   cmd_simulate_imu.cpp
   cmd_config.cpp
 )

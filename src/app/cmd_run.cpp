@@ -21,6 +21,8 @@
 #include "pgdvio/io/config.hpp"
 #include "pgdvio/io/dataset.hpp"
 #include "pgdvio/io/plane_map_io.hpp"
+#include "run_input.hpp"
+#include "run_profile.hpp"
 
 namespace pgdvio::app {
 namespace {
@@ -36,6 +38,8 @@ struct RunArgs {
   std::string output_frame = "auto";
   bool quiet = false;
   bool state_log = false;
+  int threads = 2;       ///< 1: read and decode on the estimator's thread; more: a reader thread
+  bool profile = false;  ///< print (and keep in summary.json) the time per stage
 };
 
 /// Log lines on stderr; a pending progress line is ended first so they do not interleave.
@@ -267,7 +271,10 @@ int run(const RunArgs& args) {
   const DatasetKind kind = detect_dataset(args.dataset, config.dataset.format);
   // The ground truth's frame: VCU-RVI bags give the IMU (body) pose, the folders the camera's.
   const bool imu_frame = args.output_frame == "auto" ? kind == DatasetKind::kBag : args.output_frame == "imu";
-  std::unique_ptr<DatasetSource> source = open_dataset(args.dataset, config);
+  RunInput input(open_dataset(args.dataset, config), args.threads);
+  DatasetSource* source = &input.source();
+  std::unique_ptr<RunProfiler> profiler;
+  if (args.profile) profiler = std::make_unique<RunProfiler>();
 
   OutputGuard guard;
   const fs::path out(args.out);
@@ -291,11 +298,16 @@ int run(const RunArgs& args) {
       if (first_t < 0) first_t = f->t;
       last_t = f->t;
     }
-    for (const PoseEstimate& p : est.process(*ev)) {
+    if (profiler) profiler->begin_event();
+    const auto poses = est.process(*ev);
+    if (profiler) profiler->end_event(est, std::holds_alternative<RgbdFrame>(*ev));
+    if (profiler) profiler->begin_output();
+    for (const PoseEstimate& p : poses) {
       const Mat3 R_BtoW = imu_frame ? p.R_GtoI.transpose() : p.R_GtoC.transpose();
       traj.write(p.t, imu_frame ? p.p_IinG : p.p_CinG, Eigen::Quaterniond(R_BtoW).normalized());
       if (state_log) state_log->write(*est.state());
     }
+    if (profiler) profiler->end_output();
     if (!args.quiet) print_new_detections(est, &detections_shown, logger);
     const auto now = Clock::now();
     if (show_progress && now - last_print > std::chrono::milliseconds(250)) {
@@ -356,6 +368,10 @@ int run(const RunArgs& args) {
     summary["drift"] = drift_json(*drift);
     summary["landmarks"]["planes_merged"] = s.planes_merged;
   }
+  if (profiler) {
+    summary["profile"] = profiler->json(input, wall);
+    std::fputs(profiler->table(summary["profile"]).c_str(), stderr);
+  }
   std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
   if (opts.use_planes()) {
     const std::vector<MapPlane> map = est.plane_map();
@@ -382,6 +398,13 @@ Command make_run_command(CLI::App& parent) {
   c.app->add_option("--output-frame", args->output_frame,
                     "frame of trajectory.tum: imu or camera (default: the ground truth's)");
   c.app->add_flag("--quiet", args->quiet, "no progress bar");
+  c.app->add_option("--threads", args->threads,
+                    "1: read and decode the dataset on the estimator's thread; 2 (default) or more: "
+                    "decode ahead on a reader thread (same output)")
+      ->check(CLI::Range(1, 64));
+  c.app->add_flag("--profile", args->profile,
+                  "print the wall and CPU time per stage (reader, decoder, estimator stages, output) and "
+                  "the share of time the estimator waited for input; also in summary.json's profile");
   c.app->add_flag("--state-log", args->state_log,
                   "also write state.txt: per frame the IMU state (velocity, biases), the calibration and "
                   "the pose's 1-sigma");

@@ -11,9 +11,11 @@ add_library(pgdvio_io
   dataset.cpp
   trajectory.cpp
   plane_map_io.cpp
+  source_profile.cpp
+  prefetch_source.cpp
 )
 target_include_directories(pgdvio_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_io
-  PUBLIC pgdvio::core yaml-cpp opencv_core
+  PUBLIC pgdvio::core yaml-cpp opencv_core Threads::Threads
   PRIVATE pgdvio::rosbag opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
 add_library(pgdvio::io ALIAS pgdvio_io)

@@ -1,7 +1,9 @@
 #include "pgdvio/io/folder_source.hpp"
 
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <vector>
 #include <opencv2/imgproc.hpp>
 
 #include "pgdvio/core/error.hpp"
@@ -29,17 +31,35 @@ std::string resolve(const std::string& root, const std::string& listed,
   return fs::exists(alt, ec) ? alt.string() : direct.string();
 }
 
-cv::Mat read_image(const std::string& file, const FrameRecord& rec, const char* what) {
+/// The file's bytes (timed as reading), then the image decoded from them (timed as decoding).
+cv::Mat read_image(const std::string& file, const FrameRecord& rec, const char* what, DecodeTimes* times) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) {
     throw InputError(rec.list_file, rec.line, std::string(what) + " image " + file + ": no such file");
   }
+  double w0 = source_wall_ms(), c0 = source_thread_cpu_ms();
+  std::vector<uchar> bytes;
+  {
+    std::ifstream in(file, std::ios::binary);
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    if (in && size > 0) {
+      bytes.resize(static_cast<std::size_t>(size));
+      in.seekg(0);
+      in.read(reinterpret_cast<char*>(bytes.data()), size);
+    }
+    if (!in) bytes.clear();
+  }
+  if (times) times->read.add(source_wall_ms() - w0, source_thread_cpu_ms() - c0);
+  w0 = source_wall_ms();
+  c0 = source_thread_cpu_ms();
   cv::Mat m;
   try {
-    m = cv::imread(file, cv::IMREAD_UNCHANGED);
+    if (!bytes.empty()) m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception&) {
     m.release();
   }
+  if (times) times->decode.add(source_wall_ms() - w0, source_thread_cpu_ms() - c0);
   if (m.empty()) {
     throw InputError(rec.list_file, rec.line, std::string(what) + " image " + file + ": cannot decode");
   }
@@ -72,15 +92,23 @@ cv::Mat to_depth_metres(const cv::Mat& raw, double scale, const std::string& fil
 
 }  // namespace
 
-RgbdFrame decode_frame(const FrameRecord& rec, const FrameDecoding& how, const CameraModel& cam) {
+RgbdFrame decode_frame(const FrameRecord& rec, const FrameDecoding& how, const CameraModel& cam,
+                       DecodeTimes* times) {
   const std::string color_file = resolve(how.root, rec.color, how.color_fallback_dir);
   const std::string depth_file = resolve(how.root, rec.depth, how.depth_fallback_dir);
   RgbdFrame f;
   f.t = rec.t;
   f.t_depth = rec.t_depth;
   f.source = color_file;
-  f.color = to_color(read_image(color_file, rec, "colour"), color_file, rec);
-  f.depth = to_depth_metres(read_image(depth_file, rec, "depth"), how.depth_scale, depth_file, rec);
+  const cv::Mat color = read_image(color_file, rec, "colour", times);
+  double w0 = source_wall_ms(), c0 = source_thread_cpu_ms();
+  f.color = to_color(color, color_file, rec);
+  if (times) times->decode.add(source_wall_ms() - w0, source_thread_cpu_ms() - c0);
+  const cv::Mat raw_depth = read_image(depth_file, rec, "depth", times);
+  w0 = source_wall_ms();
+  c0 = source_thread_cpu_ms();
+  f.depth = to_depth_metres(raw_depth, how.depth_scale, depth_file, rec);
+  if (times) times->decode.add(source_wall_ms() - w0, source_thread_cpu_ms() - c0);
   if (f.color.size() != f.depth.size()) {
     throw InputError(rec.list_file, rec.line,
                      "colour " + std::to_string(f.color.cols) + "x" + std::to_string(f.color.rows) +
@@ -134,7 +162,7 @@ std::optional<SensorEvent> FolderSource::next() {
   if (frame && (!imu_t || frame->t + calib_.time_offset < *imu_t)) {
     const FrameRecord rec = frames_->pop();
     ++stats_.frames;
-    return SensorEvent(decode_frame(rec, decoding_, calib_.camera));
+    return SensorEvent(decode_frame(rec, decoding_, calib_.camera, &times_));
   }
   ++stats_.imu_samples;
   return SensorEvent(imu_->pop());

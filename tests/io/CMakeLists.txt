@@ -1,5 +1,6 @@
 pgdvio_add_test(test_io
   SOURCES test_options_yaml.cpp test_config.cpp test_calibration.cpp test_cid_sims_source.cpp test_tum_source.cpp
+          test_prefetch_source.cpp
   LIBS pgdvio::io)
 # The built `pgdvio info` command.
 pgdvio_add_test(test_io_cli_info SOURCES test_cli_info.cpp LIBS opencv_core opencv_imgcodecs)
@@ -10,6 +11,9 @@ add_dependencies(test_io_cli_run pgdvio)
 # The same on the real TUM fr1/rpy fixture (skips without ../shared/data).
 pgdvio_add_test(test_io_cli_real_fixture SOURCES test_cli_real_fixture.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_io_cli_real_fixture pgdvio)
+# `pgdvio run` with the reader thread against --threads 1: byte-identical output (simulated and real).
+pgdvio_add_test(test_io_cli_threads SOURCES test_cli_threads.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_io_cli_threads pgdvio)
 # open_dataset on bags written by the bag tests' writer (tests/io/rosbag).
 pgdvio_add_test(test_io_open_bag SOURCES test_open_dataset_bag.cpp
   LIBS pgdvio::io pgdvio_synthetic_bag)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "pgdvio/core/dataset_source.hpp"
+#include "pgdvio/io/source_profile.hpp"
 #include "pgdvio/io/text_table.hpp"
 
 namespace pgdvio {
@@ -58,10 +59,18 @@ struct FrameDecoding {
   std::string depth_fallback_dir;
 };
 
+/// Where a frame's time goes: reading the two files, and decoding + converting the images.
+struct DecodeTimes {
+  StageTime read;    ///< file bytes into memory
+  StageTime decode;  ///< PNG/JPEG decoding, colour conversion, depth to metres
+};
+
 /// Decodes one record: colour as CV_8UC3 BGR (or CV_8UC1), depth as CV_32FC1 metres.
 /// InputError "LIST:LINE: IMAGE: ..." for a missing/undecodable file, a depth image that is not
 /// 16-bit single-channel, or sizes that differ from each other or from the camera.
-RgbdFrame decode_frame(const FrameRecord& rec, const FrameDecoding& how, const CameraModel& cam);
+/// `times` (optional) accumulates the read and decode times.
+RgbdFrame decode_frame(const FrameRecord& rec, const FrameDecoding& how, const CameraModel& cam,
+                       DecodeTimes* times = nullptr);
 
 /// Counters of a folder source, for summaries.
 struct FolderStats {
@@ -83,6 +92,8 @@ class FolderSource final : public DatasetSource {
   bool has_imu() const { return imu_ != nullptr; }
   FolderStats stats() const;
   const FrameDecoding& decoding() const { return decoding_; }
+  /// Read and decode times of the frames delivered so far.
+  const DecodeTimes& decode_times() const { return times_; }
 
  private:
   SensorCalibration calib_;
@@ -91,6 +102,7 @@ class FolderSource final : public DatasetSource {
   FrameDecoding decoding_;
   long frame_count_ = -1;
   FolderStats stats_;
+  DecodeTimes times_;
 };
 
 }  // namespace pgdvio

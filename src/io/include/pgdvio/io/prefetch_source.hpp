@@ -1,0 +1,81 @@
+#pragma once
+// Decoding ahead: a reader thread pulls events from a dataset source (reading the IMU text,
+// reading and decoding the images) into a bounded queue, while the estimator takes them out on
+// its own thread. The events and their order are exactly the wrapped source's, so a run's output
+// does not depend on whether the reader thread is used. The queue is bounded in frames, in MB of
+// decoded images and in events, so memory stays flat with the sequence's length.
+//
+//   PrefetchSource src(open_dataset(path, config), PrefetchOptions{});
+//   while (auto e = src.next()) estimator.process(*e);
+//
+// An exception of the wrapped source (InputError on a bad image) is rethrown by next() at the
+// place in the stream where it happened, after every event before it.
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "pgdvio/core/dataset_source.hpp"
+#include "pgdvio/io/source_profile.hpp"
+
+namespace pgdvio {
+
+struct PrefetchOptions {
+  int max_frames = 8;        ///< decoded frames held ahead at most, frames
+  double max_mb = 48.0;      ///< decoded image data held ahead at most, MB (one 640x480 frame: 2.1 MB)
+  int max_events = 4096;     ///< events (IMU samples and frames) held ahead at most
+
+  template <class V>
+  void visit(V& v) {
+    v("max_frames", max_frames, "decoded frames held ahead at most, frames");
+    v("max_mb", max_mb, "decoded image data held ahead at most, MB (one 640x480 frame: 2.1 MB)");
+    v("max_events", max_events, "events (IMU samples and frames) held ahead at most");
+  }
+};
+
+class PrefetchSource final : public DatasetSource {
+ public:
+  /// Starts the reader thread. The inner source is used only by that thread from now on.
+  PrefetchSource(std::unique_ptr<DatasetSource> inner, const PrefetchOptions& opt);
+  /// Stops the reader (after the event it is producing) and joins it.
+  ~PrefetchSource() override;
+  PrefetchSource(const PrefetchSource&) = delete;
+  PrefetchSource& operator=(const PrefetchSource&) = delete;
+
+  const SensorCalibration& calibration() const override { return calib_; }
+  std::optional<SensorEvent> next() override;
+  long frame_count() const override { return frame_count_; }
+
+  /// The reader's and the consumer's times so far; complete once next() has returned nullopt.
+  SourceProfile profile() const;
+  /// The wrapped source, for its own counters: only once next() has returned nullopt.
+  const DatasetSource& inner() const;
+
+ private:
+  struct Item {
+    std::optional<SensorEvent> event;  ///< nullopt with no error: the end of the stream
+    std::exception_ptr error;
+    std::size_t bytes = 0;
+  };
+  void read_loop();
+  bool has_room(std::size_t bytes, bool frame) const;
+
+  std::unique_ptr<DatasetSource> inner_;
+  PrefetchOptions opt_;
+  SensorCalibration calib_;
+  long frame_count_ = -1;
+
+  mutable std::mutex mutex_;
+  std::condition_variable not_full_, not_empty_;
+  std::deque<Item> queue_;
+  std::size_t queued_bytes_ = 0;
+  int queued_frames_ = 0;
+  bool stop_ = false;
+  bool ended_ = false;  ///< consumer side: the end (or an error) was returned
+  SourceProfile profile_;  ///< reader fields written by the reader, wait by the consumer; under mutex_
+  std::thread reader_;
+};
+
+}  // namespace pgdvio

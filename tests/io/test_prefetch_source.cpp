@@ -1,0 +1,121 @@
+// The reader thread of `pgdvio run` (PrefetchSource): the same events in the same order as the
+// wrapped source, a queue that never holds more than its bounds, an error of the source rethrown
+// after exactly the events before it, and a consumer that stops early without hanging.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "pgdvio/core/error.hpp"
+#include "pgdvio/io/prefetch_source.hpp"
+
+namespace pgdvio {
+namespace {
+
+/// Three IMU samples, then a 100x100 frame, repeated; event k carries k in its stamp. Optionally
+/// throws at event `fail_at`. Counts how far the producer has run ahead.
+class CountingSource final : public DatasetSource {
+ public:
+  CountingSource(long n, std::atomic<long>* produced, long fail_at = -1)
+      : n_(n), produced_(produced), fail_at_(fail_at) {}
+  const SensorCalibration& calibration() const override { return calib_; }
+  long frame_count() const override { return n_ / 4; }
+  std::optional<SensorEvent> next() override {
+    if (k_ == n_) return std::nullopt;
+    if (k_ == fail_at_) throw InputError("list.txt", k_, "bad image");
+    const long k = k_++;
+    ++*produced_;
+    if (k % 4 != 3) {
+      ImuSample s;
+      s.t = k;
+      s.gyro.x() = static_cast<double>(k);
+      return SensorEvent(s);
+    }
+    RgbdFrame f;
+    f.t = k;
+    f.color = cv::Mat(100, 100, CV_8UC3, cv::Scalar(k % 256, 1, 2));
+    f.depth = cv::Mat(100, 100, CV_32FC1, cv::Scalar(0.001f * static_cast<float>(k)));
+    return SensorEvent(std::move(f));
+  }
+
+ private:
+  SensorCalibration calib_;
+  long n_, k_ = 0;
+  std::atomic<long>* produced_;
+  long fail_at_;
+};
+
+Timestamp stamp_of(const SensorEvent& e) {
+  return std::visit([](const auto& x) { return x.t; }, e);
+}
+
+TEST(PrefetchSource, SameEventsInOrder) {
+  std::atomic<long> produced{0};
+  PrefetchSource src(std::make_unique<CountingSource>(4000, &produced), PrefetchOptions{});
+  EXPECT_EQ(src.frame_count(), 1000);
+  long k = 0;
+  while (auto e = src.next()) {
+    ASSERT_EQ(stamp_of(*e), k);
+    if (const auto* f = std::get_if<RgbdFrame>(&*e)) {
+      ASSERT_EQ(k % 4, 3);
+      EXPECT_EQ(f->color.at<cv::Vec3b>(5, 7)[0], k % 256);
+      EXPECT_FLOAT_EQ(f->depth.at<float>(9, 9), 0.001f * static_cast<float>(k));
+    } else {
+      EXPECT_EQ(std::get<ImuSample>(*e).gyro.x(), static_cast<double>(k));
+    }
+    ++k;
+  }
+  EXPECT_EQ(k, 4000);
+  EXPECT_FALSE(src.next());  // stays at the end
+  const SourceProfile p = src.profile();
+  EXPECT_EQ(p.frames.count, 1000);
+  EXPECT_EQ(p.imu.count, 3000);
+}
+
+TEST(PrefetchSource, QueueStaysWithinItsBounds) {
+  // Each frame holds 100·100·(3 + 4) bytes = 0.0668 MB: 3 frames fit in 0.25 MB, not 4.
+  for (const auto& [max_frames, max_mb, want] : {std::tuple{2, 100.0, 2L}, std::tuple{8, 0.25, 3L}}) {
+    std::atomic<long> produced{0};
+    PrefetchOptions opt;
+    opt.max_frames = max_frames;
+    opt.max_mb = max_mb;
+    PrefetchSource src(std::make_unique<CountingSource>(400, &produced), opt);
+    // Let the reader fill the queue while nothing is taken out.
+    for (int i = 0; i < 200 && produced.load() < 4 * want + 4; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // Ahead: `want` frames queued, the IMU samples before the next one, and that frame in hand.
+    EXPECT_LE(produced.load(), 4 * want + 4) << max_frames << " frames, " << max_mb << " MB";
+    long n = 0;
+    while (src.next()) ++n;
+    EXPECT_EQ(n, 400);
+    EXPECT_EQ(src.profile().queue_max_frames, want);
+    EXPECT_LE(src.profile().queue_max_mb, max_mb);
+  }
+}
+
+TEST(PrefetchSource, ErrorArrivesAfterTheEventsBeforeIt) {
+  std::atomic<long> produced{0};
+  PrefetchSource src(std::make_unique<CountingSource>(400, &produced, 123), PrefetchOptions{});
+  long n = 0;
+  try {
+    while (src.next()) ++n;
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "list.txt:123: bad image");
+  }
+  EXPECT_EQ(n, 123);
+}
+
+TEST(PrefetchSource, StoppingEarlyJoinsTheReader) {
+  std::atomic<long> produced{0};
+  {
+    PrefetchSource src(std::make_unique<CountingSource>(1000000, &produced), PrefetchOptions{});
+    for (int i = 0; i < 10; ++i) ASSERT_TRUE(src.next());
+  }  // the destructor must return with the reader blocked on a full queue
+  EXPECT_LT(produced.load(), 100000);
+}
+
+}  // namespace
+}  // namespace pgdvio
