@@ -45,8 +45,9 @@ void expect_identical_runs(const std::string& dir, const std::string& name, cons
     EXPECT_EQ(traj, read_text(many + "/trajectory.tum")) << name << ", threads " << threads;
     const nlohmann::json s1 = summary_without_timings(one), sn = summary_without_timings(many);
     EXPECT_EQ(s1, sn) << name << ", threads " << threads << ":\n" << nlohmann::json::diff(s1, sn).dump(1);
-    if (fs::exists(one + "/planes.json"))
+    if (fs::exists(one + "/planes.json")) {
       EXPECT_EQ(read_text(one + "/planes.json"), read_text(many + "/planes.json")) << name;
+    }
     const auto profile = nlohmann::json::parse(read_text(many + "/summary.json"))["profile"];
     EXPECT_EQ(profile["frames"].get<long>(), s1["frames"].get<long>());
     EXPECT_GE(profile["estimator_wait_share"].get<double>(), 0.0);
