@@ -61,6 +61,7 @@ struct Args {
   double duration = -1.0;
   int width = 0, height = 0;
   std::string sensors;  ///< sensor preset replacing the scene's (sensor_presets.hpp)
+  int threads = 0;      ///< render + encode threads, 0 = one per core
 };
 
 int run(const Args& a) {
@@ -79,7 +80,8 @@ int run(const Args& a) {
   fs::remove_all(tmp, ec);
   guard.track(tmp);
   ProgressBar bar("simulate " + simulation.scene().name);
-  sim::write_cid_sims(simulation, tmp.string(), [&](std::size_t d, std::size_t t) { bar.update(d, t); });
+  sim::write_cid_sims(simulation, tmp.string(), [&](std::size_t d, std::size_t t) { bar.update(d, t); },
+                      a.threads);
   fs::remove_all(out, ec);
   fs::rename(tmp, out, ec);
   if (ec) throw InputError(out.string(), 0, "cannot move the output into place: " + ec.message());
@@ -105,6 +107,9 @@ Command make_simulate_command(CLI::App& parent) {
   c.app->add_option("--height", args->height, "image height, pixels (intrinsics scale)")->check(CLI::Range(16, 8192));
   c.app->add_option("--sensors", args->sensors,
                     "sensor preset: exact, kinect_v1, realsense_d455 (the scene's explicit sensors keys still apply)");
+  c.app->add_option("--threads", args->threads,
+                    "threads rendering and encoding the images (default 0: one per core; the output is the same)")
+      ->check(CLI::Range(0, 256));
   c.run = [args] { return run(*args); };
   return c;
 }

@@ -8,7 +8,13 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
-#include <future>
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 #include "pgdvio/core/error.hpp"
 #include "pgdvio/sim/source.hpp"
@@ -61,6 +67,69 @@ void write_imu(const Simulation& sim, const fs::path& dir) {
 
 void write_png(const fs::path& p, const cv::Mat& m) {
   if (!cv::imwrite(p.string(), m)) throw InputError(p.string(), 0, "cannot write image");
+}
+
+/// Renders frame k and writes its colour and depth PNGs.
+void write_frame_images(const SimulatedSource& source, const Simulation& sim, const fs::path& dir, std::size_t k) {
+  RgbdFrame f = source.render_frame(k);
+  write_png(dir / "color" / (stamp_name(f.t) + ".png"), f.color);
+  cv::Mat depth_mm;
+  f.depth.convertTo(depth_mm, CV_16UC1, 1000.0);
+  write_png(dir / "depth" / (stamp_name(sim.depth_stamp(k)) + ".png"), depth_mm);
+}
+
+/// PNG encoding (zlib) costs more than rendering, so `threads` workers each take the next frame,
+/// render it and write both images. A frame depends on its index alone (Renderer: the noise is
+/// keyed by (seed, k)), so the files are the same for any thread count. Each worker holds one
+/// frame, so memory does not grow with the sequence. The first error stops the workers and is
+/// rethrown here; progress is reported on this thread as frames complete.
+void write_images(const Simulation& sim, const fs::path& dir, const Progress& progress, int threads) {
+  const SimulatedSource source(sim);
+  const std::size_t n = sim.frame_count();
+  const int workers = std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
+                                                static_cast<int>(std::max<std::size_t>(n, 1))));
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex m;
+  std::condition_variable cv;
+  std::size_t done = 0;
+  int running = workers;
+  std::exception_ptr error;
+  auto work = [&] {
+    for (std::size_t k; !failed && (k = next++) < n;) {
+      try {
+        write_frame_images(source, sim, dir, k);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(m);
+        if (!error) error = std::current_exception();
+        failed = true;
+      }
+      const std::lock_guard<std::mutex> lock(m);
+      ++done;
+      cv.notify_one();
+    }
+    const std::lock_guard<std::mutex> lock(m);
+    --running;
+    cv.notify_one();
+  };
+  std::vector<std::thread> pool;
+  for (int i = 0; i < workers; ++i) pool.emplace_back(work);
+  {
+    std::unique_lock<std::mutex> lock(m);
+    for (std::size_t shown = 0; running > 0 || shown < done;) {
+      cv.wait(lock, [&] { return done > shown || running == 0; });
+      if (done > shown && progress && !failed) {
+        shown = done;
+        lock.unlock();
+        progress(shown, n);
+        lock.lock();
+      } else {
+        shown = done;
+      }
+    }
+  }
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace
@@ -137,7 +206,7 @@ std::string planes_json(const Simulation& sim) {
   return j.dump(1) + "\n";
 }
 
-void write_cid_sims(const Simulation& sim, const std::string& dir_str, const Progress& progress) {
+void write_cid_sims(const Simulation& sim, const std::string& dir_str, const Progress& progress, int threads) {
   const fs::path dir(dir_str);
   std::error_code ec;
   fs::create_directories(dir / "color", ec);
@@ -166,34 +235,15 @@ void write_cid_sims(const Simulation& sim, const std::string& dir_str, const Pro
   }
   TextFile assoc(dir / "associations.txt"), gt(dir / "groundtruth.txt");
   gt.line("# t tx ty tz qx qy qz qw (camera in G, camera clock)");
-  const SimulatedSource source(sim);
-  cv::Mat depth_mm;
-  // PNG encoding (zlib) costs more than rendering: the colour image of frame k is written on
-  // a second thread while this one writes its depth and renders frame k + 1. One colour write
-  // is in flight at a time; its errors surface through the future.
-  std::future<void> color_write;
   for (std::size_t k = 0; k < sim.frame_count(); ++k) {
-    RgbdFrame f = source.render_frame(k);
-    const std::string name = stamp_name(f.t);
-    if (color_write.valid()) {
-      color_write.get();
-      if (progress) progress(k, sim.frame_count());
-    }
-    color_write = std::async(std::launch::async, [path = dir / "color" / (name + ".png"), img = std::move(f.color)] {
-      write_png(path, img);
-    });
-    f.depth.convertTo(depth_mm, CV_16UC1, 1000.0);
+    const std::string name = stamp_name(sim.frame_stamp(k));
     // The depth image carries its own exposure stamp, as Kinect folders do (associate.py pairs).
     const std::string depth_name = stamp_name(sim.depth_stamp(k));
-    write_png(dir / "depth" / (depth_name + ".png"), depth_mm);
     assoc.line(name + " color/" + name + ".png " + depth_name + " depth/" + depth_name + ".png");
     const CameraMotion m = sim.camera_at_frame(k);
     gt.line(name + " " + pose_text(m.p_CinG, m.R_CtoG));
   }
-  if (color_write.valid()) {
-    color_write.get();
-    if (progress) progress(sim.frame_count(), sim.frame_count());
-  }
+  write_images(sim, dir, progress, threads);
   assoc.close();
   gt.close();
 }

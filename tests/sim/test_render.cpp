@@ -188,6 +188,49 @@ TEST(Writer, SameSeedGivesByteIdenticalOutput) {
   EXPECT_NE(read_all(a / "imu.txt"), read_all(c / "imu.txt"));
 }
 
+// `pgdvio simulate` renders and encodes frames on several threads: the folder must be the same
+// file for file, byte for byte, whatever the thread count.
+/// Writes `sim` with 1, 2 and 5 threads and expects the same files, byte for byte.
+void expect_same_files_for_any_thread_count(const Simulation& sim, const std::string& tag) {
+  const fs::path one = temp_dir(tag + "_threads_1");
+  write_cid_sims(sim, one.string(), {}, 1);
+  int files = 0;
+  for (const int threads : {2, 5}) {
+    const fs::path many = temp_dir(tag + "_threads_" + std::to_string(threads));
+    std::size_t last_done = 0, calls = 0;
+    write_cid_sims(sim, many.string(), [&](std::size_t done, std::size_t total) {
+      EXPECT_GT(done, last_done);  // progress only moves forward, up to the total
+      EXPECT_EQ(total, sim.frame_count());
+      last_done = done;
+      ++calls;
+    }, threads);
+    EXPECT_EQ(last_done, sim.frame_count());
+    EXPECT_GE(calls, 1u);
+    files = 0;
+    for (const auto& e : fs::recursive_directory_iterator(one)) {
+      if (!e.is_regular_file()) continue;
+      const fs::path rel = fs::relative(e.path(), one);
+      ASSERT_TRUE(fs::exists(many / rel)) << rel;
+      EXPECT_EQ(read_all(e.path()), read_all(many / rel)) << tag << ": " << rel << ", " << threads << " threads";
+      ++files;
+    }
+    int files_many = 0;
+    for (const auto& e : fs::recursive_directory_iterator(many)) files_many += e.is_regular_file() ? 1 : 0;
+    EXPECT_EQ(files_many, files);
+  }
+  EXPECT_GT(files, 2 * static_cast<int>(sim.frame_count()));  // every colour and depth image
+}
+
+// `pgdvio simulate` renders and encodes frames on several threads: the folder must be the same
+// file for file, whatever the thread count; also with motion blur, rolling shutter and the depth
+// sensor's artefacts (the RealSense preset).
+TEST(Writer, ThreadCountDoesNotChangeTheOutput) {
+  expect_same_files_for_any_thread_count(Simulation(parse_scene(testing::room_yaml(), "room.yaml"), small(0.6)), "room");
+  SimulationOverrides o = small(0.3);
+  const Simulation office(load_scene(std::string(PGDVIO_SOURCE_DIR) + "/scenes/office.yaml", "realsense_d455"), o);
+  expect_same_files_for_any_thread_count(office, "office_d455");
+}
+
 TEST(Source, EventsAreTimeOrderedOnTheImuClock) {
   const Simulation sim(parse_scene(testing::room_yaml(), "room.yaml"), small(0.5));
   SimulatedSource src(sim);

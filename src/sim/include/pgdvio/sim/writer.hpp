@@ -22,7 +22,9 @@ namespace pgdvio::sim {
 using Progress = std::function<void(std::size_t, std::size_t)>;
 
 /// Writes the whole sequence into `dir` (created if needed). Throws InputError on I/O failure.
-void write_cid_sims(const Simulation& sim, const std::string& dir, const Progress& progress = {});
+/// Frames are rendered and encoded on `threads` threads (0: one per core); the files do not
+/// depend on the thread count.
+void write_cid_sims(const Simulation& sim, const std::string& dir, const Progress& progress = {}, int threads = 0);
 
 /// The CID-SIMS calibration file for `calib` (OpenCV FileStorage YAML text).
 std::string calibration_yaml(const SensorCalibration& calib);
