@@ -81,7 +81,7 @@ void write_frames(const std::vector<FrameTimings>& frames, const std::string& mo
 // of 0.2 ms work measured at 60 ms). The input and the estimator are deterministic, so every
 // iteration does the same work per frame: the per-frame minimum over the iterations ("best") is
 // the cost without such interference.
-void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode, bool one_core) {
+void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode, bool one_core, int plane_block = 0) {
   const Recording& rec = office();
   const int cv_threads = cv::getNumThreads();
   if (one_core) cv::setNumThreads(1);
@@ -90,6 +90,7 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode, bool on
   for (auto _ : st) {
     EstimatorOptions opt;
     opt.mode = mode;
+    if (plane_block > 0) opt.plane_extractor.block_size = plane_block;
     Estimator est(opt, rec.calib);
     frames.clear();
     for (const SensorEvent& e : rec.events) {
@@ -121,6 +122,8 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode, bool on
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, points, std::string("points"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, mono, std::string("mono"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, planes, std::string("planes"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
+// Planes mode with 20 px extraction blocks (the default is 10 px): what the plane stage costs then.
+BENCHMARK_CAPTURE(BM_EstimatorPerFrame, planes_block20, std::string("planes"), true, 20)->Unit(benchmark::kMillisecond)->Iterations(3);
 // As `pgdvio run` does by default: OpenCV's own worker threads (their CPU time is not in the
 // thread-CPU counters), so only the wall times compare; on a loaded machine its parallel KLT waits
 // for a second core.
