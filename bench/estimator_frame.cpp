@@ -108,7 +108,8 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode, bool on
   }
   cv::setNumThreads(cv_threads);
   for (const FrameTimings& t : best_frames) best.push_back(t.cpu_total);
-  write_frames(best_frames, one_core ? mode : mode + "_opencv_threads");
+  write_frames(best_frames, (one_core ? mode : mode + "_opencv_threads") +
+                                (plane_block > 0 ? "_block" + std::to_string(plane_block) : ""));
   st.counters["frame_ms_mean"] = mean(wall);
   st.counters["frame_ms_p50"] = quantile(wall, 0.5);
   st.counters["frame_ms_p99"] = quantile(wall, 0.99);
