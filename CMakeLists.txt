@@ -18,6 +18,7 @@ endif()
 
 option(PGDVIO_BUILD_TESTS "Build the test suite" ON)
 option(PGDVIO_BUILD_BENCH "Build the benchmarks" ON)
+option(PGDVIO_BUILD_PYTHON "Build the Python module (pybind11)" ON)
 # Asserts stay on in every build type: PGDVIO_ASSERT is the project's own macro.
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -47,7 +48,13 @@ add_subdirectory(src/io)
 add_subdirectory(src/sim)
 add_subdirectory(src/eval)
 add_subdirectory(src/report)
+add_subdirectory(src/api)
 add_subdirectory(src/app)
+# Installed library, CMake package, .deb (docs/api.md), and the Python module.
+include(pgdvioPackage)
+if(PGDVIO_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(PGDVIO_BUILD_TESTS)
   enable_testing()

@@ -10,4 +10,4 @@ add_executable(pgdvio
   cmd_config.cpp
 )
 target_compile_definitions(pgdvio PRIVATE PGDVIO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(pgdvio PRIVATE pgdvio::core pgdvio::io pgdvio::eval pgdvio::sim pgdvio::estimator CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
+target_link_libraries(pgdvio PRIVATE pgdvio::core pgdvio::io pgdvio::eval pgdvio::sim pgdvio::estimator pgdvio::api CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)

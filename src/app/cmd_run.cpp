@@ -21,6 +21,7 @@
 #include "pgdvio/io/config.hpp"
 #include "pgdvio/io/dataset.hpp"
 #include "pgdvio/io/plane_map_io.hpp"
+#include "pgdvio/odometry.hpp"
 
 namespace pgdvio::app {
 namespace {
@@ -252,9 +253,7 @@ void print_new_detections(const Estimator& est, std::size_t* shown, StderrLogger
 /// Checks the mode and the options the command line cannot leave to the library's asserts.
 void validate(const RunArgs& args, EstimatorOptions& opts) {
   if (!args.mode.empty()) opts.mode = args.mode;
-  if (opts.mode != "points" && opts.mode != "planes" && opts.mode != "full" && opts.mode != "mono")
-    throw InputError("--mode " + opts.mode + ": expected points, planes, full or mono");
-  if (opts.max_clones < 2) throw InputError("estimator.max_clones must be at least 2");
+  validate_estimator_options(opts);
   if (args.output_frame != "auto" && args.output_frame != "imu" && args.output_frame != "camera")
     throw InputError("--output-frame " + args.output_frame + ": expected imu or camera");
 }
@@ -275,7 +274,8 @@ int run(const RunArgs& args) {
   fs::create_directories(out);
 
   StderrLogger logger;
-  Estimator est(opts, source->calibration(), &logger);
+  Odometry odo(source->calibration(), opts, 1000.0, &logger);  // the library's streaming interface
+  const Estimator& est = odo.estimator();
   std::size_t detections_shown = 0;
   TumStreamWriter traj(out / "trajectory.tum");
   std::unique_ptr<StateLogWriter> state_log;
@@ -291,9 +291,9 @@ int run(const RunArgs& args) {
       if (first_t < 0) first_t = f->t;
       last_t = f->t;
     }
-    for (const PoseEstimate& p : est.process(*ev)) {
-      const Mat3 R_BtoW = imu_frame ? p.R_GtoI.transpose() : p.R_GtoC.transpose();
-      traj.write(p.t, imu_frame ? p.p_IinG : p.p_CinG, Eigen::Quaterniond(R_BtoW).normalized());
+    for (const PoseEstimate& p : odo.add(*ev)) {
+      const PoseRow row = pose_row(p, imu_frame ? PoseFrame::kImu : PoseFrame::kCamera);
+      traj.write(row.t, row.p_BinW, row.q_BtoW);
       if (state_log) state_log->write(*est.state());
     }
     if (!args.quiet) print_new_detections(est, &detections_shown, logger);
