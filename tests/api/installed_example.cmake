@@ -20,6 +20,7 @@ endforeach()
 step(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${WORK_DIR}/build -DCMAKE_BUILD_TYPE=Release
      -DCMAKE_PREFIX_PATH=${prefix})
 step(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
-# MEASURED_PLACEHOLDER
-step(${WORK_DIR}/build/pgdvio_example ${prefix}/share/pgdvio/scenes/office.yaml 5 --max-ate 0.02)
+# Measured 0.0159 m (planes, 5 s at 320x240, 133 poses); the bound catches a filter that stops
+# tracking, not small changes to it.
+step(${WORK_DIR}/build/pgdvio_example ${prefix}/share/pgdvio/scenes/office.yaml 5 --max-ate 0.05)
 file(REMOVE_RECURSE ${WORK_DIR})

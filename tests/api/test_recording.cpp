@@ -51,7 +51,8 @@ TEST(Recording, RunGivesTheCommandLinesTrajectory) {
   for (std::size_t i = 0; i < cli.size(); ++i) {
     EXPECT_EQ(cli.stamps[i], run.poses[i].t);
     EXPECT_EQ(cli.p_BinW[i], run.poses[i].p_BinW);  // shortest round-trip text: exact
-    EXPECT_EQ(cli.q_BtoW[i].coeffs(), run.poses[i].q_BtoW.coeffs());
+    // The reader normalizes the quaternion it reads once more: equal to the last bits.
+    EXPECT_LT((cli.q_BtoW[i].coeffs() - run.poses[i].q_BtoW.coeffs()).cwiseAbs().maxCoeff(), 1e-15);
   }
 
   const TrajectoryEvalResult ate = evaluate_trajectory_files(*rec.ground_truth, out.path() + "/run/trajectory.tum");

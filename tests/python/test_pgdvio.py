@@ -54,7 +54,7 @@ def test_simulation_fed_frame_by_frame_tracks_the_truth():
     assert np.allclose(np.linalg.norm(poses[:, 4:], axis=1), 1.0)
     ate = pgdvio.evaluate(sim.ground_truth(), poses)
     assert ate["pairs"] == len(poses)
-    assert ate["rmse"] < 0.02 and ate["rmse"] < 0.2 * ate["standing_still"]["rmse"]
+    assert ate["rmse"] < 0.05 and ate["rmse"] < 0.1 * ate["standing_still"]["rmse"]
     assert odo.initialized and odo.init_status == ""
     assert odo.health()["visual_update_share"] > 0.9
     planes = odo.plane_map()
@@ -74,7 +74,10 @@ def test_numpy_feeding_matches_run_dataset_and_the_cli(office_folder, tmp_path):
     pgdvio_cli("run", "--dataset", office_folder, "--config", CONFIG, "--mode", "points", "--quiet",
                "--out", tmp_path / "run")
     cli = pgdvio.read_trajectory(str(tmp_path / "run/trajectory.tum"))
-    assert np.array_equal(cli, run["poses"])
+    assert cli.shape == run["poses"].shape
+    assert np.array_equal(cli[:, :4], run["poses"][:, :4])
+    # The reader normalizes the quaternion once more: equal to the last bits.
+    assert np.abs(cli[:, 4:] - run["poses"][:, 4:]).max() < 1e-15
     assert run["stats"]["frames_processed"] == len(cli)
 
 

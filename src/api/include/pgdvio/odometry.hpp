@@ -25,10 +25,10 @@ namespace pgdvio {
 /// What an Odometry is built from, besides the calibration.
 struct OdometryOptions {
   /// points | mono | planes | full (docs/config.md, `estimator.mode`); "" = the YAML's, else points.
-  std::string mode;
+  std::string mode{};
   /// A config file's text (docs/config.md) or just its `estimator:` mapping; only the estimator
   /// options are read from it, unknown keys are errors. "" = the defaults.
-  std::string config_yaml;
+  std::string config_yaml{};
   /// Raw units per metre of 16-bit depth images given to add_frame (32-bit float depth is metres).
   double depth_scale = 1000.0;
 };
