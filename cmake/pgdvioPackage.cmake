@@ -90,6 +90,10 @@ install(TARGETS pgdvio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config ${PROJECT_SOURCE_DIR}/scenes
         DESTINATION ${CMAKE_INSTALL_DATADIR}/pgdvio)
 
+# `install` and cpack install what is built without building the whole tree (tests, benchmarks)
+# first: scripts/package builds the installed targets, then packages them.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+
 # The .deb (cpack -G DEB in the build folder; scripts/package builds and checks it). Runtime
 # dependencies come from dpkg-shlibdeps; the -dev packages are those the installed headers and
 # CMake package need.
