@@ -66,7 +66,7 @@ def test_simulation_fed_frame_by_frame_tracks_the_truth():
 
 def test_numpy_feeding_matches_run_dataset_and_the_cli(office_folder, tmp_path):
     ds = pgdvio.Dataset(str(office_folder), CONFIG, "points")
-    assert ds.kind == "cid_sims" and ds.ground_truth_frame == "camera" and ds.mode == "points"
+    assert ds.kind == "CID-SIMS folder" and ds.ground_truth_frame == "camera" and ds.mode == "points"
     fed = feed(pgdvio.Odometry(ds.calibration, mode="points", config_yaml=open(CONFIG).read()), ds)
     run = pgdvio.run_dataset(str(office_folder), CONFIG, "points")
     assert run["initialized"] and run["frame"] == "camera"
