@@ -22,6 +22,7 @@
 #include "pgdvio/io/config.hpp"
 #include "pgdvio/io/dataset.hpp"
 #include "pgdvio/io/plane_map_io.hpp"
+#include "pgdvio/odometry.hpp"
 #include "pgdvio/report/frame_log.hpp"
 #include "pgdvio/report/report.hpp"
 #include "run_input.hpp"
@@ -279,9 +280,7 @@ void write_effective_config(const fs::path& file, Config config, EstimatorOption
 /// Checks the mode and the options the command line cannot leave to the library's asserts.
 void validate(const RunArgs& args, EstimatorOptions& opts) {
   if (!args.mode.empty()) opts.mode = args.mode;
-  if (opts.mode != "points" && opts.mode != "planes" && opts.mode != "full" && opts.mode != "mono")
-    throw InputError("--mode " + opts.mode + ": expected points, planes, full or mono");
-  if (opts.max_clones < 2) throw InputError("estimator.max_clones must be at least 2");
+  validate_estimator_options(opts);
   if (args.output_frame != "auto" && args.output_frame != "imu" && args.output_frame != "camera")
     throw InputError("--output-frame " + args.output_frame + ": expected imu or camera");
 }
@@ -305,7 +304,8 @@ int run(const RunArgs& args) {
   fs::create_directories(out);
 
   StderrLogger logger;
-  Estimator est(opts, source->calibration(), &logger);
+  Odometry odo(source->calibration(), opts, 1000.0, &logger);  // the library's streaming interface
+  const Estimator& est = odo.estimator();
   std::size_t detections_shown = 0;
   TumStreamWriter traj(out / "trajectory.tum");
   FrameLogWriter frame_log(out / "timings.txt");
@@ -324,12 +324,12 @@ int run(const RunArgs& args) {
       last_t = f->t;
     }
     if (profiler) profiler->begin_event();
-    const std::vector<PoseEstimate> poses = est.process(*ev);
+    const std::vector<PoseEstimate> poses = odo.add(*ev);
     if (profiler) profiler->end_event(est, std::holds_alternative<RgbdFrame>(*ev));
     if (profiler) profiler->begin_output();
     for (const PoseEstimate& p : poses) {
-      const Mat3 R_BtoW = imu_frame ? p.R_GtoI.transpose() : p.R_GtoC.transpose();
-      traj.write(p.t, imu_frame ? p.p_IinG : p.p_CinG, Eigen::Quaterniond(R_BtoW).normalized());
+      const PoseRow row = pose_row(p, imu_frame ? PoseFrame::kImu : PoseFrame::kCamera);
+      traj.write(row.t, row.p_BinW, row.q_BtoW);
       if (state_log) state_log->write(*est.state());
     }
     if (!poses.empty()) frame_log.write(frame_record(est, poses.back().t, &observations_logged));
