@@ -1,4 +1,5 @@
 # pgdvio_io: dataset readers, calibration and configuration files.
+add_subdirectory(ros_common)
 add_subdirectory(rosbag)
 
 add_library(pgdvio_io

@@ -1,29 +1,32 @@
-// ROS1 bag source: one rosbag::View per topic, merged by header stamp, images decoded on delivery.
+// ROS1 bag source: one rosbag::View per topic, read message by message into RgbdImuStream.
 #include "pgdvio/io/bag_source.hpp"
 
 #include <rosbag/bag.h>
 #include <rosbag/exceptions.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
 
-#include <cstdlib>
-#include <deque>
 #include <filesystem>
-#include <functional>
 #include <map>
 #include <set>
 
 #include <console_bridge/console.h>
-#include <opencv2/core.hpp>
 
 #include "bag_structure.hpp"
+#include "camera_info.hpp"
 #include "pgdvio/core/error.hpp"
-#include "ros_image_decode.hpp"
+#include "rgbd_imu_stream.hpp"
 
 namespace pgdvio {
 namespace {
 
-using rosbag_io::MessageRef;
+using ros_common::ImageMessage;
+using ros_common::ImuMessage;
+using ros_common::MessageRef;
+using ros_common::one_line;
 
 constexpr const char* kImageType = "sensor_msgs/Image";
 constexpr const char* kCompressedType = "sensor_msgs/CompressedImage";
@@ -33,101 +36,30 @@ Timestamp to_ns(const ros::Time& t) {
   return static_cast<Timestamp>(t.sec) * kNanosPerSecond + static_cast<Timestamp>(t.nsec);
 }
 
-/// Text from the bag or from ROS exceptions, made fit for a one-line message: ROS texts may span
-/// lines, and names in a damaged bag may hold any byte (ROS names are ASCII).
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-    else if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
-  return s;
+ros_common::RawImage to_raw(const sensor_msgs::Image& msg) {
+  ros_common::RawImage r;
+  r.height = msg.height;
+  r.width = msg.width;
+  r.encoding = msg.encoding;
+  r.is_bigendian = msg.is_bigendian;
+  r.step = msg.step;
+  r.data = msg.data;
+  return r;
 }
-
-/// An image message read from the bag but not yet turned into pixels.
-struct ImageMessage {
-  Timestamp t = 0;
-  long index = 0;
-  sensor_msgs::Image::ConstPtr raw;
-  sensor_msgs::CompressedImage::ConstPtr compressed;
-};
-
-/// One topic in record order, holding at most the next two messages (pairing looks one ahead).
-template <class T>
-class TopicStream {
- public:
-  using Loader = std::function<T(const rosbag::MessageInstance&, const MessageRef&)>;
-
-  TopicStream(const rosbag::Bag& bag, const std::string& file, const std::string& topic,
-              Loader loader, long* zero_stamps)
-      : file_(file), topic_(topic), loader_(std::move(loader)), zero_stamps_(zero_stamps),
-        view_(bag, rosbag::TopicQuery(topic)) {
-    total_ = view_.size();
-    it_ = view_.begin();
-  }
-  TopicStream(const TopicStream&) = delete;  // the iterator points into view_
-  TopicStream& operator=(const TopicStream&) = delete;
-
-  bool empty() { return !fill(1); }
-  const T& front() { fill(1); return held_.front(); }
-  const T* second() { return fill(2) ? &held_[1] : nullptr; }
-  void pop() { held_.pop_front(); ++consumed_; }
-  long total() const { return total_; }
-  long remaining() const { return total_ - consumed_; }
-  const std::string& topic() const { return topic_; }
-
- private:
-  bool fill(std::size_t n) {
-    while (held_.size() < n && it_ != view_.end()) held_.push_back(read_next());
-    return held_.size() >= n;
-  }
-
-  T read_next() {
-    const MessageRef ref{file_, topic_, read_};
-    T item;
-    try {
-      const rosbag::MessageInstance& m = *it_;
-      item = loader_(m, ref);
-      if (item.t == 0) {  // unset header stamp: the recorder's receive time is all there is
-        item.t = to_ns(m.getTime());
-        ++*zero_stamps_;
-      }
-      ++it_;
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::exception& e) {
-      ref.fail("cannot read the message (corrupt bag?): " + one_line(e.what()));
-    }
-    if (read_ > 0 && item.t <= last_t_)
-      ref.fail("stamp " + seconds_text(item.t) + " s is not after the previous message's " +
-               seconds_text(last_t_) + " s");
-    last_t_ = item.t;
-    ++read_;
-    return item;
-  }
-
-  const std::string& file_;
-  std::string topic_;
-  Loader loader_;
-  long* zero_stamps_;
-  rosbag::View view_;
-  rosbag::View::iterator it_;
-  std::deque<T> held_;
-  long total_ = 0;
-  long consumed_ = 0;
-  long read_ = 0;
-  Timestamp last_t_ = 0;
-};
 
 ImageMessage load_image(const rosbag::MessageInstance& m, const MessageRef& ref, bool depth) {
   ImageMessage out;
-  out.index = ref.index;
+  out.receive_t = to_ns(m.getTime());
   if (auto raw = m.instantiate<sensor_msgs::Image>()) {
-    depth ? rosbag_io::check_depth_encoding(*raw, ref) : rosbag_io::check_color_encoding(*raw, ref);
     out.t = to_ns(raw->header.stamp);
-    out.raw = raw;
+    out.raw = to_raw(*raw);
+    depth ? ros_common::check_depth_encoding(out.raw, ref) : ros_common::check_color_encoding(out.raw, ref);
   } else if (auto compressed = m.instantiate<sensor_msgs::CompressedImage>()) {
-    if (depth) rosbag_io::check_depth_format(*compressed, ref);
     out.t = to_ns(compressed->header.stamp);
-    out.compressed = compressed;
+    out.compressed = true;
+    out.jpeg_png.format = compressed->format;
+    out.jpeg_png.data = compressed->data;
+    if (depth) ros_common::check_depth_format(out.jpeg_png, ref);
   } else {
     ref.fail("message type " + one_line(m.getDataType()) +
              " cannot be read as an image (definition checksum " + one_line(m.getMD5Sum()) + ")");
@@ -135,17 +67,54 @@ ImageMessage load_image(const rosbag::MessageInstance& m, const MessageRef& ref,
   return out;
 }
 
-ImuSample load_imu(const rosbag::MessageInstance& m, const MessageRef& ref, double accel_scale) {
+ImuMessage load_imu(const rosbag::MessageInstance& m, const MessageRef& ref) {
   const auto msg = m.instantiate<sensor_msgs::Imu>();
   if (!msg)
     ref.fail("message type " + one_line(m.getDataType()) + " cannot be read as " + kImuType +
              " (definition checksum " + one_line(m.getMD5Sum()) + ")");
-  ImuSample s;
+  ImuMessage s;
   s.t = to_ns(msg->header.stamp);
+  s.receive_t = to_ns(m.getTime());
   s.gyro = {msg->angular_velocity.x, msg->angular_velocity.y, msg->angular_velocity.z};
   const auto& a = msg->linear_acceleration;
-  s.accel = accel_scale * Eigen::Vector3d(a.x, a.y, a.z);
+  s.accel = {a.x, a.y, a.z};
   return s;
+}
+
+/// The messages of one topic in record order, one at a time (the iterator points into the view,
+/// so a cursor never moves).
+class TopicCursor {
+ public:
+  TopicCursor(const rosbag::Bag& bag, const std::string& topic)
+      : view_(bag, rosbag::TopicQuery(topic)), it_(view_.begin()) {}
+  TopicCursor(const TopicCursor&) = delete;
+  TopicCursor& operator=(const TopicCursor&) = delete;
+
+  long size() { return static_cast<long>(view_.size()); }
+
+  template <class Load>
+  auto read(Load&& load) -> std::optional<decltype(load(std::declval<const rosbag::MessageInstance&>()))> {
+    if (it_ == view_.end()) return std::nullopt;
+    auto item = load(*it_);
+    ++it_;
+    return item;
+  }
+
+ private:
+  rosbag::View view_;
+  rosbag::View::iterator it_;
+};
+
+template <class T, class Load>
+ros_common::TopicInput<T> topic_input(const rosbag::Bag& bag, const std::string& topic, Load load) {
+  auto cursor = std::make_shared<TopicCursor>(bag, topic);
+  ros_common::TopicInput<T> in;
+  in.topic = topic;
+  in.total = cursor->size();
+  in.read = [cursor, load](const MessageRef& ref) {
+    return cursor->read([&](const rosbag::MessageInstance& m) { return load(m, ref); });
+  };
+  return in;
 }
 
 void open_bag(rosbag::Bag& bag, const std::string& path) {
@@ -196,134 +165,49 @@ void require_topic(const std::map<std::string, std::set<std::string>>& types,
 
 struct BagSource::Impl {
   std::string path;
-  BagOptions options;
   SensorCalibration calib;
-  BagStats stats;
-  rosbag::Bag bag;
-  std::unique_ptr<TopicStream<ImageMessage>> color;
-  std::unique_ptr<TopicStream<ImageMessage>> depth;
-  std::unique_ptr<TopicStream<ImuSample>> imu;  ///< null when imu_topic is empty
-  bool frame_ready = false;                    ///< color->front() and depth->front() are a pair
-  bool tails_counted = false;
+  rosbag::Bag bag;  ///< outlives the stream, whose readers hold views into it
+  std::unique_ptr<ros_common::RgbdImuStream> stream;
 
-  void open();
-  bool find_pair();
-  RgbdFrame decode_frame();
-  void check_size(const RgbdFrame& frame, long color_index, long depth_index) const;
+  void open(const BagOptions& options, const BagExtras& extras);
 };
 
-void BagSource::Impl::open() {
+void BagSource::Impl::open(const BagOptions& options, const BagExtras& extras) {
   open_bag(bag, path);
   const auto types = topic_types(bag, path);
   require_topic(types, options.color_topic, {kImageType, kCompressedType}, path);
   require_topic(types, options.depth_topic, {kImageType, kCompressedType}, path);
   if (!options.imu_topic.empty()) require_topic(types, options.imu_topic, {kImuType}, path);
+  if (!options.imu_topic.empty() && !options.accel_topic.empty())
+    require_topic(types, options.accel_topic, {kImuType}, path);
 
   const auto image_loader = [](bool is_depth) {
     return [is_depth](const rosbag::MessageInstance& m, const MessageRef& ref) {
       return load_image(m, ref, is_depth);
     };
   };
-  color = std::make_unique<TopicStream<ImageMessage>>(bag, path, options.color_topic,
-                                                      image_loader(false), &stats.zero_stamps);
-  depth = std::make_unique<TopicStream<ImageMessage>>(bag, path, options.depth_topic,
-                                                      image_loader(true), &stats.zero_stamps);
+  ros_common::StreamInputs in;
+  in.color = topic_input<ImageMessage>(bag, options.color_topic, image_loader(false));
+  in.depth = topic_input<ImageMessage>(bag, options.depth_topic, image_loader(true));
   if (!options.imu_topic.empty()) {
-    const double scale = options.accel_scale;
-    imu = std::make_unique<TopicStream<ImuSample>>(
-        bag, path, options.imu_topic,
-        [scale](const rosbag::MessageInstance& m, const MessageRef& ref) { return load_imu(m, ref, scale); },
-        &stats.zero_stamps);
+    in.imu = topic_input<ImuMessage>(bag, options.imu_topic, load_imu);
+    if (!options.accel_topic.empty()) in.accel = topic_input<ImuMessage>(bag, options.accel_topic, load_imu);
   }
-  // Read the first message of each topic now, so a wrong encoding is reported before any output.
-  if (color->empty()) throw InputError(path, 0, "topic " + options.color_topic + " has no messages");
-  if (depth->empty()) throw InputError(path, 0, "topic " + options.depth_topic + " has no messages");
-  if (imu && imu->empty()) throw InputError(path, 0, "topic " + options.imu_topic + " has no messages");
-}
-
-/// Advances color and depth to the next pair within max_pair_dt, dropping images without a
-/// partner; a later image that is closer to the candidate partner wins the pair.
-bool BagSource::Impl::find_pair() {
-  const Timestamp tolerance = seconds_to_ns(options.max_pair_dt);
-  while (!color->empty() && !depth->empty()) {
-    const Timestamp c = color->front().t;
-    const Timestamp d = depth->front().t;
-    const Timestamp gap = std::llabs(c - d);
-    if (gap <= tolerance) {
-      if (const ImageMessage* d1 = depth->second(); d1 && std::llabs(c - d1->t) < gap) {
-        depth->pop();
-        ++stats.unpaired_depth;
-        continue;
-      }
-      if (const ImageMessage* c1 = color->second(); c1 && std::llabs(c1->t - d) < gap) {
-        color->pop();
-        ++stats.unpaired_color;
-        continue;
-      }
-      return true;
-    }
-    if (c < d) {
-      color->pop();
-      ++stats.unpaired_color;
-    } else {
-      depth->pop();
-      ++stats.unpaired_depth;
-    }
-  }
-  if (!tails_counted) {  // one topic ended: what is left of the other has no partner
-    stats.unpaired_color += color->remaining();
-    stats.unpaired_depth += depth->remaining();
-    tails_counted = true;
-  }
-  return false;
-}
-
-void BagSource::Impl::check_size(const RgbdFrame& frame, long color_index, long depth_index) const {
-  const MessageRef ref{path, options.color_topic, color_index};
-  const auto size_text = [](const cv::Mat& m) {
-    return std::to_string(m.cols) + "x" + std::to_string(m.rows);
-  };
-  if (frame.color.size() != frame.depth.size())
-    ref.fail("color image " + size_text(frame.color) + " and depth image " + size_text(frame.depth) +
-             " (" + options.depth_topic + " message " + std::to_string(depth_index) +
-             ") differ in size; depth must be registered to color");
-  const CameraModel& cam = calib.camera;
-  if (cam.fx > 0.0 && (frame.color.cols != cam.width || frame.color.rows != cam.height))
-    ref.fail("image " + size_text(frame.color) + " does not match the calibration's " +
-             std::to_string(cam.width) + "x" + std::to_string(cam.height));
-}
-
-RgbdFrame BagSource::Impl::decode_frame() {
-  const ImageMessage& c = color->front();
-  const ImageMessage& d = depth->front();
-  const MessageRef cref{path, options.color_topic, c.index};
-  const MessageRef dref{path, options.depth_topic, d.index};
-  RgbdFrame frame;
-  frame.t = c.t;
-  frame.t_depth = d.t;
-  try {  // OpenCV may throw on malformed compressed images instead of returning an empty one
-    frame.color = c.raw ? rosbag_io::decode_color(*c.raw, cref) : rosbag_io::decode_color(*c.compressed, cref);
-  } catch (const cv::Exception& e) {
-    cref.fail("cannot decode the image: " + one_line(e.what()));
-  }
-  try {
-    frame.depth = d.raw ? rosbag_io::decode_depth(*d.raw, dref) : rosbag_io::decode_depth(*d.compressed, dref);
-  } catch (const cv::Exception& e) {
-    dref.fail("cannot decode the depth image: " + one_line(e.what()));
-  }
-  check_size(frame, c.index, d.index);
-  frame.source = path + " " + options.color_topic + " #" + std::to_string(c.index);
-  return frame;
+  ros_common::StreamSettings settings;
+  settings.max_pair_dt = options.max_pair_dt;
+  settings.accel_scale = options.accel_scale;
+  settings.depth_units_per_metre = extras.depth_units_per_metre;
+  settings.registration = extras.registration;
+  stream = std::make_unique<ros_common::RgbdImuStream>(path, std::move(in), settings, calib);
 }
 
 BagSource::BagSource(const std::string& path, const BagOptions& options,
-                     const SensorCalibration& calib)
+                     const SensorCalibration& calib, const BagExtras& extras)
     : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
-  impl_->options = options;
   impl_->calib = calib;
   try {
-    impl_->open();
+    impl_->open(options, extras);
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {  // librosbag's view set-up: only InputError leaves here
@@ -335,36 +219,42 @@ BagSource::~BagSource() = default;
 
 const SensorCalibration& BagSource::calibration() const { return impl_->calib; }
 
-long BagSource::frame_count() const {
-  return std::min(impl_->color->total(), impl_->depth->total());
-}
+long BagSource::frame_count() const { return impl_->stream->frame_count(); }
 
-const BagStats& BagSource::stats() const { return impl_->stats; }
+const BagStats& BagSource::stats() const { return impl_->stream->stats(); }
 
-std::optional<SensorEvent> BagSource::next() {
-  Impl& s = *impl_;
-  if (!s.frame_ready) s.frame_ready = s.find_pair();
-  const bool have_imu = s.imu && !s.imu->empty();
-  if (!s.frame_ready && !have_imu) return std::nullopt;
-  // One clock for both: t_imu = t_cam + time_offset; IMU first on a tie, so propagation reaches
-  // the frame's time before the frame is processed.
-  if (have_imu && (!s.frame_ready || s.imu->front().t <= s.color->front().t + s.calib.time_offset)) {
-    ImuSample sample = s.imu->front();
-    s.imu->pop();
-    ++s.stats.imu_samples;
-    return sample;
-  }
-  RgbdFrame frame = s.decode_frame();
-  s.color->pop();
-  s.depth->pop();
-  s.frame_ready = false;
-  ++s.stats.frames;
-  return frame;
-}
+std::optional<SensorEvent> BagSource::next() { return impl_->stream->next(); }
 
 std::unique_ptr<DatasetSource> open_bag_source(const std::string& path, const BagOptions& options,
-                                               const SensorCalibration& calib) {
-  return std::make_unique<BagSource>(path, options, calib);
+                                               const SensorCalibration& calib,
+                                               const BagExtras& extras) {
+  return std::make_unique<BagSource>(path, options, calib, extras);
+}
+
+CameraModel bag_camera_info(const std::string& path, const std::string& topic) {
+  rosbag::Bag bag;
+  open_bag(bag, path);
+  try {
+    require_topic(topic_types(bag, path), topic, {"sensor_msgs/CameraInfo"}, path);
+    rosbag::View view(bag, rosbag::TopicQuery(topic));
+    const MessageRef ref{path, topic, 0};
+    for (const rosbag::MessageInstance& m : view) {
+      const auto msg = m.instantiate<sensor_msgs::CameraInfo>();
+      if (!msg) ref.fail("message type " + one_line(m.getDataType()) + " cannot be read as sensor_msgs/CameraInfo");
+      ros_common::CameraInfo info;
+      info.height = msg->height;
+      info.width = msg->width;
+      info.distortion_model = msg->distortion_model;
+      info.d = msg->D;
+      std::copy(msg->K.begin(), msg->K.end(), info.k.begin());
+      return ros_common::camera_from_info(info, ref);
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path, 0, "cannot read the bag: " + one_line(e.what()));
+  }
+  throw InputError(path, 0, "topic " + topic + " has no messages");
 }
 
 }  // namespace pgdvio

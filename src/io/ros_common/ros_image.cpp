@@ -1,4 +1,4 @@
-#include "ros_image_decode.hpp"
+#include "ros_image.hpp"
 
 #include <algorithm>
 #include <array>
@@ -11,11 +11,10 @@
 
 #include "pgdvio/core/error.hpp"
 
-namespace pgdvio::rosbag_io {
+namespace pgdvio::ros_common {
 namespace {
 
 constexpr bool kHostBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
-constexpr double kMillimetresPerMetre = 1000.0;
 // compressed_depth_image_transport prefixes its PNG with {int32 format; float depthParam[2]}.
 constexpr std::size_t kCompressedDepthHeaderBytes = 12;
 constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -47,7 +46,7 @@ std::string describe(const cv::Mat& m) {
 }
 
 /// Checks that width, height and step fit the data of a raw image with `bytes_per_pixel`.
-void check_layout(const sensor_msgs::Image& msg, std::size_t bytes_per_pixel, const MessageRef& ref) {
+void check_layout(const RawImage& msg, std::size_t bytes_per_pixel, const MessageRef& ref) {
   if (msg.width == 0 || msg.height == 0) ref.fail("image has size 0");
   if (msg.step < msg.width * bytes_per_pixel)
     ref.fail("row step " + std::to_string(msg.step) + " is shorter than width " +
@@ -59,7 +58,7 @@ void check_layout(const sensor_msgs::Image& msg, std::size_t bytes_per_pixel, co
 
 /// Reads element x of row y of a raw image as T, swapping bytes if the image's order is not ours.
 template <class T>
-T element(const sensor_msgs::Image& msg, std::uint32_t y, std::uint32_t x) {
+T element(const RawImage& msg, std::uint32_t y, std::uint32_t x) {
   std::array<std::uint8_t, sizeof(T)> bytes;
   std::memcpy(bytes.data(), msg.data.data() + static_cast<std::size_t>(y) * msg.step + x * sizeof(T),
               sizeof(T));
@@ -69,17 +68,17 @@ T element(const sensor_msgs::Image& msg, std::uint32_t y, std::uint32_t x) {
   return value;
 }
 
-float millimetres_to_metres(std::uint16_t mm) {
-  return static_cast<float>(static_cast<double>(mm) / kMillimetresPerMetre);
+float units_to_metres(std::uint16_t raw, double units_per_metre) {
+  return static_cast<float>(static_cast<double>(raw) / units_per_metre);
 }
 
-/// 16-bit millimetres -> metres; 0 stays 0 (no measurement).
-cv::Mat depth_from_millimetres(const cv::Mat& mm) {
-  cv::Mat metres(mm.rows, mm.cols, CV_32FC1);
-  for (int y = 0; y < mm.rows; ++y) {
-    const auto* in = mm.ptr<std::uint16_t>(y);
+/// 16-bit depth units -> metres; 0 stays 0 (no measurement).
+cv::Mat depth_from_units(const cv::Mat& raw, double units_per_metre) {
+  cv::Mat metres(raw.rows, raw.cols, CV_32FC1);
+  for (int y = 0; y < raw.rows; ++y) {
+    const auto* in = raw.ptr<std::uint16_t>(y);
     auto* out = metres.ptr<float>(y);
-    for (int x = 0; x < mm.cols; ++x) out[x] = millimetres_to_metres(in[x]);
+    for (int x = 0; x < raw.cols; ++x) out[x] = units_to_metres(in[x], units_per_metre);
   }
   return metres;
 }
@@ -108,14 +107,14 @@ cv::Mat decode_png16(const std::vector<std::uint8_t>& data, std::size_t offset, 
   return image;
 }
 
-cv::Mat decode_compressed_depth(const sensor_msgs::CompressedImage& msg, const std::string& format,
-                                const MessageRef& ref) {
+cv::Mat decode_compressed_depth(const CompressedImage& msg, const std::string& format,
+                                double units_per_metre, const MessageRef& ref) {
   // Older publishers wrote the bare PNG; current ones put the 12-byte header first.
   const bool has_header = !is_png_at(msg.data, 0) && is_png_at(msg.data, kCompressedDepthHeaderBytes);
   const std::size_t offset = has_header ? kCompressedDepthHeaderBytes : 0;
   const cv::Mat png = decode_png16(msg.data, offset, ref);
   const std::string enc = source_encoding(format);
-  if (enc != "32fc1") return depth_from_millimetres(png);
+  if (enc != "32fc1") return depth_from_units(png, units_per_metre);
   if (!has_header) ref.fail("compressedDepth 32FC1 image has no quantization header");
   float quant[2];
   std::memcpy(quant, msg.data.data() + sizeof(std::int32_t), sizeof(quant));
@@ -124,23 +123,30 @@ cv::Mat decode_compressed_depth(const sensor_msgs::CompressedImage& msg, const s
 
 }  // namespace
 
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+    else if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+  return s;
+}
+
 void MessageRef::fail(const std::string& what) const {
   throw InputError(file, 0, "topic " + topic + " message " + std::to_string(index) + ": " + what);
 }
 
-void check_color_encoding(const sensor_msgs::Image& msg, const MessageRef& ref) {
+void check_color_encoding(const RawImage& msg, const MessageRef& ref) {
   const std::string& e = msg.encoding;
   if (e != "rgb8" && e != "bgr8" && e != "rgba8" && e != "bgra8" && e != "mono8")
     ref.fail("encoding '" + e + "' is not a color encoding (rgb8, bgr8, rgba8, bgra8, mono8)");
 }
 
-void check_depth_encoding(const sensor_msgs::Image& msg, const MessageRef& ref) {
+void check_depth_encoding(const RawImage& msg, const MessageRef& ref) {
   const std::string& e = msg.encoding;
   if (e != "16UC1" && e != "mono16" && e != "32FC1")
     ref.fail("encoding '" + e + "' is not a depth encoding (16UC1 in mm, 32FC1 in m)");
 }
 
-void check_depth_format(const sensor_msgs::CompressedImage& msg, const MessageRef& ref) {
+void check_depth_format(const CompressedImage& msg, const MessageRef& ref) {
   const std::string format = lower(msg.format);
   if (contains(format, "jpeg") || contains(format, "jpg"))
     ref.fail("format '" + msg.format + "' is lossy and cannot carry depth (expected 16-bit PNG)");
@@ -148,7 +154,7 @@ void check_depth_format(const sensor_msgs::CompressedImage& msg, const MessageRe
     ref.fail("format '" + msg.format + "' is not supported (expected PNG or compressedDepth png)");
 }
 
-cv::Mat decode_color(const sensor_msgs::Image& msg, const MessageRef& ref) {
+cv::Mat decode_color(const RawImage& msg, const MessageRef& ref) {
   check_color_encoding(msg, ref);
   const std::string& e = msg.encoding;
   const int channels = e == "mono8" ? 1 : (e == "rgba8" || e == "bgra8") ? 4 : 3;
@@ -163,7 +169,7 @@ cv::Mat decode_color(const sensor_msgs::Image& msg, const MessageRef& ref) {
   return out;
 }
 
-cv::Mat decode_color(const sensor_msgs::CompressedImage& msg, const MessageRef& ref) {
+cv::Mat decode_color(const CompressedImage& msg, const MessageRef& ref) {
   const std::string format = lower(msg.format);
   if (contains(format, "compresseddepth"))
     ref.fail("format '" + msg.format + "' is a depth format, not a color image");
@@ -178,7 +184,7 @@ cv::Mat decode_color(const sensor_msgs::CompressedImage& msg, const MessageRef& 
   return out;
 }
 
-cv::Mat decode_depth(const sensor_msgs::Image& msg, const MessageRef& ref) {
+cv::Mat decode_depth(const RawImage& msg, double units_per_metre, const MessageRef& ref) {
   check_depth_encoding(msg, ref);
   const bool metres = msg.encoding == "32FC1";
   check_layout(msg, metres ? sizeof(float) : sizeof(std::uint16_t), ref);
@@ -187,7 +193,7 @@ cv::Mat decode_depth(const sensor_msgs::Image& msg, const MessageRef& ref) {
     auto* row = out.ptr<float>(static_cast<int>(y));
     for (std::uint32_t x = 0; x < msg.width; ++x) {
       if (!metres) {
-        row[x] = millimetres_to_metres(element<std::uint16_t>(msg, y, x));
+        row[x] = units_to_metres(element<std::uint16_t>(msg, y, x), units_per_metre);
       } else {
         const float z = element<float>(msg, y, x);
         row[x] = std::isfinite(z) && z > 0.0f ? z : 0.0f;  // NaN/inf/negative = no measurement
@@ -197,12 +203,13 @@ cv::Mat decode_depth(const sensor_msgs::Image& msg, const MessageRef& ref) {
   return out;
 }
 
-cv::Mat decode_depth(const sensor_msgs::CompressedImage& msg, const MessageRef& ref) {
+cv::Mat decode_depth(const CompressedImage& msg, double units_per_metre, const MessageRef& ref) {
   check_depth_format(msg, ref);
   const std::string format = lower(msg.format);
   if (msg.data.empty()) ref.fail("compressed depth image has no data");
-  if (contains(format, "compresseddepth")) return decode_compressed_depth(msg, format, ref);
-  return depth_from_millimetres(decode_png16(msg.data, 0, ref));
+  if (contains(format, "compresseddepth"))
+    return decode_compressed_depth(msg, format, units_per_metre, ref);
+  return depth_from_units(decode_png16(msg.data, 0, ref), units_per_metre);
 }
 
-}  // namespace pgdvio::rosbag_io
+}  // namespace pgdvio::ros_common
