@@ -102,6 +102,7 @@ int run_info(const InfoArgs& a) {
   if (!a.calibration_only)
     while (auto ev = src->next()) add_event(*ev, s);
   std::printf("dataset       %s (%s)\n", a.dataset.c_str(), dataset_kind_name(kind));
+  for (const std::string& note : dataset_notes(a.dataset, config)) std::printf("found         %s\n", note.c_str());
   if (auto gt = find_groundtruth(a.dataset)) std::printf("ground truth  %s\n", gt->c_str());
   print_calibration(src->calibration());
   if (!a.calibration_only) print_stream(s);
@@ -115,7 +116,7 @@ Command make_info_command(CLI::App& parent) {
   Command c;
   c.app = parent.add_subcommand(
       "info", "Read a dataset through its source and print the stream summary and calibration");
-  c.app->add_option("--dataset", args->dataset, "CID-SIMS folder, TUM RGB-D folder or ROS1 .bag")
+  c.app->add_option("--dataset", args->dataset, "CID-SIMS folder, TUM RGB-D folder, ROS1 or RealSense .bag, ROS 2 .db3/.mcap or bag folder")
       ->required();
   c.app->add_option("--config", args->config,
                     "YAML config (docs/config.md), e.g. config/vcu_rvi.yaml for VCU-RVI bags")

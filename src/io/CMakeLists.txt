@@ -1,6 +1,7 @@
 # pgdvio_io: dataset readers, calibration and configuration files.
 add_subdirectory(ros_common)
 add_subdirectory(rosbag)
+add_subdirectory(ros2)
 
 add_library(pgdvio_io
   options_yaml.cpp
@@ -16,5 +17,5 @@ add_library(pgdvio_io
 target_include_directories(pgdvio_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_io
   PUBLIC pgdvio::core yaml-cpp opencv_core
-  PRIVATE pgdvio::rosbag opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
+  PRIVATE pgdvio::rosbag pgdvio::ros2 pgdvio::ros_common opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
 add_library(pgdvio::io ALIAS pgdvio_io)

@@ -86,9 +86,11 @@ Config load_config(const std::string& file) {
     require_yaml_map(config.estimator, file, "estimator.");
   }
   const std::string& fmt = config.dataset.format;
-  if (fmt != "auto" && fmt != "cid_sims" && fmt != "tum" && fmt != "bag") {
+  if (fmt != "auto" && fmt != "cid_sims" && fmt != "tum" && fmt != "bag" && fmt != "realsense" &&
+      fmt != "ros2") {
     throw InputError(file, yaml_line(root["dataset"]["format"]),
-                     "dataset.format: expected auto, cid_sims, tum or bag, got '" + fmt + "'");
+                     "dataset.format: expected auto, cid_sims, tum, bag, realsense or ros2, got '" +
+                         fmt + "'");
   }
   if (!(config.dataset.max_pair_dt >= 0)) {
     throw InputError(file, yaml_line(root["dataset"]["max_pair_dt"]),

@@ -9,6 +9,8 @@
 #include "pgdvio/io/calibration.hpp"
 #include "pgdvio/io/folder_source.hpp"
 #include "pgdvio/io/frame_lists.hpp"
+#include "pgdvio/io/realsense_bag.hpp"
+#include "pgdvio/io/ros2_source.hpp"
 
 namespace fs = std::filesystem;
 
@@ -60,9 +62,26 @@ struct Calibrated {
   double depth_scale = 0.0;  // 0 = the format's default
 };
 
-// Order of precedence: sensors.calibration file > the dataset's own > built-in default;
-// then the sensors.* overrides; depth scale: dataset.depth_scale > file > format default.
-Calibrated assemble_calibration(const fs::path& path, DatasetKind kind, const Config& config) {
+bool is_ros_bag(DatasetKind kind) { return kind == DatasetKind::kBag || kind == DatasetKind::kRos2; }
+
+SensorCalibration realsense_calibration(const RealSenseRecording& rs) {
+  SensorCalibration c;
+  c.camera = rs.color_camera;
+  c.R_ItoC = rs.R_ItoC;
+  c.p_IinC = rs.p_IinC;
+  return c;
+}
+
+CameraModel camera_info_intrinsics(const fs::path& path, DatasetKind kind, const std::string& topic) {
+  return kind == DatasetKind::kRos2 ? ros2_camera_info(path.string(), topic)
+                                    : bag_camera_info(path.string(), topic);
+}
+
+// Order of precedence: sensors.calibration file > the dataset's own > built-in default; then a
+// bag's camera_info topic for the intrinsics, then the sensors.* overrides; depth scale:
+// dataset.depth_scale > file > format default.
+Calibrated assemble_calibration(const fs::path& path, DatasetKind kind, const Config& config,
+                                const RealSenseRecording* rs = nullptr) {
   std::optional<CalibrationFile> file;
   if (!config.sensors.calibration.empty()) {
     file = read_calibration_file(config_relative(config, config.sensors.calibration));
@@ -72,22 +91,47 @@ Calibrated assemble_calibration(const fs::path& path, DatasetKind kind, const Co
     file = tum_folder_calibration(path);
   }
   Calibrated out;
+  const bool camera_info = is_ros_bag(kind) && !config.bag.camera_info_topic.empty();
   if (file) {
     out.calib = file->calib;
     out.depth_scale = file->depth_scale;
   } else if (kind == DatasetKind::kTum) {
     out.calib = tum_default_calibration();
-  } else if (!camera_given(config.sensors.camera)) {
-    const std::string what = kind == DatasetKind::kBag ? "a bag carries no calibration"
-                                                       : "no calibration.yaml in the folder";
+  } else if (kind == DatasetKind::kRealSense) {
+    out.calib = realsense_calibration(rs ? *rs : probe_realsense_bag(path.string()));
+  } else if (!camera_given(config.sensors.camera) && !camera_info) {
+    const std::string what = kind == DatasetKind::kBag    ? "a bag carries no calibration"
+                             : kind == DatasetKind::kRos2 ? "a ROS 2 bag carries no calibration"
+                                                          : "no calibration.yaml in the folder";
     throw InputError(path.string(), 0,
-                     what + ": give a config with sensors.calibration or sensors.camera "
-                            "(e.g. config/vcu_rvi.yaml)");
+                     what + ": give a config with sensors.calibration or sensors.camera" +
+                         (is_ros_bag(kind) ? " or bag.camera_info_topic" : "") +
+                         " (e.g. config/vcu_rvi.yaml)");
   }
+  if (camera_info) out.calib.camera = camera_info_intrinsics(path, kind, config.bag.camera_info_topic);
   apply_sensor_overrides(config.sensors, config.file, out.calib);
   if (is_set(config.dataset.depth_scale)) out.depth_scale = config.dataset.depth_scale;
+  // 16-bit depth in ROS bags is in millimetres (REP 118) whatever a calibration file says.
+  if (is_ros_bag(kind) && !is_set(config.dataset.depth_scale)) out.depth_scale = 1000.0;
   if (!(out.depth_scale > 0)) out.depth_scale = kind == DatasetKind::kTum ? 5000.0 : 1000.0;
   return out;
+}
+
+std::unique_ptr<DatasetSource> open_realsense(const fs::path& path, const Config& config) {
+  const RealSenseRecording rs = probe_realsense_bag(path.string());
+  const Calibrated c = assemble_calibration(path, DatasetKind::kRealSense, config, &rs);
+  BagOptions topics = config.bag;  // max_pair_dt from the config; the topics are the SDK's
+  topics.color_topic = rs.color_topic;
+  topics.depth_topic = rs.depth_topic;
+  topics.imu_topic = rs.gyro_topic;
+  topics.accel_topic = rs.accel_topic;
+  topics.accel_scale = 1.0;  // the SDK records m/s²
+  BagExtras extras;
+  // The recording's own depth unit, whatever a calibration file given in the config says.
+  extras.depth_units_per_metre =
+      is_set(config.dataset.depth_scale) ? config.dataset.depth_scale : 1.0 / rs.depth_unit_m;
+  extras.registration = std::make_shared<DepthRegistration>(rs.depth_camera, c.calib.camera, rs.R_DtoC, rs.p_DinC);
+  return open_bag_source(path.string(), topics, c.calib, extras);
 }
 
 std::unique_ptr<DatasetSource> open_cid_sims(const fs::path& dir, const Config& config) {
@@ -139,6 +183,8 @@ const char* dataset_kind_name(DatasetKind kind) {
     case DatasetKind::kCidSims: return "CID-SIMS folder";
     case DatasetKind::kTum: return "TUM RGB-D folder";
     case DatasetKind::kBag: return "ROS1 bag";
+    case DatasetKind::kRealSense: return "RealSense SDK bag";
+    case DatasetKind::kRos2: return "ROS 2 bag";
   }
   return "?";
 }
@@ -150,10 +196,14 @@ DatasetKind detect_dataset(const std::string& path_text, const std::string& form
   if (format == "cid_sims") return DatasetKind::kCidSims;
   if (format == "tum") return DatasetKind::kTum;
   if (format == "bag") return DatasetKind::kBag;
+  if (format == "realsense") return DatasetKind::kRealSense;
+  if (format == "ros2") return DatasetKind::kRos2;
   if (fs::is_regular_file(path, ec)) {
-    if (is_bag_path(path)) return DatasetKind::kBag;
-    throw InputError(path_text, 0, "not a dataset: expected a folder or a .bag file");
+    if (is_bag_path(path)) return is_realsense_bag(path_text) ? DatasetKind::kRealSense : DatasetKind::kBag;
+    if (is_ros2_bag(path_text)) return DatasetKind::kRos2;
+    throw InputError(path_text, 0, "not a dataset: expected a folder, a .bag, .db3 or .mcap file");
   }
+  if (is_ros2_bag(path_text)) return DatasetKind::kRos2;
   const bool assoc = is_file(path / "associations.txt");
   if (assoc && (is_file(path / "imu.txt") || is_file(path / "calibration.yaml"))) {
     return DatasetKind::kCidSims;
@@ -172,13 +222,38 @@ SensorCalibration dataset_calibration(const std::string& path, const Config& con
   return assemble_calibration(fs::path(path), kind, config).calib;
 }
 
+std::vector<std::string> dataset_notes(const std::string& path, const Config& config) {
+  std::vector<std::string> notes;
+  const DatasetKind kind = detect_dataset(path, config.dataset.format);
+  if (kind == DatasetKind::kRealSense) {
+    const RealSenseRecording rs = probe_realsense_bag(path);
+    notes.push_back("color " + rs.color_topic);
+    notes.push_back("depth " + rs.depth_topic + " (registered to color)");
+    for (const std::string& n : rs.notes) notes.push_back(n);
+  } else if (kind == DatasetKind::kRos2) {
+    const Ros2BagSummary s = ros2_bag_summary(path);
+    notes.push_back("storage " + s.storage + ", " + std::to_string(s.files.size()) + " file(s)");
+    for (const auto& t : s.topics)
+      notes.push_back("topic " + t.name + " " + t.type + " " +
+                      (t.count < 0 ? std::string("? messages") : std::to_string(t.count) + " messages"));
+  }
+  return notes;
+}
+
 std::unique_ptr<DatasetSource> open_dataset(const std::string& path, const Config& config) {
   switch (detect_dataset(path, config.dataset.format)) {
     case DatasetKind::kCidSims: return open_cid_sims(fs::path(path), config);
     case DatasetKind::kTum: return open_tum(fs::path(path), config);
     case DatasetKind::kBag: {
       const Calibrated c = assemble_calibration(fs::path(path), DatasetKind::kBag, config);
-      return open_bag_source(path, config.bag, c.calib);
+      BagExtras extras;
+      extras.depth_units_per_metre = c.depth_scale;
+      return open_bag_source(path, config.bag, c.calib, extras);
+    }
+    case DatasetKind::kRealSense: return open_realsense(fs::path(path), config);
+    case DatasetKind::kRos2: {
+      const Calibrated c = assemble_calibration(fs::path(path), DatasetKind::kRos2, config);
+      return open_ros2_source(path, config.bag, c.calib, c.depth_scale);
     }
   }
   return nullptr;

@@ -14,6 +14,7 @@ add_dependencies(test_io_cli_real_fixture pgdvio)
 pgdvio_add_test(test_io_open_bag SOURCES test_open_dataset_bag.cpp
   LIBS pgdvio::io pgdvio_synthetic_bag)
 add_subdirectory(rosbag)
+add_subdirectory(ros2)
 
 # Not a test: writes a long CID-SIMS folder to measure peak memory of reading it.
 add_executable(make_long_cid_sims make_long_cid_sims.cpp)

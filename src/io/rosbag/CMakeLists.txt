@@ -6,6 +6,7 @@ find_package(sensor_msgs REQUIRED)
 add_library(pgdvio_rosbag
   bag_source.cpp
   bag_structure.cpp
+  realsense_bag.cpp
 )
 set_target_properties(pgdvio_rosbag PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 target_include_directories(pgdvio_rosbag

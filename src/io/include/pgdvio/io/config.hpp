@@ -106,15 +106,17 @@ struct SensorOverrides {
 
 /// The `dataset:` section: how folders are read.
 struct DatasetOptions {
-  /// Reader: "auto" (detect), "cid_sims", "tum" or "bag".
+  /// Reader: "auto" (detect), "cid_sims", "tum", "bag" (ROS1), "realsense" (RealSense SDK .bag)
+  /// or "ros2" (.db3, .mcap, or a rosbag2 folder).
   std::string format = "auto";
-  /// Raw depth units per metre; unset = the dataset's (CID-SIMS depth_factor, else 1000; TUM 5000).
+  /// Raw depth units per metre; unset = the dataset's (CID-SIMS depth_factor, else 1000; TUM 5000;
+  /// RealSense the file's Depth Units; 16-bit depth in ROS bags 1000).
   double depth_scale = kUnset;
   double max_pair_dt = 0.02;  ///< s, TUM folders: largest colour-depth stamp difference of a pair
 
   template <class V>
   void visit(V& v) {
-    v("format", format, "dataset reader: auto, cid_sims, tum or bag");
+    v("format", format, "dataset reader: auto, cid_sims, tum, bag, realsense or ros2");
     v("depth_scale", depth_scale,
       "raw depth units per metre (unset: CID-SIMS calibration depth_factor or 1000, TUM 5000)");
     v("max_pair_dt", max_pair_dt, "TUM folders: largest colour/depth stamp difference in a pair, s");
