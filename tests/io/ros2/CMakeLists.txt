@@ -16,3 +16,9 @@ pgdvio_add_test(test_ros2_source SOURCES test_ros2_source.cpp
   LIBS pgdvio::io pgdvio::ros2 pgdvio_ros2_bag_writer)
 add_dependencies(test_ros2_source pgdvio)
 target_include_directories(test_ros2_source PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# `pgdvio run` on ROS 2 bags converted from a simulated sequence gives the folder's trajectory.
+pgdvio_add_test(test_cli_ros2_run SOURCES test_cli_ros2_run.cpp
+  LIBS pgdvio::io pgdvio_ros2_bag_writer nlohmann_json::nlohmann_json)
+target_include_directories(test_cli_ros2_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(test_cli_ros2_run pgdvio)
