@@ -8,7 +8,9 @@ namespace pgdvio::ros_common {
 namespace {
 
 constexpr int kFitGrid = 21;             // samples per image axis for the inverse-model fit
-constexpr double kMaxFitErrorPx = 0.05;  // larger: the forward radtan cannot stand in for it
+// Largest pixel error of the fit still used: a tenth of the 1 px nominal reprojection noise of a
+// point measurement (PointUpdaterOptions::pixel_sigma). D455-like coefficients fit to 0.067 px.
+constexpr double kMaxFitErrorPx = 0.1;
 
 double coefficient(const std::vector<double>& d, std::size_t i) { return i < d.size() ? d[i] : 0.0; }
 

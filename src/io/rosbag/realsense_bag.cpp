@@ -12,6 +12,8 @@
 #include <console_bridge/console.h>
 #include <map>
 #include <regex>
+#include <cstdio>
+#include <cstdlib>
 
 #include "bag_structure.hpp"
 #include "camera_info.hpp"
@@ -149,9 +151,13 @@ void read_depth_units(const rosbag::Bag& bag, const Layout& l, const std::string
   const float unit = first_message<std_msgs::Float32>(bag, l, path, topic, "std_msgs/Float32").data;
   if (!(unit > 0.0f) || !(unit < 1.0f))
     throw InputError(path, 0, "topic " + topic + ": depth unit " + std::to_string(unit) + " m is not plausible");
-  r.depth_unit_m = unit;
+  // The option is a float: 0.001f is 0.0010000000475 m. Its shortest decimal (7 significant
+  // digits) is the unit the camera was set to, and what the Viewer shows.
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.7g", static_cast<double>(unit));
+  r.depth_unit_m = std::strtod(text, nullptr);
   r.depth_unit_from_file = true;
-  r.notes.push_back("depth units: " + std::to_string(unit) + " m");
+  r.notes.push_back(std::string("depth units: ") + text + " m");
 }
 
 }  // namespace

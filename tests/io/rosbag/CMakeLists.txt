@@ -30,3 +30,17 @@ target_link_libraries(pgdvio_read_bag PRIVATE pgdvio::rosbag pgdvio::warnings)
 
 pgdvio_add_test(test_vcu_rvi_preset SOURCES test_vcu_rvi_preset.cpp
   LIBS pgdvio::io pgdvio_synthetic_bag)
+
+# RealSense SDK recordings: the writer touches ROS messages (C++17); the tests use pgdvio's API.
+add_library(pgdvio_realsense_bag_writer STATIC realsense_bag_writer.cpp)
+set_target_properties(pgdvio_realsense_bag_writer PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_include_directories(pgdvio_realsense_bag_writer
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS})
+target_link_libraries(pgdvio_realsense_bag_writer
+  PUBLIC pgdvio::core pgdvio_synthetic_bag
+  PRIVATE ${PGDVIO_ROS_LIBS} pgdvio::warnings)
+pgdvio_add_test(test_realsense_bag SOURCES test_realsense_bag.cpp test_depth_registration.cpp
+  LIBS pgdvio::io pgdvio::rosbag pgdvio::ros_common pgdvio_realsense_bag_writer opencv_core)
+target_include_directories(test_realsense_bag PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(test_realsense_bag pgdvio)
