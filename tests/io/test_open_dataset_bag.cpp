@@ -38,6 +38,38 @@ TEST(OpenDatasetBag, VcuRviPresetScalesAccelerationAndSuppliesCalibration) {
   EXPECT_EQ(j, testing::synthetic_imu_count(spec));
 }
 
+TEST(OpenDatasetBag, CameraInfoTopicGivesTheIntrinsics) {
+  const TempDir dir;
+  const std::string bag = dir.path() + "/seq.bag";
+  testing::SyntheticBagSpec spec;
+  spec.frames = 3;
+  spec.camera_info = true;
+  testing::write_synthetic_bag(bag, spec);
+  Config cfg;
+  cfg.bag.camera_info_topic = "/cam0/camera_info";
+  const SensorCalibration c = dataset_calibration(bag, cfg);
+  EXPECT_EQ(c.camera.width, spec.width);
+  EXPECT_EQ(c.camera.height, spec.height);
+  EXPECT_EQ(c.camera.fx, 7.5);
+  EXPECT_EQ(c.camera.fy, 7.25);
+  EXPECT_EQ(c.camera.cx, 3.5);
+  EXPECT_EQ(c.camera.cy, 2.5);
+  EXPECT_EQ(c.camera.k1, 0.01);
+  EXPECT_EQ(c.camera.k2, -0.002);
+  auto src = open_dataset(bag, cfg);
+  long frames = 0;
+  while (auto ev = src->next()) frames += std::holds_alternative<RgbdFrame>(*ev);
+  EXPECT_EQ(frames, 3);
+  cfg.bag.camera_info_topic = "/cam0/color";
+  try {
+    dataset_calibration(bag, cfg);
+    FAIL() << "an image topic was read as CameraInfo";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), bag + ": topic /cam0/color has type sensor_msgs/Image, expected "
+                                           "sensor_msgs/CameraInfo");
+  }
+}
+
 TEST(OpenDatasetBag, BagWithoutCalibrationIsAnError) {
   const TempDir dir;
   const std::string bag = dir.path() + "/seq.bag";

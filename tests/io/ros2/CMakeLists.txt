@@ -22,3 +22,7 @@ pgdvio_add_test(test_cli_ros2_run SOURCES test_cli_ros2_run.cpp
   LIBS pgdvio::io pgdvio_ros2_bag_writer nlohmann_json::nlohmann_json)
 target_include_directories(test_cli_ros2_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(test_cli_ros2_run pgdvio)
+
+# Not a test: writes a long ROS 2 bag to measure peak memory of reading it.
+add_executable(pgdvio_write_ros2_bag write_ros2_bag_main.cpp)
+target_link_libraries(pgdvio_write_ros2_bag PRIVATE pgdvio_ros2_bag_writer pgdvio::warnings)

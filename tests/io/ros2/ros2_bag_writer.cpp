@@ -174,7 +174,7 @@ constexpr std::uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 
 class McapWriter final : public Ros2BagWriter {
  public:
-  McapWriter(const std::string& file, const McapOptions& o) : file_(file), o_(o) {
+  McapWriter(const std::string& file, const McapOptions& o) : o_(o), file_(file, std::ios::binary) {
     out_.insert(out_.end(), kMagic, kMagic + 8);
     Bytes h;
     h.string("ros2");
@@ -227,7 +227,7 @@ class McapWriter final : public Ros2BagWriter {
     record(out_, 0x0F, end);  // DataEnd
     std::uint64_t summary_start = 0;
     if (o_.summary) {
-      summary_start = out_.size();
+      summary_start = written_ + out_.size();
       for (const Bytes& s : schema_records_) record(out_, 0x03, s);
       for (const Bytes& c : channel_records_) record(out_, 0x04, c);
       Bytes st;
@@ -254,8 +254,8 @@ class McapWriter final : public Ros2BagWriter {
     f.uint<std::uint32_t>(0);
     record(out_, 0x02, f);
     out_.insert(out_.end(), kMagic, kMagic + 8);
-    std::ofstream(file_, std::ios::binary).write(reinterpret_cast<const char*>(out_.data()),
-                                                 static_cast<std::streamsize>(out_.size()));
+    spill();
+    file_.close();
   }
 
  private:
@@ -280,13 +280,22 @@ class McapWriter final : public Ros2BagWriter {
     c.uint<std::uint64_t>(packed.size());
     c.raw(packed);
     record(out_, 0x06, c);
+    spill();
     ++chunks_;
     chunk_.clear();
     chunk_start_ = -1;
   }
 
-  std::string file_;
+  /// Writes what is buffered, so a long file is never held in memory.
+  void spill() {
+    file_.write(reinterpret_cast<const char*>(out_.data()), static_cast<std::streamsize>(out_.size()));
+    written_ += out_.size();
+    out_.clear();
+  }
+
   McapOptions o_;
+  std::ofstream file_;
+  std::uint64_t written_ = 0;
   std::vector<std::uint8_t> out_;
   std::vector<std::uint8_t> chunk_;
   Timestamp chunk_start_ = -1, chunk_end_ = 0;

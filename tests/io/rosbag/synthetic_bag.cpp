@@ -1,6 +1,7 @@
 #include "synthetic_bag.hpp"
 
 #include <rosbag/bag.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
@@ -142,6 +143,16 @@ void write_synthetic_bag(const std::string& path, const SyntheticBagSpec& spec) 
   if (spec.compression == "lz4") bag.setCompression(rosbag::compression::LZ4);
   else if (spec.compression == "bz2") bag.setCompression(rosbag::compression::BZ2);
   else if (spec.compression != "none") throw std::invalid_argument("unknown compression " + spec.compression);
+  if (spec.camera_info) {
+    sensor_msgs::CameraInfo info;
+    info.header.stamp = to_ros(spec.t0);
+    info.width = spec.width;
+    info.height = spec.height;
+    info.distortion_model = "plumb_bob";
+    info.D = {0.01, -0.002, 0.0, 0.0, 0.0};
+    info.K = {7.5, 0, 3.5, 0, 7.25, 2.5, 0, 0, 1};
+    bag.write("/cam0/camera_info", to_ros(spec.t0), info);
+  }
   // Record order = stamp order, as a recorder with no latency would write it.
   const int imu_count = synthetic_imu_count(spec);
   int j = 0;

@@ -26,6 +26,9 @@ struct SyntheticBagSpec {
   std::string depth_topic = "/cam0/depth";
   std::string imu_topic = "/imu";
   bool write_imu = true;
+  /// Also write /cam0/camera_info (sensor_msgs/CameraInfo, plumb_bob: fx 7.5, fy 7.25, cx 3.5,
+  /// cy 2.5, k1 0.01, k2 -0.002) once before the images.
+  bool camera_info = false;
   /// Chunk compression: none | lz4 | bz2.
   std::string compression = "none";
 };
