@@ -18,8 +18,9 @@ class DepthRegistration {
 
   /// CV_32FC1 metres of the depth camera's size -> CV_32FC1 metres along the color camera's axis,
   /// of the color camera's size; 0 where no depth lands. Each depth pixel covers the color pixels
-  /// between the projections of its two opposite corners (so a coarser depth image leaves no
-  /// holes); where several land on one color pixel the nearest wins, as an occluding surface does.
+  /// within its footprint there (its projection +- half a pixel scaled to the color camera, so a
+  /// coarser depth image leaves no holes); where several land on one color pixel the nearest
+  /// wins, as an occluding surface does.
   cv::Mat apply(const cv::Mat& depth) const;
 
   const CameraModel& depth_camera() const { return depth_; }
@@ -30,9 +31,9 @@ class DepthRegistration {
   CameraModel color_;
   Eigen::Matrix3d R_DtoC_;
   Eigen::Vector3d p_DinC_;
-  /// Normalized rays (x/z, y/z) of the depth image's pixel corners, (width+1) x (height+1), row
-  /// major; corner (i, j) is pixel (i - 0.5, j - 0.5). NaN where the lens model has no inverse.
-  std::vector<Eigen::Vector2d> corner_rays_;
+  /// Normalized rays (x/z, y/z) of the depth image's pixels, row major; NaN where the lens model
+  /// has no inverse.
+  std::vector<Eigen::Vector2d> center_rays_;
 };
 
 }  // namespace pgdvio
