@@ -73,7 +73,7 @@ TEST(Config, UnknownKeysAreErrorsNamingThem) {
 
 TEST(Config, BadValuesAreErrors) {
   EXPECT_EQ(config_error("dataset:\n  format: rosbag\n"),
-            "c.yaml:2: dataset.format: expected auto, cid_sims, tum or bag, got 'rosbag'");
+            "c.yaml:2: dataset.format: expected auto, cid_sims, tum, bag, realsense or ros2, got 'rosbag'");
   EXPECT_EQ(config_error("dataset:\n  depth_scale: -1\n"),
             "c.yaml:2: dataset.depth_scale: must be > 0 (raw units per metre)");
   EXPECT_EQ(config_error("estimator: 5\n"), "c.yaml:1: estimator: expected a mapping of keys, got '5'");
