@@ -1,6 +1,5 @@
 # ROS 2 bag tests: the tests write their own bags (CDR, sqlite3, MCAP) from the format documents.
 find_package(SQLite3 REQUIRED)
-find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PGDVIO_TEST_ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(PGDVIO_TEST_LZ4 REQUIRED IMPORTED_TARGET liblz4)
@@ -9,7 +8,7 @@ add_library(pgdvio_ros2_bag_writer STATIC ros2_bag_writer.cpp)
 target_include_directories(pgdvio_ros2_bag_writer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pgdvio_ros2_bag_writer
   PUBLIC pgdvio::core pgdvio_synthetic_bag opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs SQLite::SQLite3 ZLIB::ZLIB PkgConfig::PGDVIO_TEST_ZSTD
+  PRIVATE opencv_imgproc opencv_imgcodecs SQLite::SQLite3 PkgConfig::PGDVIO_TEST_ZSTD
           PkgConfig::PGDVIO_TEST_LZ4 pgdvio::warnings)
 
 pgdvio_add_test(test_ros2_source SOURCES test_ros2_source.cpp

@@ -2,7 +2,6 @@
 
 #include <lz4frame.h>
 #include <sqlite3.h>
-#include <zlib.h>
 #include <zstd.h>
 
 #include <cstring>
@@ -172,6 +171,17 @@ void record(std::vector<std::uint8_t>& out, std::uint8_t op, const Bytes& conten
 
 constexpr std::uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 
+/// CRC-32 (IEEE, reflected 0xEDB88320), as the MCAP spec names for chunk CRCs; bit by bit, the
+/// writer's speed does not matter.
+std::uint32_t crc32_of(const std::vector<std::uint8_t>& data) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::uint8_t byte : data) {
+    c ^= byte;
+    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+  }
+  return c ^ 0xFFFFFFFFu;
+}
+
 class McapWriter final : public Ros2BagWriter {
  public:
   McapWriter(const std::string& file, const McapOptions& o) : o_(o), file_(file, std::ios::binary) {
@@ -275,7 +285,7 @@ class McapWriter final : public Ros2BagWriter {
     c.uint<std::uint64_t>(static_cast<std::uint64_t>(chunk_start_));
     c.uint<std::uint64_t>(static_cast<std::uint64_t>(chunk_end_));
     c.uint<std::uint64_t>(chunk_.size());
-    c.uint<std::uint32_t>(o_.crc ? static_cast<std::uint32_t>(crc32(0, chunk_.data(), static_cast<uInt>(chunk_.size()))) : 0);
+    c.uint<std::uint32_t>(o_.crc ? crc32_of(chunk_) : 0);
     c.string(o_.compression);
     c.uint<std::uint64_t>(packed.size());
     c.raw(packed);
