@@ -1,6 +1,7 @@
 #include "pgdvio/io/calibration.hpp"
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -12,7 +13,8 @@
 namespace pgdvio {
 namespace {
 
-// FileStorage reports no lines, so messages name the key.
+// FileStorage reports no lines, so messages name the key. Ranges: kMaxImageSide, kMaxTimeOffset
+// (calibration.hpp).
 class Reader {
  public:
   Reader(const cv::FileStorage& fs, std::string file) : fs_(fs), file_(std::move(file)) {}
@@ -28,6 +30,26 @@ class Reader {
   double number_or(const std::string& key, double fallback) const {
     return has(key) ? number(key) : fallback;
   }
+  /// An image dimension: a whole number of pixels in [1, kMaxImageSide] (a double beyond int's
+  /// range would make the conversion undefined).
+  int pixels(const std::string& key) const { return image_side(number(key), key); }
+  int pixels_or(const std::string& key, int fallback) const { return has(key) ? pixels(key) : fallback; }
+  int image_side(double v, const std::string& key) const {
+    if (!(v >= 1 && v <= kMaxImageSide) || v != std::floor(v)) {
+      throw InputError(file_, 0, "'" + key + "' = " + std::to_string(v) + " is not an image size in pixels (1 to " +
+                                     std::to_string(kMaxImageSide) + ")");
+    }
+    return static_cast<int>(v);
+  }
+  /// A camera-IMU time offset in seconds, or fallback; ns. Bounded so the conversion is exact.
+  Timestamp offset_or(const std::string& key, double fallback) const {
+    const double v = number_or(key, fallback);
+    if (!(std::abs(v) <= kMaxTimeOffset)) {
+      throw InputError(file_, 0, "'" + key + "' = " + std::to_string(v) + " s: a camera-IMU time offset must be within ±" +
+                                     std::to_string(kMaxTimeOffset) + " s");
+    }
+    return seconds_to_ns(v);
+  }
   double nested(const std::string& map, const std::string& key) const {
     return number(fs_[map][key], map + "." + key);
   }
@@ -39,8 +61,23 @@ class Reader {
     return static_cast<std::string>(node);
   }
 
+  /// A matrix entry small enough to read: OpenCV allocates rows x cols as the file says before
+  /// it reads the data, so a damaged header would ask for gigabytes. Calibration matrices hold
+  /// at most 16 numbers; kMaxMatrixElements leaves room.
+  bool small_matrix(const std::string& key) const {
+    constexpr long kMaxMatrixElements = 64;
+    const cv::FileNode n = fs_[key];
+    if (n.isSeq()) return static_cast<long>(n.size()) <= kMaxMatrixElements;
+    if (!n.isMap()) return true;  // left to OpenCV to refuse
+    const cv::FileNode rows = n["rows"], cols = n["cols"], data = n["data"];
+    if (!rows.isInt() || !cols.isInt()) return false;
+    const long r = static_cast<int>(rows), c = static_cast<int>(cols);
+    return r > 0 && c > 0 && r * c <= kMaxMatrixElements && static_cast<long>(data.size()) <= 4 * kMaxMatrixElements;
+  }
+
   /// How many numbers a matrix entry holds (0 when it is absent or not a matrix).
   int element_count(const std::string& key) const {
+    if (!small_matrix(key)) return 0;
     cv::Mat m;
     try {
       fs_[key] >> m;
@@ -52,6 +89,7 @@ class Reader {
 
   /// A matrix entry with the given number of elements, row-major.
   cv::Mat matrix(const std::string& key, int elements) const {
+    if (!small_matrix(key)) throw InputError(file_, 0, "matrix '" + key + "' is malformed or too large");
     cv::Mat m;
     try {
       fs_[key] >> m;
@@ -89,6 +127,8 @@ void set_transform_ItoC(const Reader& r, const cv::Mat& T, bool camera_to_imu,
     c.p_IinC = p;
   }
 }
+
+CalibrationFile read_entries(const cv::FileStorage& fs, const std::string& path);
 
 void check_camera(const Reader& r, const CameraModel& cam) {
   if (!(cam.fx > 0 && cam.fy > 0)) throw InputError(r.file(), 0, "focal length must be positive");
@@ -128,8 +168,8 @@ CalibrationFile read_cid_sims(const Reader& r) {
   CalibrationFile out;
   out.format = CalibrationFormat::kCidSims;
   SensorCalibration& c = out.calib;
-  c.camera.width = static_cast<int>(r.number("cam_width"));
-  c.camera.height = static_cast<int>(r.number("cam_height"));
+  c.camera.width = r.pixels("cam_width");
+  c.camera.height = r.pixels("cam_height");
   const cv::Mat k = r.matrix("cam_k", 4);
   c.camera.fx = k.at<double>(0);
   c.camera.fy = k.at<double>(1);
@@ -137,7 +177,7 @@ CalibrationFile read_cid_sims(const Reader& r) {
   c.camera.cy = k.at<double>(3);
   read_cid_sims_distortion(r, c.camera);
   set_transform_ItoC(r, r.matrix("T_ItoC", 16), false, "T_ItoC", c);
-  c.time_offset = seconds_to_ns(r.number_or("timeshift_CtoI", 0.0));
+  c.time_offset = r.offset_or("timeshift_CtoI", 0.0);
   c.imu.gyro_noise = r.number_or("gyroscope_noise_density", c.imu.gyro_noise);
   c.imu.gyro_walk = r.number_or("gyroscope_random_walk", c.imu.gyro_walk);
   c.imu.accel_noise = r.number_or("accelerometer_noise_density", c.imu.accel_noise);
@@ -185,12 +225,12 @@ CalibrationFile read_vcu_rvi(const Reader& r) {
   CalibrationFile out;
   out.format = CalibrationFormat::kVcuRvi;
   SensorCalibration& c = out.calib;
-  c.camera.width = static_cast<int>(r.number("image_width"));
-  c.camera.height = static_cast<int>(r.number("image_height"));
+  c.camera.width = r.pixels("image_width");
+  c.camera.height = r.pixels("image_height");
   read_vcu_rvi_camera(r, c.camera);
   set_transform_ItoC(r, r.matrix("body_T_cam0", 16), true, "body_T_cam0", c);
   // VINS: "image clock + td = IMU clock", the same sign as our t_imu = t_cam + offset.
-  c.time_offset = seconds_to_ns(r.number_or("td", 0.0));
+  c.time_offset = r.offset_or("td", 0.0);
   // VINS' acc_n/gyr_n/acc_w/gyr_w are used by it as continuous-time densities (deliberately
   // inflated); they are taken over as they are.
   c.imu.accel_noise = r.number_or("acc_n", c.imu.accel_noise);
@@ -226,8 +266,8 @@ CalibrationFile read_orb_slam(const Reader& r) {
     cam.p1 = r.number_or("Camera.p1", 0.0);
     cam.p2 = r.number_or("Camera.p2", 0.0);
   }
-  cam.width = static_cast<int>(r.number_or("Camera.width", 640));
-  cam.height = static_cast<int>(r.number_or("Camera.height", 480));
+  cam.width = r.pixels_or("Camera.width", 640);
+  cam.height = r.pixels_or("Camera.height", 480);
   out.depth_scale = r.number_or("DepthMapFactor", 0.0);
   return out;
 }
@@ -243,6 +283,25 @@ void check_distortion_invertible(const CameraModel& cam, const std::string& file
                                   std::to_string(cam.height) +
                                   " image: it folds back (check the coefficients and the model)");
   }
+}
+
+void check_sensor_calibration(const SensorCalibration& c, const std::string& file) {
+  const CameraModel& cam = c.camera;
+  auto fail = [&file](const std::string& what) { throw InputError(file, 0, "calibration: " + what); };
+  if (cam.width < 1 || cam.height < 1 || cam.width > kMaxImageSide || cam.height > kMaxImageSide)
+    fail("image size " + std::to_string(cam.width) + "x" + std::to_string(cam.height) + " is outside 1.." +
+         std::to_string(kMaxImageSide) + " pixels");
+  for (double v : {cam.fx, cam.fy, cam.cx, cam.cy, cam.k1, cam.k2, cam.p1, cam.p2, cam.k3, cam.k4})
+    if (!std::isfinite(v)) fail("the camera intrinsics or distortion are not finite");
+  if (!(cam.fx > 0 && cam.fy > 0)) fail("focal length must be positive (fx, fy)");
+  const ImuNoise& n = c.imu;
+  for (double v : {n.gyro_noise, n.gyro_walk, n.accel_noise, n.accel_walk})
+    if (!(v > 0 && std::isfinite(v))) fail("IMU noise densities must be positive and finite");
+  if (!(n.rate_hz > 0 && n.rate_hz <= 100000)) fail("IMU rate " + std::to_string(n.rate_hz) + " Hz is outside (0, 100000]");
+  if (!(c.gravity > 0 && c.gravity <= 100)) fail("gravity " + std::to_string(c.gravity) + " m/s^2 is outside (0, 100]");
+  if (std::llabs(c.time_offset) > seconds_to_ns(kMaxTimeOffset))
+    fail("the camera-IMU time offset is beyond ±" + std::to_string(kMaxTimeOffset) + " s");
+  if (!c.R_ItoC.allFinite() || !c.p_IinC.allFinite()) fail("the IMU-camera transform is not finite");
 }
 
 void rigid_from_row_major(const double* m16, const std::string& file, const std::string& what,
@@ -278,8 +337,22 @@ CalibrationFile read_calibration_file(const std::string& path) {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {
     throw InputError(path, 0, "cannot parse as an OpenCV YAML file: " + e.err);
+  } catch (const std::exception& e) {  // OpenCV 4.6's parser also lets std::length_error out
+    throw InputError(path, 0, std::string("cannot parse as an OpenCV YAML file: ") + e.what());
   }
   if (!fs.isOpened()) throw InputError(path, 0, "cannot parse as an OpenCV YAML file");
+  try {
+    return read_entries(fs, path);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {  // cv::Exception and the like from a damaged node
+    throw InputError(path, 0, std::string("malformed entry: ") + e.what());
+  }
+}
+
+namespace {
+
+CalibrationFile read_entries(const cv::FileStorage& fs, const std::string& path) {
   const Reader r(fs, path);
   CalibrationFile out;
   if (r.has("cam_k")) {
@@ -296,5 +369,7 @@ CalibrationFile read_calibration_file(const std::string& path) {
   check_camera(r, out.calib.camera);
   return out;
 }
+
+}  // namespace
 
 }  // namespace pgdvio

@@ -38,7 +38,8 @@ void apply_distortion(const CameraOverrides& o, const std::string& file, CameraM
 }
 
 void apply_camera(const CameraOverrides& o, const std::string& file, CameraModel& cam) {
-  if (o.width < 0 || o.height < 0) throw InputError(file, 0, "sensors.camera: negative image size");
+  if (o.width < 0 || o.height < 0 || o.width > kMaxImageSide || o.height > kMaxImageSide)
+    throw InputError(file, 0, "sensors.camera: image size outside 1.." + std::to_string(kMaxImageSide) + " pixels");
   if (o.width > 0) cam.width = o.width;
   if (o.height > 0) cam.height = o.height;
   set_if(o.fx, cam.fx);
@@ -121,7 +122,11 @@ void apply_sensor_overrides(const SensorOverrides& s, const std::string& config_
   const std::string file = config_file.empty() ? "<config>" : config_file;
   apply_camera(s.camera, file, c.camera);
   apply_extrinsics(s, file, c);
-  if (is_set(s.time_offset)) c.time_offset = seconds_to_ns(s.time_offset);
+  if (is_set(s.time_offset)) {
+    if (!(std::abs(s.time_offset) <= kMaxTimeOffset))
+      throw InputError(file, 0, "sensors.time_offset: must be within ±" + std::to_string(kMaxTimeOffset) + " s");
+    c.time_offset = seconds_to_ns(s.time_offset);
+  }
   set_if(s.imu.gyro_noise, c.imu.gyro_noise);
   set_if(s.imu.gyro_walk, c.imu.gyro_walk);
   set_if(s.imu.accel_noise, c.imu.accel_noise);

@@ -85,6 +85,7 @@ Calibrated assemble_calibration(const fs::path& path, DatasetKind kind, const Co
                             "(e.g. config/vcu_rvi.yaml)");
   }
   apply_sensor_overrides(config.sensors, config.file, out.calib);
+  check_sensor_calibration(out.calib, config.file.empty() ? path.string() : config.file);
   if (is_set(config.dataset.depth_scale)) out.depth_scale = config.dataset.depth_scale;
   if (!(out.depth_scale > 0)) out.depth_scale = kind == DatasetKind::kTum ? 5000.0 : 1000.0;
   return out;

@@ -60,9 +60,14 @@ class Reader {
     if (!n.IsMap()) fail(n, path.empty() ? "(top level)" : path, "expected a mapping");
     remember(n, path);
     for (const auto& kv : n) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = key_text(kv.first, path);
       if (!keys.count(key)) fail(kv.first, join(path, key), "unknown key");
     }
+  }
+  /// A mapping key as text; a list or mapping used as a key is an error, not a YAML exception.
+  std::string key_text(const YAML::Node& key, const std::string& path) const {
+    if (!key.IsScalar()) fail(key, path.empty() ? "(top level)" : path, "keys must be plain names");
+    return key.Scalar();
   }
   static std::string join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
@@ -81,7 +86,12 @@ class Reader {
       fail(n, path, std::string("expected ") + what + ", got '" + n.Scalar() + "'");
     }
   }
-  double number(const YAML::Node& n, const std::string& path) { return scalar<double>(n, path, "a number"); }
+  /// A finite number (.nan or .inf would pass every later range check unnoticed).
+  double number(const YAML::Node& n, const std::string& path) {
+    const double v = scalar<double>(n, path, "a number");
+    if (!std::isfinite(v)) fail(n, path, "expected a finite number, got '" + n.Scalar() + "'");
+    return v;
+  }
 
   template <int N>
   Eigen::Matrix<double, N, 1> vec(const YAML::Node& n, const std::string& path) {
@@ -147,7 +157,7 @@ class OptionsVisitor {
   void allow_preset() { known_.insert("preset"); }
   void finish() {
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = r_.key_text(kv.first, path_);
       if (!known_.count(key)) r_.fail(kv.first, Reader::join(path_, key), "unknown key");
     }
   }
@@ -399,7 +409,9 @@ void validate_scene(const Scene& scene) {
   validate_with_lines(scene, [](const std::string&) { return 0L; }, scene.file.empty() ? scene.name : scene.file);
 }
 
-Scene parse_scene(const std::string& yaml_text, const std::string& file, const std::string& sensors_preset) {
+namespace {
+
+Scene parse_scene_yaml(const std::string& yaml_text, const std::string& file, const std::string& sensors_preset) {
   Reader r(file);
   YAML::Node root;
   try {
@@ -425,6 +437,16 @@ Scene parse_scene(const std::string& yaml_text, const std::string& file, const s
   parse_trajectory(r, root["trajectory"], s);
   validate_with_lines(s, [&r](const std::string& p) { return r.line_of(p); }, file);
   return s;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& yaml_text, const std::string& file, const std::string& sensors_preset) {
+  try {
+    return parse_scene_yaml(yaml_text, file, sensors_preset);
+  } catch (const YAML::Exception& e) {  // any the reader does not turn into its own message
+    throw InputError(file, e.mark.is_null() ? 0 : e.mark.line + 1, std::string("invalid YAML: ") + e.msg);
+  }
 }
 
 Scene load_scene(const std::string& path, const std::string& sensors_preset) {
