@@ -19,6 +19,7 @@ endif()
 option(PGDVIO_BUILD_TESTS "Build the test suite" ON)
 option(PGDVIO_BUILD_BENCH "Build the benchmarks" ON)
 # Asserts stay on in every build type: PGDVIO_ASSERT is the project's own macro.
+include(${PROJECT_SOURCE_DIR}/cmake/Sanitizers.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -48,6 +49,9 @@ add_subdirectory(src/sim)
 add_subdirectory(src/eval)
 add_subdirectory(src/report)
 add_subdirectory(src/app)
+if(PGDVIO_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(PGDVIO_BUILD_TESTS)
   enable_testing()
