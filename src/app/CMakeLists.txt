@@ -6,6 +6,7 @@ add_executable(pgdvio
   cmd_info.cpp
   cmd_simulate.cpp
   cmd_run.cpp
+  options_check.cpp
   cmd_simulate_imu.cpp
   cmd_config.cpp
 )

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "options_check.hpp"
 #include "pgdvio/core/options.hpp"
 #include "pgdvio/estimator/estimator_options.hpp"
 #include "pgdvio/io/config.hpp"
@@ -21,6 +22,7 @@ int run_config(const ConfigArgs& a) {
   Config config = a.config.empty() ? Config{} : load_config(a.config);
   EstimatorOptions opts;
   load_estimator_options(config, opts);  // rejects unknown estimator keys like `run` does
+  check_estimator_options(opts, config);  // and values out of range
   config.estimator = YAML::Node();       // written below with every option resolved
   OptionYamlWriter estimator;
   estimator.section("estimator", opts);

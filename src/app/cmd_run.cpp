@@ -15,11 +15,13 @@
 #include <vector>
 
 #include "command.hpp"
+#include "options_check.hpp"
 #include "output_guard.hpp"
 #include "pgdvio/core/error.hpp"
 #include "pgdvio/estimator/estimator.hpp"
 #include "pgdvio/io/config.hpp"
 #include "pgdvio/io/dataset.hpp"
+#include "pgdvio/io/input_checks.hpp"
 #include "pgdvio/io/plane_map_io.hpp"
 
 namespace pgdvio::app {
@@ -249,12 +251,23 @@ void print_new_detections(const Estimator& est, std::size_t* shown, StderrLogger
   }
 }
 
+/// summary.json's `input` (the stream's checks, input_checks.hpp); its warnings join `warnings`.
+void add_input_report(const InputReport& r, nlohmann::json& summary, StderrLogger& logger) {
+  summary["input"] = {{"imu_rate_hz_measured", r.imu_rate_measured}, {"imu_rate_hz_configured", r.imu_rate_configured}};
+  for (const auto& [kind, n] : r.warnings) {
+    summary["warnings"][kind] = n;
+    logger.log(LogLevel::kWarn, fmt::format("input: {} x {}", kind, n));
+  }
+  if (r.warnings.count("imu_rate_mismatch"))
+    logger.log(LogLevel::kWarn, fmt::format("input: the IMU runs at {:.1f} Hz but the calibration says {:.1f} Hz",
+                                            r.imu_rate_measured, r.imu_rate_configured));
+}
+
 /// Checks the mode and the options the command line cannot leave to the library's asserts.
 void validate(const RunArgs& args, EstimatorOptions& opts) {
   if (!args.mode.empty()) opts.mode = args.mode;
   if (opts.mode != "points" && opts.mode != "planes" && opts.mode != "full" && opts.mode != "mono")
     throw InputError("--mode " + opts.mode + ": expected points, planes, full or mono");
-  if (opts.max_clones < 2) throw InputError("estimator.max_clones must be at least 2");
   if (args.output_frame != "auto" && args.output_frame != "imu" && args.output_frame != "camera")
     throw InputError("--output-frame " + args.output_frame + ": expected imu or camera");
 }
@@ -264,10 +277,15 @@ int run(const RunArgs& args) {
   EstimatorOptions opts;
   load_estimator_options(config, opts);
   validate(args, opts);
+  check_estimator_options(opts, config);
   const DatasetKind kind = detect_dataset(args.dataset, config.dataset.format);
   // The ground truth's frame: VCU-RVI bags give the IMU (body) pose, the folders the camera's.
   const bool imu_frame = args.output_frame == "auto" ? kind == DatasetKind::kBag : args.output_frame == "imu";
-  std::unique_ptr<DatasetSource> source = open_dataset(args.dataset, config);
+  // Every source's stream passes the input checks (dropped samples counted in the summary).
+  auto source = std::make_unique<CheckedSource>(open_dataset(args.dataset, config), args.dataset);
+  std::error_code ec;
+  if (fs::exists(args.out, ec) && !fs::is_directory(args.out, ec))
+    throw InputError(args.out, 0, "--out names a file, not a folder");
 
   OutputGuard guard;
   const fs::path out(args.out);
@@ -352,6 +370,7 @@ int run(const RunArgs& args) {
       {"health", health_json(est.health(), s, est.point_noise())},
       {"calibration_estimate", calibration_json(*est.state(), source->calibration())},
   };
+  add_input_report(source->report(), summary, logger);
   if (const DriftLog* drift = est.drift_log()) {
     summary["drift"] = drift_json(*drift);
     summary["landmarks"]["planes_merged"] = s.planes_merged;

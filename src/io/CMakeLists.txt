@@ -9,6 +9,7 @@ add_library(pgdvio_io
   folder_source.cpp
   frame_lists.cpp
   dataset.cpp
+  input_checks.cpp
   trajectory.cpp
   plane_map_io.cpp
 )

@@ -1,6 +1,8 @@
 #include "pgdvio/io/folder_source.hpp"
 
+#include <cctype>
 #include <filesystem>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -96,6 +98,24 @@ RgbdFrame decode_frame(const FrameRecord& rec, const FrameDecoding& how, const C
   return f;
 }
 
+namespace {
+
+// A reading, or NaN/Inf as written ("nan", "inf", "-inf"; any case): such a sample is well-formed
+// text from a broken sensor, dropped and counted downstream (CheckedSource), not a file error.
+std::optional<double> parse_imu_value(const std::string& text) {
+  if (const std::optional<double> v = parse_double(text)) return v;
+  std::string t;
+  for (char c : text) t += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool negative = !t.empty() && t[0] == '-';
+  if (!t.empty() && (t[0] == '-' || t[0] == '+')) t.erase(0, 1);
+  if (t == "nan") return std::numeric_limits<double>::quiet_NaN();
+  if (t == "inf" || t == "infinity") return negative ? -std::numeric_limits<double>::infinity()
+                                                     : std::numeric_limits<double>::infinity();
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<Timestamp> ImuTextReader::peek_time() {
   const TextRow* row = rows_.peek();
   if (!row) return std::nullopt;
@@ -107,7 +127,7 @@ ImuSample ImuTextReader::pop() {
   ImuSample s;
   s.t = row.t;
   for (int i = 0; i < 6; ++i) {
-    const std::optional<double> v = parse_double(row.fields[i]);
+    const std::optional<double> v = parse_imu_value(row.fields[i]);
     if (!v) {
       throw InputError(rows_.path(), row.line,
                        "column " + std::to_string(i + 2) + ": bad number '" + row.fields[i] + "'");
