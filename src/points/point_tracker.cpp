@@ -119,20 +119,27 @@ std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<
   std::vector<bool> inlier(prev.size(), true);
   if (prev.size() < kMinPoints) return inlier;
   std::vector<cv::Point2f> a, b;
-  a.reserve(prev.size());
+  std::vector<size_t> index;  // a pixel the lens model cannot undistort (online intrinsics, or
+  a.reserve(prev.size());     // a track beyond the image) is an outlier, not an assert
   b.reserve(cur.size());
   for (size_t i = 0; i < prev.size(); ++i) {
-    const Eigen::Vector2d na = camera.undistort(prev[i]);
-    const Eigen::Vector2d nb = camera.undistort(cur[i]);
-    a.emplace_back(static_cast<float>(na.x()), static_cast<float>(na.y()));
-    b.emplace_back(static_cast<float>(nb.x()), static_cast<float>(nb.y()));
+    const std::optional<Eigen::Vector2d> na = camera.try_undistort(prev[i]);
+    const std::optional<Eigen::Vector2d> nb = camera.try_undistort(cur[i]);
+    if (!na || !nb) {
+      inlier[i] = false;
+      continue;
+    }
+    a.emplace_back(static_cast<float>(na->x()), static_cast<float>(na->y()));
+    b.emplace_back(static_cast<float>(nb->x()), static_cast<float>(nb->y()));
+    index.push_back(i);
   }
+  if (a.size() < kMinPoints) return inlier;
   const double focal = std::max(camera.fx, camera.fy);
   cv::Mat mask;
   const cv::Mat F =
       cv::findFundamentalMat(a, b, cv::FM_RANSAC, threshold_px / focal, confidence, mask);
   if (F.empty() || mask.empty()) return inlier;
-  for (size_t i = 0; i < prev.size(); ++i) inlier[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
+  for (size_t k = 0; k < index.size(); ++k) inlier[index[k]] = mask.at<uchar>(static_cast<int>(k)) != 0;
   return inlier;
 }
 
@@ -189,8 +196,9 @@ Eigen::Vector2d PointTracker::to_reference_time(const Eigen::Vector2d& pixel, co
   // Row y is exposed at t + δt, δt = readout (y / (H − 1) − ½). With R_CtoG(t + δt) = R_CtoG(t)
   // Exp(ω δt), a bearing seen then is Exp(ω δt) b at the reference time t.
   const double dt = options_.rolling_shutter_readout * (pixel.y() / (camera_.height - 1) - 0.5);
-  const Eigen::Vector2d n = camera_.undistort(pixel);
-  const Eigen::Vector3d b = exp_so3(m.omega_C * dt) * Eigen::Vector3d(n.x(), n.y(), 1.0);
+  const std::optional<Eigen::Vector2d> n = camera_.try_undistort(pixel);
+  if (!n) return pixel;  // read_depth drops it
+  const Eigen::Vector3d b = exp_so3(m.omega_C * dt) * Eigen::Vector3d(n->x(), n->y(), 1.0);
   const auto p = camera_.project(b);
   return p ? *p : pixel;
 }
@@ -220,7 +228,9 @@ void PointTracker::read_depth(const RgbdFrame& frame, const FrameMotion* motion,
     PointObservation o;
     o.id = l.id;
     o.pixel = rolling ? to_reference_time(to_eigen(l.pixel), *motion) : to_eigen(l.pixel);
-    o.uv_norm = camera_.undistort(o.pixel);
+    const std::optional<Eigen::Vector2d> uv = camera_.try_undistort(o.pixel);
+    if (!uv) continue;  // no ray for this pixel under the current intrinsics: not observed
+    o.uv_norm = *uv;
     const DepthSample d = depth_at(frame.depth, o.pixel, o.uv_norm, motion, depth_dt);
     switch (d.status) {
       case DepthStatus::kValid:

@@ -199,8 +199,11 @@ std::vector<TriangulationView> PointUpdater::track_views(const State& state,
                                 ? camera_pose(c->R_GtoI_lin, c->p_IinG_lin, state.R_ItoC(), state.p_IinC())
                                 : camera_pose(c->R_GtoI, c->p_IinG, state.R_ItoC(), state.p_IinC());
     const PointObservation& o = track.observations[i];
-    // Undistort with the current intrinsics: they may have been refined since tracking.
-    views.push_back({pose.R_GtoC, pose.p_CinG, cam.undistort(o.pixel), o.depth});
+    // Undistort with the current intrinsics: they may have been refined since tracking, so
+    // the pixel may have no inverse any more; that view is left out.
+    const std::optional<Vec2> uv = cam.try_undistort(o.pixel);
+    if (!uv) continue;
+    views.push_back({pose.R_GtoC, pose.p_CinG, *uv, o.depth});
     if (clones) clones->push_back(c);
     if (pixels) pixels->push_back(o.pixel);
   }
