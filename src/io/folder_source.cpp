@@ -1,7 +1,9 @@
 #include "pgdvio/io/folder_source.hpp"
 
 #include <cctype>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -31,10 +33,25 @@ std::string resolve(const std::string& root, const std::string& listed,
   return fs::exists(alt, ec) ? alt.string() : direct.string();
 }
 
+// A PNG ends with its IEND chunk. One cut short (a copy interrupted, a full disk) is told here,
+// because libpng would print its own "libpng error" line beside ours.
+bool png_truncated(const std::string& file) {
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static const unsigned char kIend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  std::ifstream in(file, std::ios::binary);
+  unsigned char head[8] = {}, tail[12] = {};
+  if (!in.read(reinterpret_cast<char*>(head), 8) || std::memcmp(head, kSignature, 8) != 0) return false;
+  in.seekg(-12, std::ios::end);
+  return !in.read(reinterpret_cast<char*>(tail), 12) || std::memcmp(tail, kIend, 12) != 0;
+}
+
 cv::Mat read_image(const std::string& file, const FrameRecord& rec, const char* what) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) {
     throw InputError(rec.list_file, rec.line, std::string(what) + " image " + file + ": no such file");
+  }
+  if (png_truncated(file)) {
+    throw InputError(rec.list_file, rec.line, std::string(what) + " image " + file + ": cannot decode (truncated PNG)");
   }
   cv::Mat m;
   try {

@@ -17,6 +17,7 @@ std::optional<SensorEvent> CheckedSource::next() {
     std::optional<SensorEvent> ev = inner_->next();
     if (!ev) {
       if (report_.frames == 0) throw InputError(name_, 0, "the dataset holds no RGB-D frame");
+      if (report_.frames == 1) throw InputError(name_, 0, "the dataset holds a single frame: odometry needs two or more");
       return ev;
     }
     if (const auto* s = std::get_if<ImuSample>(&*ev)) {

@@ -39,7 +39,7 @@ class CheckedSource final : public DatasetSource {
 
   const SensorCalibration& calibration() const override { return inner_->calibration(); }
   /// Throws InputError for frame or IMU stamps that go backwards, and at the end for a stream
-  /// without a single frame.
+  /// with fewer than two frames.
   std::optional<SensorEvent> next() override;
   long frame_count() const override { return inner_->frame_count(); }
   const InputReport& report() const { return report_; }
