@@ -20,6 +20,7 @@ option(PGDVIO_BUILD_TESTS "Build the test suite" ON)
 option(PGDVIO_BUILD_BENCH "Build the benchmarks" ON)
 option(PGDVIO_BUILD_PYTHON "Build the Python module (pybind11)" ON)
 # Asserts stay on in every build type: PGDVIO_ASSERT is the project's own macro.
+include(${PROJECT_SOURCE_DIR}/cmake/Sanitizers.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -54,6 +55,9 @@ add_subdirectory(src/app)
 include(pgdvioPackage)
 if(PGDVIO_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+if(PGDVIO_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(PGDVIO_BUILD_TESTS)

@@ -8,6 +8,7 @@ add_executable(pgdvio
   cmd_run.cpp
   run_input.cpp
   run_profile.cpp
+  options_check.cpp
   cmd_simulate_imu.cpp
   cmd_config.cpp
   cmd_report.cpp

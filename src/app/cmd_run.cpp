@@ -15,12 +15,14 @@
 #include <vector>
 
 #include "command.hpp"
+#include "options_check.hpp"
 #include "output_guard.hpp"
 #include "pgdvio/core/error.hpp"
 #include "pgdvio/core/options.hpp"
 #include "pgdvio/estimator/estimator.hpp"
 #include "pgdvio/io/config.hpp"
 #include "pgdvio/io/dataset.hpp"
+#include "pgdvio/io/input_checks.hpp"
 #include "pgdvio/io/plane_map_io.hpp"
 #include "pgdvio/odometry.hpp"
 #include "pgdvio/report/frame_log.hpp"
@@ -277,6 +279,18 @@ void write_effective_config(const fs::path& file, Config config, EstimatorOption
   std::ofstream(file) << config_to_yaml(config) << estimator.text();
 }
 
+/// summary.json's `input` (the stream's checks, input_checks.hpp); its warnings join `warnings`.
+void add_input_report(const InputReport& r, nlohmann::json& summary, StderrLogger& logger) {
+  summary["input"] = {{"imu_rate_hz_measured", r.imu_rate_measured}, {"imu_rate_hz_configured", r.imu_rate_configured}};
+  for (const auto& [kind, n] : r.warnings) {
+    summary["warnings"][kind] = n;
+    logger.log(LogLevel::kWarn, fmt::format("input: {} x {}", kind, n));
+  }
+  if (r.warnings.count("imu_rate_mismatch"))
+    logger.log(LogLevel::kWarn, fmt::format("input: the IMU runs at {:.1f} Hz but the calibration says {:.1f} Hz",
+                                            r.imu_rate_measured, r.imu_rate_configured));
+}
+
 /// Checks the mode and the options the command line cannot leave to the library's asserts.
 void validate(const RunArgs& args, EstimatorOptions& opts) {
   if (!args.mode.empty()) opts.mode = args.mode;
@@ -290,10 +304,18 @@ int run(const RunArgs& args) {
   EstimatorOptions opts;
   load_estimator_options(config, opts);
   validate(args, opts);
+  check_estimator_options(opts, config);
   const DatasetKind kind = detect_dataset(args.dataset, config.dataset.format);
   // The ground truth's frame: VCU-RVI bags give the IMU (body) pose, the folders the camera's.
   const bool imu_frame = args.output_frame == "auto" ? kind == DatasetKind::kBag : args.output_frame == "imu";
-  RunInput input(open_dataset(args.dataset, config), args.threads);
+  std::error_code ec;
+  if (fs::exists(args.out, ec) && !fs::is_directory(args.out, ec))
+    throw InputError(args.out, 0, "--out names a file, not a folder");
+  // Every source's stream passes the input checks (dropped samples counted in the summary), on
+  // the reader thread when there is one.
+  auto checked = std::make_unique<CheckedSource>(open_dataset(args.dataset, config), args.dataset);
+  const CheckedSource& checks = *checked;
+  RunInput input(std::move(checked), args.threads);
   DatasetSource* source = &input.source();
   std::unique_ptr<RunProfiler> profiler;
   if (args.profile) profiler = std::make_unique<RunProfiler>();
@@ -392,6 +414,7 @@ int run(const RunArgs& args) {
       {"health", health_json(est.health(), s, est.point_noise())},
       {"calibration_estimate", calibration_json(*est.state(), source->calibration())},
   };
+  add_input_report(checks.report(), summary, logger);
   if (const DriftLog* drift = est.drift_log()) {
     summary["drift"] = drift_json(*drift);
     summary["landmarks"]["planes_merged"] = s.planes_merged;

@@ -110,6 +110,7 @@ Calibrated assemble_calibration(const fs::path& path, DatasetKind kind, const Co
   }
   if (camera_info) out.calib.camera = camera_info_intrinsics(path, kind, config.bag.camera_info_topic);
   apply_sensor_overrides(config.sensors, config.file, out.calib);
+  check_sensor_calibration(out.calib, config.file.empty() ? path.string() : config.file);
   if (is_set(config.dataset.depth_scale)) out.depth_scale = config.dataset.depth_scale;
   // 16-bit depth in ROS bags is in millimetres (REP 118) whatever a calibration file says.
   if (is_ros_bag(kind) && !is_set(config.dataset.depth_scale)) out.depth_scale = 1000.0;

@@ -1,7 +1,10 @@
 #include "pgdvio/io/folder_source.hpp"
 
+#include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 #include <opencv2/imgproc.hpp>
@@ -31,6 +34,15 @@ std::string resolve(const std::string& root, const std::string& listed,
   return fs::exists(alt, ec) ? alt.string() : direct.string();
 }
 
+// A PNG ends with its IEND chunk. One cut short (a copy interrupted, a full disk) is told here,
+// because libpng would print its own "libpng error" line beside ours.
+bool png_truncated(const std::vector<uchar>& bytes) {
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static const unsigned char kIend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), kSignature, 8) != 0) return false;
+  return bytes.size() < 20 || std::memcmp(bytes.data() + bytes.size() - 12, kIend, 12) != 0;
+}
+
 /// The file's bytes (timed as reading), then the image decoded from them (timed as decoding).
 cv::Mat read_image(const std::string& file, const FrameRecord& rec, const char* what, DecodeTimes* times) {
   std::error_code ec;
@@ -53,6 +65,9 @@ cv::Mat read_image(const std::string& file, const FrameRecord& rec, const char* 
   if (times) times->read.add(source_wall_ms() - w0, source_thread_cpu_ms() - c0);
   w0 = source_wall_ms();
   c0 = source_thread_cpu_ms();
+  if (png_truncated(bytes)) {
+    throw InputError(rec.list_file, rec.line, std::string(what) + " image " + file + ": cannot decode (truncated PNG)");
+  }
   cv::Mat m;
   try {
     if (!bytes.empty()) m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
@@ -124,6 +139,24 @@ RgbdFrame decode_frame(const FrameRecord& rec, const FrameDecoding& how, const C
   return f;
 }
 
+namespace {
+
+// A reading, or NaN/Inf as written ("nan", "inf", "-inf"; any case): such a sample is well-formed
+// text from a broken sensor, dropped and counted downstream (CheckedSource), not a file error.
+std::optional<double> parse_imu_value(const std::string& text) {
+  if (const std::optional<double> v = parse_double(text)) return v;
+  std::string t;
+  for (char c : text) t += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool negative = !t.empty() && t[0] == '-';
+  if (!t.empty() && (t[0] == '-' || t[0] == '+')) t.erase(0, 1);
+  if (t == "nan") return std::numeric_limits<double>::quiet_NaN();
+  if (t == "inf" || t == "infinity") return negative ? -std::numeric_limits<double>::infinity()
+                                                     : std::numeric_limits<double>::infinity();
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<Timestamp> ImuTextReader::peek_time() {
   const TextRow* row = rows_.peek();
   if (!row) return std::nullopt;
@@ -135,7 +168,7 @@ ImuSample ImuTextReader::pop() {
   ImuSample s;
   s.t = row.t;
   for (int i = 0; i < 6; ++i) {
-    const std::optional<double> v = parse_double(row.fields[i]);
+    const std::optional<double> v = parse_imu_value(row.fields[i]);
     if (!v) {
       throw InputError(rows_.path(), row.line,
                        "column " + std::to_string(i + 2) + ": bad number '" + row.fields[i] + "'");
