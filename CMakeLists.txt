@@ -47,6 +47,7 @@ add_subdirectory(src/io)
 add_subdirectory(src/sim)
 add_subdirectory(src/eval)
 add_subdirectory(src/report)
+add_subdirectory(src/suite)
 add_subdirectory(src/app)
 
 if(PGDVIO_BUILD_TESTS)

@@ -8,6 +8,7 @@ add_executable(pgdvio
   cmd_run.cpp
   cmd_simulate_imu.cpp
   cmd_config.cpp
+  cmd_bench.cpp
 )
 target_compile_definitions(pgdvio PRIVATE PGDVIO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(pgdvio PRIVATE pgdvio::core pgdvio::io pgdvio::eval pgdvio::sim pgdvio::estimator CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
+target_link_libraries(pgdvio PRIVATE pgdvio::core pgdvio::io pgdvio::eval pgdvio::sim pgdvio::estimator pgdvio::suite CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)

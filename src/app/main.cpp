@@ -19,6 +19,7 @@ Command make_simulate_command(CLI::App& parent);
 Command make_run_command(CLI::App& parent);
 Command make_simulate_imu_command(CLI::App& parent);
 Command make_config_command(CLI::App& parent);
+Command make_bench_command(CLI::App& parent);
 }  // namespace pgdvio::app
 
 namespace {
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
   commands.push_back(make_simulate_command(app));
   commands.push_back(make_simulate_imu_command(app));
   commands.push_back(make_config_command(app));
+  commands.push_back(make_bench_command(app));
 
   if (const auto unknown = first_unknown_option(app, argc, argv)) {
     std::cerr << "pgdvio " << argv[1] << ": error: unknown option " << *unknown << " (see pgdvio "
