@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <fstream>
+#include <set>
 
 #include "pgdvio/core/error.hpp"
 #include "pgdvio/suite/child_process.hpp"
@@ -46,9 +47,11 @@ std::string job_name(const Plan& plan, const char* what) { return fmt::format("p
 }  // namespace
 
 std::vector<std::size_t> sequences_to_make(const Plan& plan) {
+  // Rows that differ only in their configuration share a sequence: make it once.
   std::vector<std::size_t> out;
+  std::set<std::string> seen;
   for (std::size_t i = 0; i < plan.sequences.size(); ++i)
-    if (plan.sequences[i].kind != "recording") out.push_back(i);
+    if (plan.sequences[i].kind != "recording" && seen.insert(plan.sequences[i].dataset).second) out.push_back(i);
   return out;
 }
 

@@ -23,7 +23,8 @@ struct SlurmScripts {
 /// Writes OUT/slurm/{make-sequences,runs}.sbatch and submit.sh.
 SlurmScripts write_slurm_scripts(const Plan& plan);
 
-/// Indices into plan.sequences of the sequences a task has to make (simulated or given an IMU).
+/// Indices into plan.sequences of the sequences a task has to make (simulated or given an IMU),
+/// one per cache folder.
 std::vector<std::size_t> sequences_to_make(const Plan& plan);
 
 /// Submits with `sbatch` (found on PATH): the sequence array first, then the run array with
