@@ -99,7 +99,7 @@ int run_one_task(const BenchArgs& a) {
   }
   const nlohmann::json res = execute_run(plan, static_cast<std::size_t>(a.run_task));
   std::cerr << run.id << ": " << res["status"].get<std::string>() << " " << res["reason"].get<std::string>() << "\n";
-  return 0;  // a failed run is a result, not a failed task
+  return res["status"] == "interrupted" ? 1 : 0;  // a failed run is a result, not a failed task
 }
 
 int make_one_sequence(const BenchArgs& a) {

@@ -103,7 +103,7 @@ LocalRunCounts run_local(const Plan& plan, int jobs, bool tty) {
   ProgressBar bar("runs", todo.size(), tty);
   parallel_for(todo.size(), jobs, bar, [&](std::size_t i) {
     const nlohmann::json res = execute_run(plan, todo[i]);
-    const bool bad = res["status"] != "ok";
+    const bool bad = res["status"] != "ok" && res["status"] != "interrupted";
     if (bad) ++failed;
     bar.finish_item(weight[i], total, bad, run_note(plan.runs[todo[i]], res));
   });

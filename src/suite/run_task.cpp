@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <csignal>
+
 #include <chrono>
 #include <fstream>
 
@@ -111,6 +113,12 @@ json execute_run(const Plan& plan, std::size_t index) {
                                      "--mode", run.mode, "--out", run.dir},
                                     log);
     res["exit_code"] = c.exit_code;
+    if (c.signal == SIGINT || c.signal == SIGTERM || c.signal == SIGHUP) {
+      // Stopped from outside (Ctrl-C, kill, a Slurm time limit): not a result; redone on resume.
+      res["status"] = "interrupted";
+      res["reason"] = "run ended with " + c.describe();
+      return res;
+    }
     if (!c.ok()) {
       res["status"] = "failed";
       res["reason"] = "run ended with " + c.describe() + ": " + last_line(log);

@@ -1,12 +1,16 @@
-// `pgdvio bench` end to end on bench/suites/smoke.yaml: every run's result is recomputed here
-// with `pgdvio eval` and the paper's rule, the Markdown table is rebuilt from those and must
-// match tables.md line by line (the forced failure row as "/"); then a second bench keeps every
-// finished run, an unfinished run (a folder without result.json, as an interruption leaves it)
-// is redone, and --collect writes the same tables.
+// `pgdvio bench` end to end on bench/suites/smoke.yaml: stopped with SIGTERM after its first
+// finished run and resumed; every run's result is recomputed here with `pgdvio eval` and the
+// paper's rule, the Markdown table is rebuilt from those and must match tables.md line by line
+// (the forced failure row as "/"); then a second bench keeps every finished run, an unfinished
+// run (a folder without result.json) is redone, and --collect writes the same tables.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -107,13 +111,51 @@ std::vector<std::string> expected_rows(Expected e, const std::vector<std::string
 
 std::string accuracy_of(const fs::path& out) { return table_starting(read_text(out / "tables.md"), "| Sequence"); }
 
+std::size_t results_in(const fs::path& out) {
+  std::size_t n = 0;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(out / "runs", ec), end; !ec && it != end; it.increment(ec))
+    n += it->path().filename() == "result.json";
+  return n;
+}
+
+/// True while the process exists and is not a zombie.
+bool alive(pid_t pid) {
+  const std::string stat = read_text("/proc/" + std::to_string(pid) + "/stat");
+  const std::size_t p = stat.rfind(')');
+  return p != std::string::npos && p + 2 < stat.size() && stat[p + 2] != 'Z';
+}
+
+/// Starts `pgdvio bench ...` as a process-group leader (as a shell's job is), waits for its
+/// first finished run, then stops the whole group with SIGTERM (a background job of a
+/// non-interactive shell ignores SIGINT, so Ctrl-C's signal cannot be used here). Returns how
+/// many runs had finished.
+std::size_t interrupt_after_first_run(const std::string& args, const fs::path& out, const std::string& err) {
+  const ShellResult r = shell("setsid " + pgdvio_binary() + " " + args + " >/dev/null 2>" + err + " & echo $!");
+  const pid_t pid = std::atoi(r.out.c_str());
+  EXPECT_GT(pid, 1);
+  for (int i = 0; i < 1200 && results_in(out) == 0 && alive(pid); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  ::kill(-pid, SIGTERM);
+  for (int i = 0; i < 200 && alive(pid); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_FALSE(alive(pid));
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // its children end with it
+  return results_in(out);
+}
+
 TEST(BenchCli, SmokeSuiteTableMatchesTheRunsAndResumes) {
   const TempDir tmp;
   const fs::path out = tmp.path() / "bench";
   const std::string suite = std::string(PGDVIO_SOURCE_DIR) + "/bench/suites/smoke.yaml";
   const std::string cmd = "bench --suite " + suite + " --out " + out.string() + " --jobs 2";
   const std::string err = (tmp.path() / "err.txt").string();
+  // Interrupted after its first finished run, then resumed: the finished runs are kept.
+  const std::size_t kept = interrupt_after_first_run(cmd, out, err);
+  ASSERT_GE(kept, 1u) << read_text(err);
+  ASSERT_LT(kept, 12u) << "the bench finished before it was interrupted";
   ASSERT_EQ(run_pgdvio(cmd, err).code, 0) << read_text(err);
+  EXPECT_NE(read_text(err).find(std::to_string(kept) + " of 12 runs finished before: kept"), std::string::npos)
+      << read_text(err);
   for (const char* f : {"results.json", "tables.md", "ate.png", "ate.svg", "plan.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
 

@@ -11,7 +11,8 @@ namespace pgdvio::suite {
 
 /// Runs plan.runs[index] from scratch (its folder is emptied first) and returns the result that
 /// was written: status "ok", "failed" (the run crashed, or failed by judge_run) or "error" (its
-/// sequence could not be made). Never throws for a failing run.
+/// sequence could not be made). Never throws for a failing run. A run stopped from outside
+/// (SIGINT, SIGTERM, SIGHUP) returns status "interrupted" and writes no result.json.
 nlohmann::json execute_run(const Plan& plan, std::size_t index);
 
 /// RUN/result.json when it exists and matches the run's fingerprint (a finished run to keep).
