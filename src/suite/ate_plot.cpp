@@ -76,8 +76,9 @@ void draw_labels_and_legend(const Results& r, double lo, double hi) {
   plcol0(1);
   plschr(0, 0.8);
   const double n = static_cast<double>(r.rows.size());
+  // Every other name one line lower, so long neighbouring names do not overlap.
   for (std::size_t i = 0; i < r.rows.size(); ++i)
-    plmtex("b", 1.5, (static_cast<double>(i) + 0.5) / n, 0.5, r.rows[i].c_str());
+    plmtex("b", i % 2 ? 2.8 : 1.5, (static_cast<double>(i) + 0.5) / n, 0.5, r.rows[i].c_str());
   // Legend: a swatch and the column's label per line, at the top left inside the frame.
   const double dy = (hi - lo) * 0.06;
   for (std::size_t c = 0; c < r.columns.size(); ++c) {
