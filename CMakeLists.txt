@@ -50,6 +50,7 @@ add_subdirectory(src/sim)
 add_subdirectory(src/eval)
 add_subdirectory(src/report)
 add_subdirectory(src/api)
+add_subdirectory(src/suite)
 add_subdirectory(src/app)
 # Installed library, CMake package, .deb (docs/api.md), and the Python module.
 include(pgdvioPackage)

@@ -12,6 +12,7 @@ add_executable(pgdvio
   cmd_simulate_imu.cpp
   cmd_config.cpp
   cmd_report.cpp
+  cmd_bench.cpp
 )
 target_compile_definitions(pgdvio PRIVATE PGDVIO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(pgdvio PRIVATE pgdvio::core pgdvio::io pgdvio::eval pgdvio::sim pgdvio::estimator pgdvio::report pgdvio::api CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
+target_link_libraries(pgdvio PRIVATE pgdvio::core pgdvio::io pgdvio::eval pgdvio::sim pgdvio::estimator pgdvio::report pgdvio::api pgdvio::suite CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
