@@ -27,3 +27,8 @@ target_compile_definitions(bench_planes PRIVATE PGDVIO_SHARED_DATA="${PGDVIO_SHA
 add_executable(bench_drift drift_detect.cpp)
 target_link_libraries(bench_drift PRIVATE pgdvio::drift benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
 target_include_directories(bench_drift PRIVATE ${PROJECT_SOURCE_DIR}/tests/drift)  # plane_scenes.hpp
+
+# Long run (src/estimator over src/sim): peak memory and per-frame time per simulated minute.
+add_executable(bench_long_run long_run.cpp)
+target_link_libraries(bench_long_run PRIVATE pgdvio::estimator pgdvio::sim pgdvio::warnings)
+target_compile_definitions(bench_long_run PRIVATE PGDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
