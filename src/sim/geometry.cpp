@@ -39,6 +39,13 @@ std::uint32_t element_seed(std::uint32_t seed, std::uint32_t kind, std::size_t i
 
 }  // namespace
 
+void SceneGeometry::place_movers(double t) {
+  for (const Mover& m : movers_) {
+    const Vec3 d = m.box.offset_at(t);
+    for (std::size_t k = m.first; k < m.last; ++k) rects_[k].o = m.origins[k - m.first] + d;
+  }
+}
+
 void SceneGeometry::add_rect(Rect r, const std::string& kind, int source) {
   PlaneGt p;
   p.id = static_cast<int>(planes_.size());
@@ -85,12 +92,23 @@ SceneGeometry::SceneGeometry(const Scene& s, const Vec3& shift) {
     const Vec3 ex(e.x(), 0, 0), ey(0, e.y(), 0), ez(0, 0, e.z());
     const std::uint32_t bs = element_seed(seed, 100000, i, b.pattern);
     const int src = static_cast<int>(i);
-    add_rect(make_rect(mn, ey, ez, b.texture, bs), "box", src);                 // x = min
-    add_rect(make_rect(mn + ex, ey, ez, b.texture, bs + 1), "box", src);        // x = max
-    add_rect(make_rect(mn, ex, ez, b.texture, bs + 2), "box", src);             // y = min
-    add_rect(make_rect(mn + ey, ex, ez, b.texture, bs + 3), "box", src);        // y = max
-    if (b.max.z() < s.ceiling_z - 1e-6) add_rect(make_rect(mn + ez, ex, ey, b.texture, bs + 4), "box", src);
-    if (b.min.z() > s.floor_z + 1e-6) add_rect(make_rect(mn, ex, ey, b.texture, bs + 5), "box", src);
+    const std::size_t first = rects_.size();
+    // A moving box is no planar surface of the map: its faces stay out of planes_gt.json.
+    auto add = [&](Rect r) {
+      if (b.moves()) rects_.push_back(r);
+      else add_rect(r, "box", src);
+    };
+    add(make_rect(mn, ey, ez, b.texture, bs));                 // x = min
+    add(make_rect(mn + ex, ey, ez, b.texture, bs + 1));        // x = max
+    add(make_rect(mn, ex, ez, b.texture, bs + 2));             // y = min
+    add(make_rect(mn + ey, ex, ez, b.texture, bs + 3));        // y = max
+    if (b.max.z() < s.ceiling_z - 1e-6) add(make_rect(mn + ez, ex, ey, b.texture, bs + 4));
+    if (b.min.z() > s.floor_z + 1e-6) add(make_rect(mn, ex, ey, b.texture, bs + 5));
+    if (b.moves()) {
+      Mover m{first, rects_.size(), b, {}};
+      for (std::size_t k = first; k < rects_.size(); ++k) m.origins.push_back(rects_[k].o);
+      movers_.push_back(std::move(m));
+    }
   }
   for (std::size_t i = 0; i < s.cylinders.size(); ++i) {
     const Cylinder& c = s.cylinders[i];

@@ -191,6 +191,14 @@ SensorOptions parse_sensors(Reader& r, const YAML::Node& n, const std::string& o
   return s;
 }
 
+FaultOptions parse_faults(Reader& r, const YAML::Node& n) {
+  FaultOptions f;
+  OptionsVisitor v(r, n, "faults");
+  f.visit(v);
+  v.finish();
+  return f;
+}
+
 void parse_walls(Reader& r, const YAML::Node& n, Scene& s) {
   if (!n.IsSequence()) r.fail(n, "walls", "expected a list");
   for (std::size_t i = 0; i < n.size(); ++i) {
@@ -207,17 +215,30 @@ void parse_walls(Reader& r, const YAML::Node& n, Scene& s) {
   }
 }
 
+/// `motion: {velocity: [vx, vy, vz], start: s, duration: s}`: a dynamic object.
+void parse_box_motion(Reader& r, const YAML::Node& n, const std::string& p, Box& b) {
+  r.require_map(n, p, {"velocity", "start", "duration"});
+  if (!n["velocity"] || !n["duration"]) r.fail(n, p, "needs 'velocity' and 'duration'");
+  b.velocity = r.vec<3>(n["velocity"], p + ".velocity");
+  if (n["start"]) b.move_start = r.number(n["start"], p + ".start");
+  b.move_duration = r.number(n["duration"], p + ".duration");
+  if (!(b.move_start >= 0.0)) r.fail(n["start"], p + ".start", "must be >= 0");
+  if (!(b.move_duration >= 0.0)) r.fail(n["duration"], p + ".duration", "must be >= 0");
+  if (!b.velocity.allFinite() || !(b.velocity.norm() < 20.0)) r.fail(n["velocity"], p + ".velocity", "must be finite and below 20 m/s");
+}
+
 void parse_boxes(Reader& r, const YAML::Node& n, Scene& s) {
   if (!n.IsSequence()) r.fail(n, "boxes", "expected a list");
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string p = Reader::index("boxes", i);
-    r.require_map(n[i], p, {"min", "max", "texture", "pattern"});
+    r.require_map(n[i], p, {"min", "max", "texture", "pattern", "motion"});
     if (!n[i]["min"] || !n[i]["max"]) r.fail(n[i], p, "needs 'min' and 'max'");
     Box b;
     b.min = r.vec<3>(n[i]["min"], p + ".min");
     b.max = r.vec<3>(n[i]["max"], p + ".max");
     if (n[i]["texture"]) b.texture = r.texture(n[i]["texture"], p + ".texture");
     if (n[i]["pattern"]) b.pattern = r.scalar<int>(n[i]["pattern"], p + ".pattern", "an integer");
+    if (n[i]["motion"]) parse_box_motion(r, n[i]["motion"], p + ".motion", b);
     s.boxes.push_back(b);
   }
 }
@@ -341,6 +362,26 @@ void validate_sensor_effects(const Scene& s, const LineOf& line, const std::stri
     bad("sensors.imu.gyro_scale_sigma", "scale and misalignment sigmas must be >= 0");
 }
 
+void validate_faults(const Scene& s, const LineOf& line, const std::string& file) {
+  auto bad = [&](const std::string& path, const std::string& why) { throw InputError(file, line(path), path + ": " + why); };
+  const FaultOptions& f = s.faults;
+  auto prob = [&](double p, const char* key) {
+    if (!(p >= 0.0 && p <= 1.0)) bad(std::string("faults.") + key, "must be in [0, 1]");
+  };
+  prob(f.frame_drop_prob, "frame_drop_prob");
+  prob(f.depth_drop_prob, "depth_drop_prob");
+  if (!(f.drop_burst_duration >= 0.0)) bad("faults.drop_burst_duration", "must be >= 0");
+  if (!(f.imu_gap_duration >= 0.0)) bad("faults.imu_gap_duration", "must be >= 0");
+  if (!(std::abs(f.depth_scale_error) < 0.5)) bad("faults.depth_scale_error", "must be within (-0.5, 0.5)");
+  // Larger jitter than half a frame period would reorder the frames.
+  if (!(f.timestamp_jitter >= 0.0 && f.timestamp_jitter < 0.5 / s.sensors.camera.rate_hz))
+    bad("faults.timestamp_jitter", "must be in [0, half a frame period)");
+  if (!(f.spin_rate_deg > 0.0 && f.spin_rate_deg <= 2000.0)) bad("faults.spin_rate_deg", "must be in (0, 2000] deg/s");
+  if (!(std::abs(f.spin_angle_deg) <= 3600.0)) bad("faults.spin_angle_deg", "must be within +-3600 degrees");
+  for (double t : {f.drop_burst_start, f.imu_gap_start, f.spin_start})
+    if (!std::isfinite(t)) bad("faults", "start times must be finite");
+}
+
 void validate_solids(const Scene& s, const LineOf& line, const std::string& file) {
   auto bad = [&](const std::string& path, const std::string& why) { throw InputError(file, line(path), path + ": " + why); };
   for (std::size_t i = 0; i < s.walls.size(); ++i)
@@ -389,6 +430,7 @@ void validate_waypoints(const Scene& s, const LineOf& line, const std::string& f
 void validate_with_lines(const Scene& s, const LineOf& line, const std::string& file) {
   validate_numbers(s, line, file);
   validate_sensor_effects(s, line, file);
+  validate_faults(s, line, file);
   validate_solids(s, line, file);
   validate_waypoints(s, line, file);
 }
@@ -408,7 +450,7 @@ Scene parse_scene(const std::string& yaml_text, const std::string& file, const s
     throw InputError(file, e.mark.line + 1, std::string("invalid YAML: ") + e.msg);
   }
   r.require_map(root, "", {"name", "seed", "floor_z", "ceiling_z", "walls", "boxes",
-                                      "cylinders", "trajectory", "sensors"});
+                                      "cylinders", "trajectory", "sensors", "faults"});
   Scene s;
   s.file = file;
   s.yaml_text = yaml_text;
@@ -421,6 +463,7 @@ Scene parse_scene(const std::string& yaml_text, const std::string& file, const s
   if (root["boxes"]) parse_boxes(r, root["boxes"], s);
   if (root["cylinders"]) parse_cylinders(r, root["cylinders"], s);
   s.sensors = parse_sensors(r, root["sensors"], sensors_preset);
+  if (root["faults"]) s.faults = parse_faults(r, root["faults"]);
   if (!root["trajectory"]) r.fail(root, "trajectory", "missing");
   parse_trajectory(r, root["trajectory"], s);
   validate_with_lines(s, [&r](const std::string& p) { return r.line_of(p); }, file);

@@ -134,6 +134,14 @@ void add_walking(const PathSample& ps, double tm, double e, std::normal_distribu
   ypr += e * 0.1 * kDeg * Vec3(n01(rng), n01(rng), n01(rng));
 }
 
+/// faults.spin: a yaw turn by spin_angle_deg with the raised-cosine rate A/D (1 − cos 2πu),
+/// u = (τ − start)/D, whose peak is 2A/D = spin_rate_deg; its integral is the offset.
+double spin_yaw(const FaultOptions& f, double tau) {
+  if (f.spin_start < 0.0) return 0.0;
+  const double D = f.spin_duration(), u = std::clamp((tau - f.spin_start) / D, 0.0, 1.0);
+  return f.spin_angle_deg * kDeg * (u - std::sin(2.0 * std::numbers::pi * u) / (2.0 * std::numbers::pi));
+}
+
 }  // namespace
 
 Vec3 scene_start_position(const Scene& scene) { return scene.trajectory.waypoints.front(); }
@@ -153,6 +161,7 @@ Trajectory make_scene_trajectory(const Scene& scene, const Vec3& origin_shift, T
     const double e = ps.v / spec.speed;               // motion envelope: 0 at rest
     Vec3 p = ps.p - origin_shift;
     Vec3 a(ps.heading, spec.pitch_deg * kDeg, 0.0);
+    a(0) += spin_yaw(scene.faults, tau);
     a(0) += e * spec.look_around_deg * kDeg * std::sin(2.0 * std::numbers::pi * tm / spec.look_around_period);
     if (spec.kind == TrajectoryKind::kHandheld) {
       add_walking(ps, tm, e, n01, rng, p, a);

@@ -112,18 +112,52 @@ void Simulation::synthesize_imu() {
                                          c.gravity, stream_seed(scene_.seed, "imu"), imu_axes_);
   imu_ = std::move(imu.samples);
   states_ = std::move(imu.states);
+  remove_imu_gap();
+}
+
+void Simulation::remove_imu_gap() {
+  // faults.imu_gap: the readings (and their truth rows, which writer.cpp pairs by index) of the
+  // stretch are never delivered.
+  const FaultOptions& f = scene_.faults;
+  if (f.imu_gap_start < 0.0 || f.imu_gap_duration <= 0.0) return;
+  const Timestamp a = t_begin_ + seconds_to_ns(f.imu_gap_start), b = a + seconds_to_ns(f.imu_gap_duration);
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < imu_.size(); ++i) {
+    if (imu_[i].t >= a && imu_[i].t < b) continue;
+    imu_[out] = imu_[i];
+    states_[out] = states_[i];
+    ++out;
+  }
+  imu_.resize(out);
+  states_.resize(out);
 }
 
 void Simulation::make_frame_times() {
   const double period = 1.0 / scene_.sensors.camera.rate_hz;
   const Timestamp off = true_calib_.time_offset;
+  const FaultOptions& f = scene_.faults;
   depth_offset_ = (seconds_to_ns(scene_.sensors.depth.time_offset) / 1000) * 1000;
+  // The fault streams: one draw of each per nominal frame, dropped or not, so a frame's fate
+  // does not depend on the other faults.
+  std::mt19937_64 drop_rng(stream_seed(scene_.seed, "faults-frame-drop"));
+  std::mt19937_64 jitter_rng(stream_seed(scene_.seed, "faults-jitter"));
+  std::mt19937_64 depth_rng(stream_seed(scene_.seed, "faults-depth-drop"));
+  std::uniform_real_distribution<double> u01(0.0, 1.0), jitter(-f.timestamp_jitter, f.timestamp_jitter);
+  const Timestamp burst_a = t_begin_ + seconds_to_ns(f.drop_burst_start);
+  const Timestamp burst_b = burst_a + seconds_to_ns(f.drop_burst_duration);
   for (long k = 0;; ++k) {
-    const Timestamp capture = t_begin_ + kFirstFrameDelay + seconds_to_ns(k * period);
-    Timestamp stamp = capture - off;
-    stamp = (stamp / 1000) * 1000;  // whole microseconds: file names carry 6 decimals
-    if (stamp + off > t_end_ - kFirstFrameDelay / 2) break;
+    Timestamp capture = t_begin_ + kFirstFrameDelay + seconds_to_ns(k * period);
+    capture = ((capture - off) / 1000) * 1000 + off;  // stamps are whole microseconds: file names carry 6 decimals
+    if (capture > t_end_ - kFirstFrameDelay / 2) break;
+    const bool dropped = u01(drop_rng) < f.frame_drop_prob ||
+                         (f.drop_burst_start >= 0.0 && capture >= burst_a && capture < burst_b);
+    const double dt = f.timestamp_jitter > 0.0 ? jitter(jitter_rng) : 0.0;
+    const bool no_depth = u01(depth_rng) < f.depth_drop_prob;
+    if (dropped) continue;
+    const Timestamp stamp = ((capture - off + seconds_to_ns(dt)) / 1000) * 1000;
     frame_stamps_.push_back(stamp);
+    capture_times_.push_back(capture);
+    no_depth_.push_back(no_depth);
   }
 }
 

@@ -8,15 +8,22 @@ namespace pgdvio::sim {
 
 SimulatedSource::SimulatedSource(const Simulation& sim)
     : sim_(sim),
-      renderer_(sim.geometry(), sim.true_calibration().camera, sim.scene().sensors,
+      moving_(sim.geometry().has_movers() ? std::make_unique<SceneGeometry>(sim.geometry()) : nullptr),
+      renderer_(moving_ ? *moving_ : sim.geometry(), sim.true_calibration().camera, sim.scene().sensors,
                 stream_seed(sim.seed(), "render")) {}
 
 RgbdFrame SimulatedSource::render_frame(std::size_t k) const {
+  // A moving box is placed once per frame, at the colour exposure (within a frame the motion of
+  // a walking person, ~4 cm, is left out of the rolling-shutter and blur passes).
+  if (moving_) moving_->place_movers(ns_to_seconds(sim_.frame_capture_time(k) - sim_.t_begin()));
   RenderedFrame r = capture_frame(sim_, renderer_, k);
   RgbdFrame f;
   f.t = sim_.frame_stamp(k);
   f.color = std::move(r.color);
   f.depth = std::move(r.depth);
+  const FaultOptions& faults = sim_.scene().faults;
+  if (sim_.depth_dropped(k)) f.depth.setTo(0.0f);
+  else if (faults.depth_scale_error != 0.0) f.depth.convertTo(f.depth, CV_32FC1, 1.0 + faults.depth_scale_error);
   f.source = "simulated " + sim_.scene().name + " frame " + std::to_string(k);
   return f;
 }

@@ -64,12 +64,25 @@ class SceneGeometry {
   double floor_z() const { return floor_z_; }      ///< floor height in {G}, m
   double ceiling_z() const { return ceiling_z_; }  ///< ceiling height in {G}, m
 
+  /// Scene boxes with a `motion:` (dynamic objects) exist.
+  bool has_movers() const { return !movers_.empty(); }
+  /// Places the moving boxes where they are t seconds after the sequence's start (their faces
+  /// carry plane_id −1: no map surface).
+  void place_movers(double t);
+
   /// First intersection with t in (t_min, t_max) over all primitives (no acceleration).
   std::optional<Hit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                           double t_min = 1e-6, double t_max = 1e30) const;
 
  private:
   void add_rect(Rect r, const std::string& kind, int source);
+  /// The faces [first, last) of a moving box and their corners at its placement.
+  struct Mover {
+    std::size_t first = 0, last = 0;
+    Box box;
+    std::vector<Eigen::Vector3d> origins;
+  };
+  std::vector<Mover> movers_;
   std::vector<Rect> rects_;
   std::vector<Cyl> cyls_;
   std::vector<PlaneGt> planes_;

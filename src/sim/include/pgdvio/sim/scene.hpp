@@ -4,10 +4,12 @@
 // simulation's {G} is this frame shifted so that the camera starts at its origin (see
 // simulation.hpp), which keeps every plane away from the origin (closest-point planes).
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "pgdvio/sim/fault_options.hpp"
 #include "pgdvio/sim/sensor_options.hpp"
 
 namespace pgdvio::sim {
@@ -32,6 +34,16 @@ struct Box {
   Eigen::Vector3d max = Eigen::Vector3d::Zero();  ///< upper corner, m
   Texture texture = Texture::kWood;
   int pattern = -1;  ///< texture variant; equal values look identical (-1: unique)
+  /// A dynamic object (`motion:`): from min/max it moves at `velocity` during
+  /// [move_start, move_start + move_duration] (s since the sequence's start), then stays.
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< m/s
+  double move_start = 0.0;     ///< s
+  double move_duration = 0.0;  ///< s (0: static)
+  bool moves() const { return move_duration > 0.0 && velocity.norm() > 0.0; }
+  /// Displacement from the placement at t seconds since the sequence's start, m.
+  Eigen::Vector3d offset_at(double t) const {
+    return velocity * std::clamp(t - move_start, 0.0, move_duration);
+  }
 };
 
 /// Vertical solid cylinder standing on the floor.
@@ -73,6 +85,7 @@ struct Scene {
   std::vector<Cylinder> cylinders;
   TrajectorySpec trajectory;
   SensorOptions sensors;
+  FaultOptions faults;  ///< sensor faults to inject (all off by default)
 };
 
 /// Parses and validates a scene. `file` names the source in error messages.

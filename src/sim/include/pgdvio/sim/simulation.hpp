@@ -66,16 +66,20 @@ class Simulation {
   /// The IMU's true scale and axis errors (identity unless sensors.imu asks for them).
   const ImuAxisErrors& imu_axis_errors() const { return imu_axes_; }
 
+  /// Frames delivered (the frames faults.frame_drop_prob and the drop burst take are left out).
   std::size_t frame_count() const { return frame_stamps_.size(); }
   /// Camera-clock stamp of frame k (whole microseconds, as in file names).
   Timestamp frame_stamp(std::size_t k) const { return frame_stamps_[k]; }
-  /// IMU-clock (true) time at which frame k was exposed (row 0 of a rolling shutter).
-  Timestamp frame_capture_time(std::size_t k) const { return frame_stamps_[k] + true_calib_.time_offset; }
+  /// IMU-clock (true) time at which frame k was exposed (row 0 of a rolling shutter); the stamp
+  /// + the true time offset unless faults.timestamp_jitter moves the stamp.
+  Timestamp frame_capture_time(std::size_t k) const { return capture_times_[k]; }
+  /// Frame k comes without depth (faults.depth_drop_prob).
+  bool depth_dropped(std::size_t k) const { return no_depth_[k]; }
   /// Camera-clock stamp of frame k's depth image: the frame stamp + sensors.depth.time_offset
   /// (whole microseconds); equal to frame_stamp(k) when the offset is 0.
   Timestamp depth_stamp(std::size_t k) const { return frame_stamps_[k] + depth_offset_; }
   /// IMU-clock time at which frame k's depth was exposed (row 0).
-  Timestamp depth_capture_time(std::size_t k) const { return depth_stamp(k) + true_calib_.time_offset; }
+  Timestamp depth_capture_time(std::size_t k) const { return capture_times_[k] + depth_offset_; }
   /// True camera pose and motion at frame k.
   CameraMotion camera_at_frame(std::size_t k) const { return trajectory_.camera_at(frame_capture_time(k)); }
   /// True IMU state at any IMU-clock time (biases interpolated between samples).
@@ -87,6 +91,7 @@ class Simulation {
  private:
   void synthesize_imu();
   void make_frame_times();
+  void remove_imu_gap();
 
   Scene scene_;
   Eigen::Vector3d shift_;
@@ -96,7 +101,9 @@ class Simulation {
   std::vector<ImuSample> imu_;
   std::vector<ImuStateGt> states_;
   ImuAxisErrors imu_axes_;
-  std::vector<Timestamp> frame_stamps_;
+  std::vector<Timestamp> frame_stamps_;  ///< camera clock, as delivered (faults: drops, jitter)
+  std::vector<Timestamp> capture_times_; ///< IMU clock, true exposure of each delivered frame
+  std::vector<bool> no_depth_;           ///< delivered without depth (faults.depth_drop_prob)
   Timestamp depth_offset_ = 0;  ///< sensors.depth.time_offset in whole microseconds, ns
   Timestamp t_begin_ = 0, t_end_ = 0;
 };

@@ -28,12 +28,16 @@ class SimulatedSource final : public DatasetSource {
   std::optional<SensorEvent> next() override;
   long frame_count() const override { return static_cast<long>(sim_.frame_count()); }
 
-  /// Renders frame k of the simulation (noisy colour and depth).
+  /// Renders frame k of the simulation (noisy colour and depth), with the scene's faults:
+  /// moving boxes placed at the frame's time, depth dropped or scaled (faults.depth_*).
   RgbdFrame render_frame(std::size_t k) const;
   const Renderer& renderer() const { return renderer_; }
 
  private:
   const Simulation& sim_;
+  /// A copy of the geometry whose moving boxes render_frame() places per frame (scenes with
+  /// dynamic objects only; the renderer reads it by reference).
+  std::unique_ptr<SceneGeometry> moving_;
   Renderer renderer_;
   std::size_t next_imu_ = 0, next_frame_ = 0;
 };
