@@ -195,6 +195,24 @@ nlohmann::json health_json(const HealthStats& h, const EstimatorStats& s, const 
           {"point_noise", {{"pixel_sigma_px", noise.pixel_sigma}, {"depth_sigma_scale", noise.depth_scale}}}};
 }
 
+/// summary.json `health` additions (docs/robustness.md): where tracking was lost and restarted,
+/// and the stretches in which the covariance or χ² checks found the filter degraded.
+void add_recovery_health(nlohmann::json& health, const Estimator& est) {
+  const HealthStats& h = est.health();
+  const HealthMonitor& m = est.health_monitor();
+  nlohmann::json lost = nlohmann::json::array();
+  for (const auto& [from, to] : h.lost_intervals) lost.push_back({from, to});
+  nlohmann::json deg = nlohmann::json::array();
+  for (const HealthRecord& r : m.records())
+    deg.push_back({{"kind", r.kind}, {"t_begin", r.t_begin}, {"t_end", r.t_end}, {"worst", r.worst}});
+  health["lost_intervals"] = lost;
+  health["reinitializations"] = h.reinitializations;
+  health["frames_dead_reckoned"] = h.frames_dead_reckoned;
+  health["degradations"] = deg;
+  health["degradations_not_listed"] = m.records_dropped();
+  health["covariance_checks"] = {{"count", m.covariance_checks()}, {"cpu_ms_total", m.covariance_check_ms()}};
+}
+
 nlohmann::json calibration_json(const State& st, const SensorCalibration& c0) {
   const Eigen::Quaterniond q(st.R_ItoC()), q0(c0.R_ItoC);
   const double rot_change_deg = log_so3(st.R_ItoC() * c0.R_ItoC.transpose()).norm() * 180.0 / M_PI;
@@ -352,6 +370,7 @@ int run(const RunArgs& args) {
       {"health", health_json(est.health(), s, est.point_noise())},
       {"calibration_estimate", calibration_json(*est.state(), source->calibration())},
   };
+  add_recovery_health(summary["health"], est);
   if (const DriftLog* drift = est.drift_log()) {
     summary["drift"] = drift_json(*drift);
     summary["landmarks"]["planes_merged"] = s.planes_merged;

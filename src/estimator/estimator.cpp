@@ -2,8 +2,10 @@
 
 #include "pgdvio/estimator/dynamic_initializer.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "pgdvio/core/assert.hpp"
 #include "pgdvio/points/point_projection.hpp"
@@ -36,7 +38,8 @@ Estimator::Estimator(const EstimatorOptions& options, const SensorCalibration& c
       logger_(logger ? logger : &null_logger_),
       propagator_(calib.imu, calib.gravity),
       tracker_(std::make_unique<PointTracker>(calib.camera, options.tracker)),
-      updater_(nullptr) {
+      updater_(nullptr),
+      monitor_(options.health) {
   PGDVIO_ASSERT(options_.max_clones >= 2);
   options_.points.triangulation.use_depth = options_.use_depth();
   if (!options_.use_depth()) options_.state.first_estimate_jacobians = options_.mono_first_estimate_jacobians;
@@ -85,8 +88,10 @@ void Estimator::on_imu(const ImuSample& s) {
   propagator_.feed(s);
   // Before initialization the initializer needs its window; after, propagation needs only the
   // readings from the current state on.
-  const Timestamp keep_from = state_ ? state_->imu().t
-                                     : s.t - seconds_to_ns(options_.init.window + 0.5);
+  Timestamp keep_from = state_ ? state_->imu().t
+                               : s.t - seconds_to_ns(options_.init.window + 0.5);
+  // While re-initializing, the dead-reckoned pose is carried on from the last good state.
+  if (!state_ && lost_ && last_good_) keep_from = std::min(keep_from, last_good_->t);
   propagator_.discard_before(keep_from);
 }
 
@@ -134,11 +139,18 @@ bool Estimator::try_initialize(const RgbdFrame& frame, const FrameObservations& 
     return false;
   }
   state_ = std::make_unique<State>(options_.state, calib_);
+  if (lost_) anchor_reinitialization(a.init->x);
   state_->set_imu(a.init->x);
   state_->set_imu_covariance(a.init->P);
   init_frames_.clear();
-  logger_->log(LogLevel::kInfo, std::string("initialized (") + how + ") at t = " +
+  logger_->log(LogLevel::kInfo, std::string(lost_ ? "re-initialized (" : "initialized (") + how + ") at t = " +
                                     std::to_string(ns_to_seconds(frame.t)) + " s");
+  if (lost_) {
+    lost_ = false;
+    ++health_.reinitializations;
+    health_.lost_intervals.back().second = ns_to_seconds(frame.t);
+    monitor_.reset(frame.t);
+  }
   return true;
 }
 
@@ -161,6 +173,11 @@ std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   tm.cpu_detection = obs.stats.detection_ms;
   tm.cpu_depth = obs.stats.depth_ms;
   if (!state_ && !try_initialize(frame, obs)) {
+    if (lost_) {
+      std::optional<PoseEstimate> p = dead_reckoned_pose(frame.t);
+      if (p) ++stats_.frames_processed;
+      return p;
+    }
     ++stats_.frames_before_init;
     return std::nullopt;
   }
@@ -192,11 +209,84 @@ std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   marginalize();
   tm.marginalization = ms_since(t0);
   tm.cpu_marginalization = thread_cpu_ms() - c0;
+  // Health (health_monitor.hpp): a broken covariance or state cannot go on; a long stretch
+  // without any visual update means the filter no longer follows the camera. Either way the
+  // frame still gets a pose, and the filter starts over.
+  const bool covariance_ok = monitor_.on_frame(frame.t, state_->covariance(), s.chi2_accepted, s.chi2_rejected);
+  std::optional<PoseEstimate> pose = pose_at(frame.t);
+  const bool finite = pose->p_IinG.allFinite() && pose->R_GtoI.allFinite() && state_->imu().v_IinG.allFinite();
+  if (!covariance_ok || !finite) {
+    declare_lost(frame.t, finite ? "the covariance is no longer positive definite" : "the state is not finite");
+    pose = dead_reckoned_pose(frame.t);
+  } else {
+    last_good_ = state_->imu();
+    const double blind = ns_to_seconds(frame.t - last_visual_update_);
+    if (blind > options_.health.lost_after)
+      declare_lost(frame.t, "no visual update for " + std::to_string(blind).substr(0, 4) + " s");
+  }
   tm.total = ms_since(t_start);
   tm.cpu_total = thread_cpu_ms() - cpu_start;
   timings_.add(tm);
   ++stats_.frames_processed;
-  return pose_at(frame.t);
+  return pose;
+}
+
+void Estimator::declare_lost(Timestamp t, const std::string& why) {
+  warn("tracking_lost", "tracking lost at t = " + std::to_string(ns_to_seconds(t)) + " s (" + why +
+                            "): re-initializing");
+  health_.lost_intervals.emplace_back(ns_to_seconds(t), -1.0);
+  state_.reset();
+  lost_ = true;
+  reset_stages();
+  init_frames_.clear();
+  last_init_reason_.clear();
+  last_visual_update_ = -1;
+  imu_only_ = imu_only_warned_ = false;
+}
+
+void Estimator::reset_stages() {
+  tracker_ = std::make_unique<PointTracker>(calib_.camera, options_.tracker);
+  updater_ = std::make_unique<PointUpdater>(options_.points);
+  if (plane_updater_) plane_updater_ = std::make_unique<PlaneUpdater>(options_.planes);
+  if (drift_) drift_ = std::make_unique<DriftStage>(options_.drift, make_drift_detector(options_));
+}
+
+std::optional<PoseEstimate> Estimator::dead_reckoned_pose(Timestamp t_cam) {
+  if (!last_good_) return std::nullopt;
+  const Timestamp t_imu = t_cam + calib_.time_offset;
+  if (t_imu > last_good_->t) {
+    const auto x = propagator_.predict(*last_good_, t_imu);
+    if (x && x->p_IinG.allFinite() && x->R_GtoI.allFinite() && x->v_IinG.allFinite()) last_good_ = *x;
+  }
+  ++health_.frames_dead_reckoned;
+  PoseEstimate p;
+  p.t = t_cam;
+  p.R_GtoI = last_good_->R_GtoI;
+  p.p_IinG = last_good_->p_IinG;
+  p.v_IinG = last_good_->v_IinG;
+  const CameraPose cp = camera_pose(p.R_GtoI, p.p_IinG, calib_.R_ItoC, calib_.p_IinC);
+  p.R_GtoC = cp.R_GtoC;
+  p.p_CinG = cp.p_CinG;
+  return p;
+}
+
+void Estimator::anchor_reinitialization(ImuState& x) const {
+  if (!last_good_) return;
+  ImuState old = *last_good_;
+  if (x.t > old.t)
+    if (const auto at = propagator_.predict(old, x.t)) old = *at;
+  // Yaw (and position) are the gauge of a VIO: the initializer fixes them at 0, the lost filter
+  // had them. Measure yaw on the body axis that lies flattest in the old attitude.
+  const Mat3 R_old = old.R_GtoI.transpose(), R_new = x.R_GtoI.transpose();  // {I} -> {G}
+  int axis = 0;
+  for (int c = 1; c < 3; ++c)
+    if (R_old.col(c).head<2>().norm() > R_old.col(axis).head<2>().norm()) axis = c;
+  const double yaw_old = std::atan2(R_old(1, axis), R_old(0, axis));
+  const double yaw_new = std::atan2(R_new(1, axis), R_new(0, axis));
+  const Mat3 Rz = Eigen::AngleAxisd(yaw_old - yaw_new, Vec3::UnitZ()).toRotationMatrix();  // {G_new} -> {G}
+  x.R_GtoI = x.R_GtoI * Rz.transpose();
+  x.v_IinG = Rz * x.v_IinG;
+  x.p_IinG = old.p_IinG;
 }
 
 FrameMotion Estimator::frame_motion(Timestamp t_cam) const {

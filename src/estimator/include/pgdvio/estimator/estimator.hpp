@@ -74,6 +74,11 @@ struct HealthStats {
   double imu_only_total_s = 0.0;       ///< frame intervals ending without a visual update, s
   TimingHistogram chi2_accepted;       ///< χ²/dof of point measurements that passed the gate
   TimingHistogram chi2_rejected;       ///< χ²/dof of those the gate rejected
+  /// Stretches in which tracking was lost: from the frame that found it lost to the first frame
+  /// of the re-initialized filter (camera clock, s; end −1 if it never came back).
+  std::vector<std::pair<double, double>> lost_intervals;
+  long reinitializations = 0;          ///< filter restarts after a loss
+  long frames_dead_reckoned = 0;       ///< poses emitted from the IMU alone while re-initializing
 };
 
 /// The point noise in use (pgdvio/points/noise_estimator.hpp).
@@ -107,6 +112,8 @@ class Estimator {
   std::optional<ImuState> fast_pose() const;
   const EstimatorStats& stats() const { return stats_; }
   const HealthStats& health() const { return health_; }
+  /// The covariance and χ² checks' degradation records (summary.json `health.degradations`).
+  const HealthMonitor& health_monitor() const { return monitor_; }
   /// The point noise in use now (nominal × the scale measured online).
   PointNoise point_noise() const;
   /// Per-stage time statistics over the processed frames (fixed size, not one record per frame).
@@ -130,6 +137,16 @@ class Estimator {
   /// Visual-update bookkeeping of one processed frame (after the point and plane updates).
   void record_health(Timestamp t, const PointUpdateStats& points, long plane_updates);
   PoseEstimate pose_at(Timestamp t_cam) const;
+  /// Tracking is lost (broken covariance, non-finite state, no visual update for
+  /// health.lost_after): drop the state and start over, dead-reckoning meanwhile.
+  void declare_lost(Timestamp t, const std::string& why);
+  /// A pose for a frame while re-initializing: the last good state carried on by the IMU.
+  std::optional<PoseEstimate> dead_reckoned_pose(Timestamp t_cam);
+  /// Places a fresh initialization where the lost filter was (position and yaw; gravity,
+  /// velocity and biases are the initializer's): poses continue without a jump.
+  void anchor_reinitialization(ImuState& x) const;
+  /// New front end and updaters (their tracks and landmark ids belong to the dropped state).
+  void reset_stages();
   void warn(const std::string& kind, const std::string& message);
 
   EstimatorOptions options_;
@@ -153,6 +170,9 @@ class Estimator {
   bool imu_only_ = false;              // inside an IMU-only stretch
   bool imu_only_warned_ = false;       // the stretch was reported
   TimingStats timings_;
+  HealthMonitor monitor_;
+  std::optional<ImuState> last_good_;  // IMU state of the last healthy frame
+  bool lost_ = false;                  // re-initializing after a loss
 };
 
 }  // namespace pgdvio

@@ -4,6 +4,7 @@
 
 #include "pgdvio/estimator/drift_stage.hpp"
 #include "pgdvio/estimator/dynamic_initializer.hpp"
+#include "pgdvio/estimator/health_monitor.hpp"
 #include "pgdvio/imu/static_initializer.hpp"
 #include "pgdvio/planes/plane_extractor.hpp"
 #include "pgdvio/planes/plane_updater.hpp"
@@ -28,6 +29,7 @@ struct EstimatorOptions {
   PlaneExtractorOptions plane_extractor;  ///< AHC planes from the depth image (planes mode)
   PlaneUpdaterOptions planes;      ///< plane landmarks: association, updates, marginalization
   DriftSuppressionOptions drift;   ///< graph-based drift suppression (full mode, Sec. III-F)
+  HealthOptions health;            ///< the filter's self-checks and when tracking counts as lost
   /// state.first_estimate_jacobians in mono mode. Without depth the scale of the map is itself
   /// nearly unobservable while the velocity is constant (a robot driving straight); the first
   /// estimates then disagree in scale with the current ones, and their Jacobians feed the filter
@@ -56,6 +58,7 @@ struct EstimatorOptions {
     v.section("plane_extractor", plane_extractor);
     v.section("planes", planes);
     v.section("drift", drift);
+    v.section("health", health);
     v("mono_first_estimate_jacobians", mono_first_estimate_jacobians,
       "first-estimate Jacobians in mono mode (state.first_estimate_jacobians applies otherwise)");
   }
