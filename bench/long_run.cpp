@@ -6,10 +6,11 @@
 //
 //   bench_long_run [--minutes M] [--width W --height H] [--scene FILE] [--csv FILE]
 //
+// Times are the thread's CPU time (the machine is shared; wall time would measure the load).
 // Defaults: 30 minutes of the corridor-loop scene driven in loops, 320x240. The simulator's IMU
 // stream is synthesized for the whole sequence up front (Simulation), before the first frame, so
 // it counts in the first minute's peak and not in the growth after it.
-#include <sys/resource.h>
+#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -25,6 +26,13 @@
 #include "pgdvio/sim/source.hpp"
 
 namespace {
+
+/// CPU time of this thread, ms: per-frame cost that load from other processes does not inflate.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 /// A field of /proc/self/status in kB (VmRSS: now, VmHWM: peak), 0 if unavailable.
 long proc_status_kb(const char* field) {
@@ -72,7 +80,6 @@ struct Minute {
 
 int main(int argc, char** argv) {
   using namespace pgdvio;
-  using clock = std::chrono::steady_clock;
   const Args args = parse(argc, argv);
   sim::Scene scene = sim::load_scene(args.scene);
   sim::SimulationOverrides o;
@@ -91,17 +98,17 @@ int main(int argc, char** argv) {
   std::printf("%s, %d loops, %.0f s, %zu frames at %dx%d; peak RSS after setup %.1f MB\n", scene.name.c_str(),
               scene.trajectory.loops, o.duration, simulation.frame_count(), args.width, args.height,
               proc_status_kb("VmHWM:") / 1024.0);
-  std::printf("%6s %7s %12s %12s %12s %9s %9s\n", "minute", "frames", "est ms/frame", "est max ms", "render ms",
+  std::printf("%6s %7s %12s %12s %12s %9s %9s\n", "minute", "frames", "est cpu ms", "max ms", "render ms",
               "RSS MB", "peak MB");
   std::vector<Minute> minutes;
   Minute cur;
   const Timestamp t0 = simulation.t_begin();
   long poses = 0;
   while (true) {
-    const auto r0 = clock::now();
+    const double r0 = thread_cpu_ms();
     auto e = source.next();
     if (!e) break;
-    const double render = std::chrono::duration<double, std::milli>(clock::now() - r0).count();
+    const double render = thread_cpu_ms() - r0;
     const bool frame = std::holds_alternative<RgbdFrame>(*e);
     const Timestamp t = frame ? std::get<RgbdFrame>(*e).t : std::get<ImuSample>(*e).t;
     const int m = static_cast<int>(ns_to_seconds(t - t0) / 60.0);
@@ -119,9 +126,9 @@ int main(int argc, char** argv) {
     }
     // A frame is processed when the IMU covers it, inside a later process() call: every call's
     // time counts, per pose that came out.
-    const auto e0 = clock::now();
+    const double e0 = thread_cpu_ms();
     const long out = static_cast<long>(est.process(*e).size());
-    const double ms = std::chrono::duration<double, std::milli>(clock::now() - e0).count();
+    const double ms = thread_cpu_ms() - e0;
     poses += out;
     cur.frames += out;
     cur.est_ms += ms;

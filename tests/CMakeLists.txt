@@ -13,7 +13,7 @@ function(pgdvio_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir core imu state points planes drift estimator io sim eval report app)
+foreach(dir core imu state points planes drift estimator io sim eval report app robust_faults)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

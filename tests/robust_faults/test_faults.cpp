@@ -1,0 +1,161 @@
+// Faults the estimator survives (docs/robustness.md): each injected through the scene's
+// `faults:` section (or a moving box, or the calibration perturbation) into the office drive's
+// first 12 s at 320x240, compared with the clean run on seeds 1-3.
+#include "fault_runs.hpp"
+
+#include "pgdvio/sim/scene.hpp"
+
+namespace pgdvio {
+namespace {
+
+using testing::expect_survives;
+
+sim::Scene office() { return sim::load_scene(std::string(PGDVIO_SOURCE_DIR) + "/scenes/office.yaml"); }
+
+/// The office scene with one change.
+sim::Scene office_with(const std::function<void(sim::Scene&)>& change) {
+  sim::Scene s = office();
+  change(s);
+  sim::validate_scene(s);
+  return s;
+}
+
+// The drive starts at 3 s (after the still start) and passes x = 5 m around 8 s.
+
+TEST(Faults, RandomFrameDrops) {
+  expect_survives("10% frame drops", office(), office_with([](sim::Scene& s) { s.faults.frame_drop_prob = 0.1; }));
+}
+
+TEST(Faults, BurstOfFrameDrops) {
+  const auto runs = expect_survives("1 s burst of drops", office(), office_with([](sim::Scene& s) {
+    s.faults.drop_burst_start = 7.0;
+    s.faults.drop_burst_duration = 1.0;
+  }));
+  for (const auto& r : runs) EXPECT_GE(r.longest_pose_gap_s, 0.95);  // the burst happened
+}
+
+TEST(Faults, ImuGap) {
+  expect_survives("200 ms IMU gap", office(), office_with([](sim::Scene& s) {
+    s.faults.imu_gap_start = 7.0;
+    s.faults.imu_gap_duration = 0.2;
+  }));
+}
+
+TEST(Faults, FramesWithoutDepth) {
+  expect_survives("30% frames without depth", office(),
+                  office_with([](sim::Scene& s) { s.faults.depth_drop_prob = 0.3; }));
+}
+
+TEST(Faults, DepthScaleError) {
+  expect_survives("depth 3% too far", office(), office_with([](sim::Scene& s) { s.faults.depth_scale_error = 0.03; }));
+}
+
+TEST(Faults, TimestampJitter) {
+  expect_survives("2 ms stamp jitter", office(), office_with([](sim::Scene& s) { s.faults.timestamp_jitter = 0.002; }));
+}
+
+TEST(Faults, FastRotation) {
+  expect_survives("360 deg turn at 300 deg/s", office(), office_with([](sim::Scene& s) {
+    s.faults.spin_start = 6.0;
+    s.faults.spin_angle_deg = 360.0;
+    s.faults.spin_rate_deg = 300.0;
+  }));
+}
+
+TEST(Faults, InitialCalibrationOff) {
+  expect_survives("calibration off by 2 deg, 2 cm, 10 ms", office(), office_with([](sim::Scene& s) {
+    s.sensors.calibration.perturb_rotation_deg = 2.0;
+    s.sensors.calibration.perturb_translation = 0.02;
+    s.sensors.calibration.perturb_time_offset = 0.010;
+  }));
+}
+
+TEST(Faults, MovingPersonSizedBox) {
+  // 0.4 m x 0.5 m x 1.8 m, richly textured, walking across the camera's path at 1.2 m/s
+  // between 5.5 s and 8.5 s, 1-3 m ahead of it.
+  expect_survives("person-sized box crossing", office(), office_with([](sim::Scene& s) {
+    sim::Box b;
+    b.min = Eigen::Vector3d(6.4, 4.7, 0.0);
+    b.max = Eigen::Vector3d(6.8, 5.2, 1.8);
+    b.texture = sim::Texture::kNoise;
+    b.velocity = Eigen::Vector3d(0.0, -1.2, 0.0);
+    b.move_start = 5.5;
+    b.move_duration = 3.0;
+    s.boxes.push_back(b);
+  }));
+}
+
+}  // namespace
+}  // namespace pgdvio
+
+namespace pgdvio {
+namespace {
+
+/// A room whose east wall (x = 10) the camera drives up to and turns away from at 1.1 m, with
+/// the camera at 1.4 m: within about 2 m of that wall it fills the whole view (no floor, no
+/// ceiling, no other wall). `texture` is that wall's texture.
+sim::Scene wall_room(const std::string& texture) {
+  const std::string yaml = R"(
+name: plain-wall
+seed: 1
+ceiling_z: 2.8
+walls:
+  - {from: [0, 0], to: [10, 0], texture: brick}
+  - {from: [10, 0], to: [10, 8], texture: )" + texture + R"(}
+  - {from: [10, 8], to: [0, 8], texture: noise}
+  - {from: [0, 8], to: [0, 0], texture: poster}
+boxes:
+  - {min: [3.0, 6.5, 0.0], max: [4.0, 7.5, 0.8], texture: wood}
+  - {min: [6.0, 0.5, 0.0], max: [7.0, 1.5, 1.2], texture: noise}
+trajectory:
+  kind: wheeled
+  waypoints: [[5, 4], [8.9, 4], [8.9, 2.2], [3, 2.2]]
+  speed: 0.4
+  camera_height: 1.4
+  start_still: 3.0
+)";
+  return sim::parse_scene(yaml, "plain-wall (test)");
+}
+
+TEST(Faults, FacingAPlainWall) {
+  testing::FaultRunSetup setup;
+  setup.duration = 20.0;
+  const auto runs = expect_survives("3 s facing a plain wall", wall_room("noise"), wall_room("plain"), {1, 2, 3}, setup);
+  // The wall took the features away for at least 2.5 s.
+  for (const auto& r : runs) EXPECT_GE(r.health.imu_only_longest_s, 2.5);
+}
+
+// Tracking truly lost: 4 s without frames (more than health.lost_after = 3 s without a visual
+// update). The filter says so, re-initializes from the moving start (depth + IMU), and keeps
+// emitting poses: dead-reckoned ones while it re-initializes, then filtered ones again.
+TEST(Recovery, ReinitializesAfterFourSecondsWithoutFrames) {
+  const sim::Scene faulty = office_with([](sim::Scene& s) {
+    s.faults.drop_burst_start = 7.0;
+    s.faults.drop_burst_duration = 4.0;
+  });
+  testing::FaultRunSetup setup;
+  setup.duration = 14.0;
+  for (std::int64_t seed : {1, 2, 3}) {
+    const testing::FaultRun clean = testing::run_faulty(office(), seed, setup);
+    const testing::FaultRun r = testing::run_faulty(faulty, seed, setup);
+    std::printf("seed %ld: clean ATE %.4f m, after the loss %.4f m; %zu lost intervals, %ld re-initializations, "
+                "%ld dead-reckoned poses\n", static_cast<long>(seed), clean.ate, r.ate, r.health.lost_intervals.size(),
+                r.health.reinitializations, r.health.frames_dead_reckoned);
+    EXPECT_TRUE(r.all_finite);
+    ASSERT_GE(r.health.lost_intervals.size(), 1u);
+    EXPECT_EQ(r.health.reinitializations, static_cast<long>(r.health.lost_intervals.size()));
+    const auto& [from, to] = r.health.lost_intervals.front();
+    // Found lost at the first frame after the burst (the sequence starts at 1 s), back within 2 s.
+    EXPECT_NEAR(from, 1.0 + 11.0, 0.2);
+    EXPECT_GT(to, from);
+    EXPECT_LT(to - from, 2.0);
+    EXPECT_GT(r.health.frames_dead_reckoned, 0);
+    EXPECT_LT(r.last_pose_gap_s, 0.5);
+    EXPECT_GE(r.poses, r.frames_delivered - r.stats.frames_before_init - 10);
+    // The pose continues through the restart: it is anchored where the lost filter was.
+    EXPECT_LT(r.ate, 0.5);
+  }
+}
+
+}  // namespace
+}  // namespace pgdvio
