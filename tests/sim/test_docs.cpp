@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "pgdvio/sim/features.hpp"
+#include "pgdvio/sim/fault_options.hpp"
 #include "pgdvio/sim/scene.hpp"
 
 namespace pgdvio::sim {
@@ -32,7 +33,9 @@ TEST(Docs, SceneFormatDocumentsEveryKey) {
   KeyLister l;
   SensorOptions s;
   s.visit(l);
-  for (const char* k : {"name", "seed", "floor_z", "ceiling_z", "walls", "boxes", "cylinders", "trajectory",
+  FaultOptions faults;
+  faults.visit(l);
+  for (const char* k : {"faults", "motion", "velocity", "duration", "name", "seed", "floor_z", "ceiling_z", "walls", "boxes", "cylinders", "trajectory",
                         "sensors", "from", "to", "texture", "mirror", "pattern", "min", "max", "center", "radius",
                         "height", "kind", "waypoints", "speed", "camera_height", "start_still", "end_still", "loops",
                         "corner_radius", "max_yaw_rate", "max_accel", "look_around_deg", "look_around_period",
