@@ -12,7 +12,6 @@
 // it counts in the first minute's peak and not in the growth after it.
 #include <time.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -149,7 +148,14 @@ int main(int argc, char** argv) {
   }
   std::printf("poses %ld of %ld frames; warnings:", poses, est.stats().frames);
   for (const auto& [kind, n] : est.stats().warnings) std::printf(" %s %ld", kind.c_str(), n);
-  std::printf("\npeak RSS growth after minute 1: %.1f MB (%.1f -> %.1f MB)\n",
+  const HealthMonitor& hm = est.health_monitor();
+  const double frames = static_cast<double>(std::max(1L, est.stats().frames_processed));
+  std::printf("\nhealth: %ld covariance checks, %.3f ms CPU each, %.4f ms per frame (of %.2f ms per frame in all); "
+              "%zu degradation records, %zu lost intervals, %ld re-initializations\n",
+              hm.covariance_checks(), hm.covariance_check_ms() / std::max(1L, hm.covariance_checks()),
+              hm.covariance_check_ms() / frames, est.timings().cpu_total.mean(), hm.records().size(),
+              est.health().lost_intervals.size(), est.health().reinitializations);
+  std::printf("peak RSS growth after minute 1: %.1f MB (%.1f -> %.1f MB)\n",
               (last.hwm_kb - first.hwm_kb) / 1024.0, first.hwm_kb / 1024.0, last.hwm_kb / 1024.0);
   std::printf("per-frame time, first %zu min %.2f ms, last %zu min %.2f ms (ratio %.2f)\n", k, early, k, late,
               late / early);

@@ -212,7 +212,13 @@ std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   // Health (health_monitor.hpp): a broken covariance or state cannot go on; a long stretch
   // without any visual update means the filter no longer follows the camera. Either way the
   // frame still gets a pose, and the filter starts over.
-  const bool covariance_ok = monitor_.on_frame(frame.t, state_->covariance(), s.chi2_accepted, s.chi2_rejected);
+  monitor_.on_frame(frame.t, s.chi2_accepted, s.chi2_rejected);
+  bool covariance_ok = true;
+  if (monitor_.covariance_due()) {
+    // The newest clone is the IMU pose (Eq. 4): exactly dependent on it, so left out.
+    const Variable& newest = state_->clones().rbegin()->second.var;
+    covariance_ok = monitor_.check(frame.t, without_block(state_->covariance(), newest.offset, newest.size));
+  }
   std::optional<PoseEstimate> pose = pose_at(frame.t);
   const bool finite = pose->p_IinG.allFinite() && pose->R_GtoI.allFinite() && state_->imu().v_IinG.allFinite();
   if (!covariance_ok || !finite) {

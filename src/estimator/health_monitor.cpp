@@ -36,6 +36,16 @@ CovarianceCheck check_covariance(const MatX& P) {
   return c;
 }
 
+MatX without_block(const MatX& P, int offset, int size) {
+  const int n = static_cast<int>(P.rows()), tail = n - offset - size;
+  MatX out(n - size, n - size);
+  out.topLeftCorner(offset, offset) = P.topLeftCorner(offset, offset);
+  out.topRightCorner(offset, tail) = P.topRightCorner(offset, tail);
+  out.bottomLeftCorner(tail, offset) = P.bottomLeftCorner(tail, offset);
+  out.bottomRightCorner(tail, tail) = P.bottomRightCorner(tail, tail);
+  return out;
+}
+
 void HealthMonitor::mark(const std::string& kind, bool bad, double t, double value) {
   auto it = std::find_if(open_.begin(), open_.end(), [&](const auto& o) { return o.first == kind; });
   if (bad) {
@@ -56,7 +66,8 @@ void HealthMonitor::mark(const std::string& kind, bool bad, double t, double val
   }
 }
 
-bool HealthMonitor::check_p(double t, const MatX& P) {
+bool HealthMonitor::check(Timestamp t_ns, const MatX& P) {
+  const double t = ns_to_seconds(t_ns);
   const double c0 = thread_cpu_ms();
   const CovarianceCheck c = check_covariance(P);
   check_ms_ += thread_cpu_ms() - c0;
@@ -91,12 +102,10 @@ void HealthMonitor::check_chi2(double t, const std::vector<double>& accepted, co
   mark("gate_rejections", share > options_.max_rejected_share, t, share);
 }
 
-bool HealthMonitor::on_frame(Timestamp t_ns, const MatX& P, const std::vector<double>& chi2_accepted,
+void HealthMonitor::on_frame(Timestamp t, const std::vector<double>& chi2_accepted,
                              const std::vector<double>& chi2_rejected) {
-  const double t = ns_to_seconds(t_ns);
-  check_chi2(t, chi2_accepted, chi2_rejected);
-  const bool due = options_.check_every > 0 && frames_++ % options_.check_every == 0;
-  return !due || check_p(t, P);
+  ++frames_;
+  check_chi2(ns_to_seconds(t), chi2_accepted, chi2_rejected);
 }
 
 void HealthMonitor::reset(Timestamp t_ns) {

@@ -30,6 +30,7 @@ struct FaultRun {
   double longest_pose_gap_s = 0.0;  ///< longest time between consecutive poses, s
   EstimatorStats stats;
   HealthStats health;
+  std::vector<HealthRecord> degradations;  ///< the health monitor's records
 };
 
 /// Sequences are short and small (320x240) so that the suite stays fast.
@@ -80,6 +81,7 @@ inline FaultRun run_faulty(const sim::Scene& scene, std::int64_t seed, const Fau
   r.last_pose_gap_s = ns_to_seconds(simulation.frame_stamp(simulation.frame_count() - 1) - last_pose);
   r.stats = est.stats();
   r.health = est.health();
+  r.degradations = est.health_monitor().records();
   return r;
 }
 
@@ -101,10 +103,13 @@ inline std::vector<FaultRun> expect_survives(const char* name, const sim::Scene&
     const FaultRun c = run_faulty(clean, seed, setup);
     const FaultRun f = run_faulty(faulty, seed, setup);
     std::printf("%s seed %ld: clean ATE %.4f m (%ld poses), faulty ATE %.4f m (%ld poses of %ld frames, "
-                "%ld before init, %ld IMU gaps), longest IMU-only %.2f s, lost %zu, reinit %ld\n",
+                "%ld before init, %ld IMU gaps), longest IMU-only %.2f s, lost %zu, reinit %ld, degradations %zu/%zu:",
                 name, static_cast<long>(seed), c.ate, c.poses, f.ate, f.poses, f.frames_delivered,
                 f.stats.frames_before_init, f.stats.propagation_gaps, f.health.imu_only_longest_s,
-                f.health.lost_intervals.size(), f.health.reinitializations);
+                f.health.lost_intervals.size(), f.health.reinitializations, c.degradations.size(),
+                f.degradations.size());
+    for (const HealthRecord& d : f.degradations) std::printf(" %s %.2f-%.2f s", d.kind.c_str(), d.t_begin, d.t_end);
+    std::printf("\n");
     EXPECT_TRUE(f.all_finite) << name << " seed " << seed;
     // Poses continue to the end of the sequence.
     EXPECT_LT(f.last_pose_gap_s, 0.5) << name << " seed " << seed;

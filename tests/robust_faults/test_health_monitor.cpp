@@ -47,28 +47,39 @@ TEST(CovarianceCheck, FindsEachKindOfDamage) {
   EXPECT_NEAR(check_covariance(D).condition, 1.0, 1e-12);
 }
 
+TEST(CovarianceCheck, WithoutBlockLeavesTheRest) {
+  MatX P(4, 4);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) P(i, j) = 10 * i + j;
+  const MatX Q = without_block(P, 1, 2);
+  ASSERT_EQ(Q.rows(), 2);
+  EXPECT_EQ(Q(0, 0), 0);
+  EXPECT_EQ(Q(0, 1), 3);
+  EXPECT_EQ(Q(1, 0), 30);
+  EXPECT_EQ(Q(1, 1), 33);
+}
+
 TEST(HealthMonitor, OpensAndClosesAChi2RecordWithTimes) {
   HealthOptions o;
   o.chi2_window = 10;
   o.chi2_min_count = 20;
   HealthMonitor m(o);
-  const MatX P = spd(6);
   const std::vector<double> good(5, 1.0), bad(5, 6.0), none;
   Timestamp t = seconds_to_ns(1.0);
   const Timestamp dt = seconds_to_ns(0.1);
-  for (int k = 0; k < 20; ++k, t += dt) EXPECT_TRUE(m.on_frame(t, P, good, none));
+  for (int k = 0; k < 20; ++k, t += dt) m.on_frame(t, good, none);
   EXPECT_TRUE(m.records().empty());
-  for (int k = 0; k < 20; ++k, t += dt) m.on_frame(t, P, bad, none);
+  for (int k = 0; k < 20; ++k, t += dt) m.on_frame(t, bad, none);
   ASSERT_EQ(m.records().size(), 1u);
   EXPECT_EQ(m.records()[0].kind, "chi2_high");
   // The window mean passes 3 when 5 of its 10 frames are bad ((5·6 + 5·1)/10 = 3.5; 4 give 3.0).
   EXPECT_NEAR(m.records()[0].t_begin, 1.0 + 2.0 + 0.4, 1e-9);
   EXPECT_LT(m.records()[0].t_end, 0.0);  // still open
   EXPECT_NEAR(m.records()[0].worst, 6.0, 1e-9);
-  for (int k = 0; k < 20; ++k, t += dt) m.on_frame(t, P, good, none);
+  for (int k = 0; k < 20; ++k, t += dt) m.on_frame(t, good, none);
   EXPECT_GT(m.records()[0].t_end, m.records()[0].t_begin);
   // Rejections: all measurements gated.
-  for (int k = 0; k < 20; ++k, t += dt) m.on_frame(t, P, none, good);
+  for (int k = 0; k < 20; ++k, t += dt) m.on_frame(t, none, good);
   ASSERT_EQ(m.records().size(), 2u);
   EXPECT_EQ(m.records()[1].kind, "gate_rejections");
 }
@@ -78,10 +89,17 @@ TEST(HealthMonitor, ABrokenCovarianceStopsTheStateAndIsRecorded) {
   o.check_every = 5;
   HealthMonitor m(o);
   MatX P = spd(6);
-  EXPECT_TRUE(m.on_frame(seconds_to_ns(1.0), P, {}, {}));  // frame 0 is checked
+  m.on_frame(seconds_to_ns(1.0), {}, {});
+  ASSERT_TRUE(m.covariance_due());  // the first frame is checked
+  EXPECT_TRUE(m.check(seconds_to_ns(1.0), P));
   P(1, 1) = NAN;
-  for (int k = 1; k < 5; ++k) EXPECT_TRUE(m.on_frame(seconds_to_ns(1.0 + 0.1 * k), P, {}, {}));  // not due
-  EXPECT_FALSE(m.on_frame(seconds_to_ns(1.5), P, {}, {}));
+  for (int k = 1; k < 5; ++k) {
+    m.on_frame(seconds_to_ns(1.0 + 0.1 * k), {}, {});
+    EXPECT_FALSE(m.covariance_due());
+  }
+  m.on_frame(seconds_to_ns(1.5), {}, {});
+  ASSERT_TRUE(m.covariance_due());
+  EXPECT_FALSE(m.check(seconds_to_ns(1.5), P));
   ASSERT_EQ(m.records().size(), 1u);
   EXPECT_EQ(m.records()[0].kind, "covariance_nonfinite");
   EXPECT_NEAR(m.records()[0].t_begin, 1.5, 1e-9);

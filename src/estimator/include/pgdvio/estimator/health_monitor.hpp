@@ -61,15 +61,22 @@ struct CovarianceCheck {
 /// Checks P (assumed square).
 CovarianceCheck check_covariance(const MatX& P);
 
+/// P without rows and columns [offset, offset + size).
+MatX without_block(const MatX& P, int offset, int size);
+
 class HealthMonitor {
  public:
   explicit HealthMonitor(const HealthOptions& options = {}) : options_(options) {}
 
   /// One processed frame at camera time t: the χ²/dof of its accepted and rejected point
-  /// measurements; P is checked when `check_every` frames have passed. Returns false when the
-  /// covariance is broken (not finite, or not positive definite): the state cannot go on.
-  bool on_frame(Timestamp t, const MatX& P, const std::vector<double>& chi2_accepted,
-                const std::vector<double>& chi2_rejected);
+  /// measurements.
+  void on_frame(Timestamp t, const std::vector<double>& chi2_accepted, const std::vector<double>& chi2_rejected);
+  /// A covariance check is due on the frame on_frame() last saw (every `check_every` frames).
+  bool covariance_due() const { return options_.check_every > 0 && (frames_ - 1) % options_.check_every == 0; }
+  /// Checks P at camera time t. Returns false when it is broken (not finite, or not positive
+  /// definite): the state cannot go on. P must be free of exact dependencies the filter builds
+  /// on purpose (the newest clone equals the IMU pose: leave it out, without_block()).
+  bool check(Timestamp t, const MatX& P);
 
   /// Closes every open record at a re-initialization (the new state starts healthy).
   void reset(Timestamp t);
@@ -83,7 +90,6 @@ class HealthMonitor {
  private:
   /// Opens (bad) or closes (!bad) the stretch of `kind`.
   void mark(const std::string& kind, bool bad, double t, double value);
-  bool check_p(double t, const MatX& P);
   void check_chi2(double t, const std::vector<double>& accepted, const std::vector<double>& rejected);
 
   struct FrameChi2 {
