@@ -372,13 +372,14 @@ void validate_faults(const Scene& s, const LineOf& line, const std::string& file
   prob(f.depth_drop_prob, "depth_drop_prob");
   if (!(f.drop_burst_duration >= 0.0)) bad("faults.drop_burst_duration", "must be >= 0");
   if (!(f.imu_gap_duration >= 0.0)) bad("faults.imu_gap_duration", "must be >= 0");
+  if (!(f.blackout_duration >= 0.0)) bad("faults.blackout_duration", "must be >= 0");
   if (!(std::abs(f.depth_scale_error) < 0.5)) bad("faults.depth_scale_error", "must be within (-0.5, 0.5)");
   // Larger jitter than half a frame period would reorder the frames.
   if (!(f.timestamp_jitter >= 0.0 && f.timestamp_jitter < 0.5 / s.sensors.camera.rate_hz))
     bad("faults.timestamp_jitter", "must be in [0, half a frame period)");
   if (!(f.spin_rate_deg > 0.0 && f.spin_rate_deg <= 2000.0)) bad("faults.spin_rate_deg", "must be in (0, 2000] deg/s");
   if (!(std::abs(f.spin_angle_deg) <= 3600.0)) bad("faults.spin_angle_deg", "must be within +-3600 degrees");
-  for (double t : {f.drop_burst_start, f.imu_gap_start, f.spin_start})
+  for (double t : {f.drop_burst_start, f.imu_gap_start, f.blackout_start, f.spin_start})
     if (!std::isfinite(t)) bad("faults", "start times must be finite");
 }
 

@@ -22,7 +22,10 @@ RgbdFrame SimulatedSource::render_frame(std::size_t k) const {
   f.color = std::move(r.color);
   f.depth = std::move(r.depth);
   const FaultOptions& faults = sim_.scene().faults;
-  if (sim_.depth_dropped(k)) f.depth.setTo(0.0f);
+  if (faults.blacked_out(ns_to_seconds(sim_.frame_capture_time(k) - sim_.t_begin()))) {
+    f.color.setTo(cv::Scalar::all(0));
+    f.depth.setTo(0.0f);
+  } else if (sim_.depth_dropped(k)) f.depth.setTo(0.0f);
   else if (faults.depth_scale_error != 0.0) f.depth.convertTo(f.depth, CV_32FC1, 1.0 + faults.depth_scale_error);
   f.source = "simulated " + sim_.scene().name + " frame " + std::to_string(k);
   return f;

@@ -125,30 +125,35 @@ TEST(Faults, FacingAPlainWall) {
   for (const auto& r : runs) EXPECT_GE(r.health.imu_only_longest_s, 2.5);
 }
 
-// Tracking truly lost: 4 s without frames (more than health.lost_after = 3 s without a visual
-// update). The filter says so, re-initializes from the moving start (depth + IMU), and keeps
-// emitting poses: dead-reckoned ones while it re-initializes, then filtered ones again.
-TEST(Recovery, ReinitializesAfterFourSecondsWithoutFrames) {
+// Tracking truly lost: the lens covered for 5 s (black frames without depth). After
+// health.lost_after = 3 s without a visual update the filter says so, dead-reckons the poses of
+// the black frames, and re-initializes from the moving start (depth + IMU) once the images are
+// back. (Frames that stop coming are no loss: the first frames after a 4 s burst of drops
+// update the filter through the tracks that ended, and it goes on.)
+TEST(Recovery, ReinitializesAfterTheLensWasCovered) {
   const sim::Scene faulty = office_with([](sim::Scene& s) {
-    s.faults.drop_burst_start = 7.0;
-    s.faults.drop_burst_duration = 4.0;
+    s.faults.blackout_start = 6.0;
+    s.faults.blackout_duration = 5.0;
   });
   testing::FaultRunSetup setup;
-  setup.duration = 14.0;
+  setup.duration = 15.0;
   for (std::int64_t seed : {1, 2, 3}) {
     const testing::FaultRun clean = testing::run_faulty(office(), seed, setup);
     const testing::FaultRun r = testing::run_faulty(faulty, seed, setup);
-    std::printf("seed %ld: clean ATE %.4f m, after the loss %.4f m; %zu lost intervals, %ld re-initializations, "
-                "%ld dead-reckoned poses\n", static_cast<long>(seed), clean.ate, r.ate, r.health.lost_intervals.size(),
-                r.health.reinitializations, r.health.frames_dead_reckoned);
+    std::printf("seed %ld: clean ATE %.4f m, lens covered %.4f m; %zu lost intervals", static_cast<long>(seed),
+                clean.ate, r.ate, r.health.lost_intervals.size());
+    for (const auto& [a, b] : r.health.lost_intervals) std::printf(" [%.2f, %.2f]", a, b);
+    std::printf(", %ld re-initializations, %ld dead-reckoned poses\n", r.health.reinitializations,
+                r.health.frames_dead_reckoned);
     EXPECT_TRUE(r.all_finite);
     ASSERT_GE(r.health.lost_intervals.size(), 1u);
     EXPECT_EQ(r.health.reinitializations, static_cast<long>(r.health.lost_intervals.size()));
     const auto& [from, to] = r.health.lost_intervals.front();
-    // Found lost at the first frame after the burst (the sequence starts at 1 s), back within 2 s.
-    EXPECT_NEAR(from, 1.0 + 11.0, 0.2);
-    EXPECT_GT(to, from);
-    EXPECT_LT(to - from, 2.0);
+    // Lost about 3 s into the blackout (the sequence starts at 1 s; the last update may come a
+    // frame or two into it), back within 2 s of its end.
+    EXPECT_NEAR(from, 1.0 + 6.0 + 3.0, 0.3);
+    EXPECT_GT(to, 1.0 + 11.0);
+    EXPECT_LT(to, 1.0 + 11.0 + 2.0);
     EXPECT_GT(r.health.frames_dead_reckoned, 0);
     EXPECT_LT(r.last_pose_gap_s, 0.5);
     EXPECT_GE(r.poses, r.frames_delivered - r.stats.frames_before_init - 10);

@@ -122,6 +122,21 @@ TEST(SimFaults, DepthDropsAndScale) {
   EXPECT_GT(compared, 100);
 }
 
+TEST(SimFaults, BlackoutDeliversEmptyFramesInItsWindow) {
+  const Simulation s = small("{blackout_start: 2.0, blackout_duration: 0.5}");
+  SimulatedSource src(s);
+  int black = 0;
+  for (std::size_t k = 40; k < 80; ++k) {
+    const double t = ns_to_seconds(s.frame_capture_time(k) - s.t_begin());
+    const RgbdFrame f = src.render_frame(k);
+    const bool in = t >= 2.0 && t < 2.5;
+    black += in;
+    EXPECT_EQ(cv::countNonZero(f.depth) == 0, in) << t;
+    EXPECT_EQ(cv::norm(f.color, cv::NORM_INF) == 0.0, in) << t;
+  }
+  EXPECT_EQ(black, 15);
+}
+
 TEST(SimFaults, AMovingBoxMovesAndIsNoMapPlane) {
   // The drive starts along y = 1.5 towards +x; a box crosses its view 3 m ahead.
   const std::string box = "  - {min: [5.0, 2.0, 0.0], max: [5.4, 2.5, 1.8], texture: noise, "

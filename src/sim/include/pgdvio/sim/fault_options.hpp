@@ -20,6 +20,8 @@ struct FaultOptions {
   double depth_drop_prob = 0.0;      ///< probability that a frame comes without depth (every pixel 0), 0..1
   double depth_scale_error = 0.0;    ///< relative error of every depth value: measured × (1 + this)
   double timestamp_jitter = 0.0;     ///< frame stamps are off by a uniform error in ±this, s (the exposure is on time)
+  double blackout_start = -1.0;      ///< start of a stretch of black frames without depth (lens covered), s (< 0: none)
+  double blackout_duration = 0.0;    ///< length of that stretch, s
   double spin_start = -1.0;          ///< start of a fast yaw turn added to the motion, s (< 0: none)
   double spin_angle_deg = 360.0;     ///< angle of that turn, degrees
   double spin_rate_deg = 300.0;      ///< its peak yaw rate, deg/s (the turn takes 2 · angle / rate)
@@ -33,6 +35,8 @@ struct FaultOptions {
     v("depth_drop_prob", depth_drop_prob, "probability that a frame comes without depth, 0..1");
     v("depth_scale_error", depth_scale_error, "relative scale error of the depth: measured x (1 + this)");
     v("timestamp_jitter", timestamp_jitter, "frame stamps off by a uniform error within +-this, s");
+    v("blackout_start", blackout_start, "start of a stretch of black frames without depth, s since the start (< 0: none)");
+    v("blackout_duration", blackout_duration, "length of the stretch of black frames, s");
     v("spin_start", spin_start, "start of a fast yaw turn added to the motion, s since the start (< 0: none)");
     v("spin_angle_deg", spin_angle_deg, "angle of the fast turn, degrees");
     v("spin_rate_deg", spin_rate_deg, "peak yaw rate of the fast turn, deg/s");
@@ -40,7 +44,10 @@ struct FaultOptions {
 
   /// Length of the fast turn, s: a raised-cosine rate profile peaking at spin_rate_deg.
   double spin_duration() const { return 2.0 * spin_angle_deg / spin_rate_deg; }
-  bool any_frame_drops() const { return frame_drop_prob > 0.0 || (drop_burst_start >= 0.0 && drop_burst_duration > 0.0); }
+  /// Frame exposed t seconds after the start falls in the blackout.
+  bool blacked_out(double t) const {
+    return blackout_start >= 0.0 && t >= blackout_start && t < blackout_start + blackout_duration;
+  }
 };
 
 }  // namespace pgdvio::sim
