@@ -127,6 +127,11 @@ bool Estimator::try_initialize(const RgbdFrame& frame, const FrameObservations& 
   InitAttempt a =
       try_static_init(propagator_.buffer(), t_imu, calib_.gravity, calib_.imu, options_.init);
   const char* how = "static";
+  if (a.init && lost_ && last_good_ && last_good_->v_IinG.norm() > options_.health.reinit_max_still_speed) {
+    a.init.reset();  // moving at constant velocity, not still: the moving start must do it
+    a.moving = true;
+    a.reason = "re-initializing while moving: waiting for depth matches";
+  }
   if (!a.init && a.moving && options_.dynamic_init && options_.use_depth()) {
     a = try_dynamic_init(init_frames_, propagator_.buffer(), calib_, options_.init, options_.init_dynamic);
     how = "moving start, depth + IMU";

@@ -25,6 +25,10 @@ struct HealthOptions {
   double max_rejected_share = 0.5;  ///< share of gate-rejected measurements above which the filter disagrees with its data
   double lost_after = 3.0;          ///< s without a visual update after which tracking counts as lost
   int max_records = 200;            ///< degradation records kept (later ones are only counted)
+  /// While re-initializing, a still IMU window counts as still only if the dead-reckoned speed
+  /// is below this, m/s: a constant-velocity drive reads like rest to the IMU, and a static start
+  /// there (v = 0) put the re-initialized office drive 0.25 m off (Recovery test, seed 1).
+  double reinit_max_still_speed = 0.1;
 
   template <class V>
   void visit(V& v) {
@@ -36,6 +40,7 @@ struct HealthOptions {
     v("max_chi2_per_dof", max_chi2_per_dof, "mean chi2/dof of accepted point measurements before a warning");
     v("max_rejected_share", max_rejected_share, "share of gate-rejected point measurements before a warning");
     v("lost_after", lost_after, "s without a visual update after which tracking is lost and re-initialized");
+    v("reinit_max_still_speed", reinit_max_still_speed, "dead-reckoned speed above which a re-initialization is not static, m/s");
     v("max_records", max_records, "degradation records kept in the summary (the rest are counted)");
   }
 };
