@@ -118,7 +118,7 @@ trajectory:
 }
 
 // NOT YET SURVIVED within 2x: the filter keeps running through the 2.6 s without features, but
-// the IMU-only stretch costs too much (seed 1: ATE 0.067 m against 0.012 m clean; see
+// the IMU-only stretch costs too much (median ATE 0.058 m against 0.014 m clean, 4.2x; see
 // docs/robustness.md). Disabled until the estimator bridges it; run it with
 // --gtest_also_run_disabled_tests.
 TEST(Faults, DISABLED_FacingAPlainWall) {
