@@ -280,9 +280,9 @@ void print_new_detections(const Estimator& est, std::size_t* shown, StderrLogger
 }
 
 /// timings.txt's row for the frame just processed (the newest of the poses one event released).
-FrameRecord frame_record(const Estimator& est, Timestamp t, long* observations_before) {
+FrameLogRecord frame_record(const Estimator& est, Timestamp t, long* observations_before) {
   const FrameTimings& tm = est.timings().last;
-  FrameRecord r{t, tm.total, tm.cpu_total, tm.tracking, tm.propagation, tm.update, tm.planes, tm.drift,
+  FrameLogRecord r{t, tm.total, tm.cpu_total, tm.tracking, tm.propagation, tm.update, tm.planes, tm.drift,
                 tm.marginalization, est.stats().observations - *observations_before,
                 static_cast<long>(est.state()->points().size()), static_cast<long>(est.state()->planes().size())};
   *observations_before = est.stats().observations;

@@ -34,7 +34,7 @@ FrameLogWriter::~FrameLogWriter() {
   if (f_) std::fclose(f_);
 }
 
-void FrameLogWriter::write(const FrameRecord& r) {
+void FrameLogWriter::write(const FrameLogRecord& r) {
   if (!ok_) return;
   // 4 decimals of a ms (0.1 µs) is below the clock's meaning and keeps the rows short.
   const std::string row =
@@ -50,13 +50,13 @@ void FrameLogWriter::finish() {
   if (!ok_ || !closed) throw InputError(file_.string(), 0, "failed writing the per-frame timing file");
 }
 
-std::vector<FrameRecord> read_frame_log(const std::filesystem::path& file) {
+std::vector<FrameLogRecord> read_frame_log(const std::filesystem::path& file) {
   const std::string path = file.string();
   TimedTextReader reader(path, kColumns, kColumns);
-  std::vector<FrameRecord> out;
+  std::vector<FrameLogRecord> out;
   while (reader.peek()) {
     const TextRow row = reader.pop();
-    FrameRecord r;
+    FrameLogRecord r;
     r.t = row.t;
     double* times[] = {&r.total_ms,  &r.cpu_total_ms, &r.tracking_ms, &r.propagation_ms,
                        &r.update_ms, &r.planes_ms,    &r.drift_ms,    &r.marginalization_ms};

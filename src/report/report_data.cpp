@@ -104,7 +104,7 @@ json error_json(const RunData& run, const ReportOptions& o) {
 
 json frames_json(const RunData& run, const ReportOptions& o, ReportStats& stats) {
   std::vector<double> total;
-  for (const FrameRecord& r : run.frames) total.push_back(r.total_ms);
+  for (const FrameLogRecord& r : run.frames) total.push_back(r.total_ms);
   const auto idx = min_max_indices(total, static_cast<std::size_t>(o.max_series_points));
   stats.frames_plotted = idx.size();
   json out = {{"t", json::array()}};
@@ -113,18 +113,18 @@ json frames_json(const RunData& run, const ReportOptions& o, ReportStats& stats)
     for (std::size_t i : idx) s.push_back(rounded(get(run.frames[i]), decimals));
     out[name] = std::move(s);
   };
-  series("t", [&](const FrameRecord& r) { return run_seconds(run, r.t); }, 3);
-  series("total", [](const FrameRecord& r) { return r.total_ms; }, 3);
-  series("cpu_total", [](const FrameRecord& r) { return r.cpu_total_ms; }, 3);
-  series("tracking", [](const FrameRecord& r) { return r.tracking_ms; }, 3);
-  series("propagation", [](const FrameRecord& r) { return r.propagation_ms; }, 3);
-  series("update", [](const FrameRecord& r) { return r.update_ms; }, 3);
-  series("planes", [](const FrameRecord& r) { return r.planes_ms; }, 3);
-  series("drift", [](const FrameRecord& r) { return r.drift_ms; }, 3);
-  series("marginalization", [](const FrameRecord& r) { return r.marginalization_ms; }, 3);
-  series("tracked_points", [](const FrameRecord& r) { return double(r.tracked_points); }, 0);
-  series("slam_points", [](const FrameRecord& r) { return double(r.slam_points); }, 0);
-  series("planes_in_state", [](const FrameRecord& r) { return double(r.planes_in_state); }, 0);
+  series("t", [&](const FrameLogRecord& r) { return run_seconds(run, r.t); }, 3);
+  series("total", [](const FrameLogRecord& r) { return r.total_ms; }, 3);
+  series("cpu_total", [](const FrameLogRecord& r) { return r.cpu_total_ms; }, 3);
+  series("tracking", [](const FrameLogRecord& r) { return r.tracking_ms; }, 3);
+  series("propagation", [](const FrameLogRecord& r) { return r.propagation_ms; }, 3);
+  series("update", [](const FrameLogRecord& r) { return r.update_ms; }, 3);
+  series("planes", [](const FrameLogRecord& r) { return r.planes_ms; }, 3);
+  series("drift", [](const FrameLogRecord& r) { return r.drift_ms; }, 3);
+  series("marginalization", [](const FrameLogRecord& r) { return r.marginalization_ms; }, 3);
+  series("tracked_points", [](const FrameLogRecord& r) { return double(r.tracked_points); }, 0);
+  series("slam_points", [](const FrameLogRecord& r) { return double(r.slam_points); }, 0);
+  series("planes_in_state", [](const FrameLogRecord& r) { return double(r.planes_in_state); }, 0);
   return out;
 }
 

@@ -20,7 +20,7 @@ struct RunData {
   Trajectory est;                        ///< trajectory.tum
   nlohmann::json summary;                ///< summary.json
   std::vector<EstimatedPlane> planes;    ///< planes.json (empty when absent)
-  std::vector<FrameRecord> frames;       ///< timings.txt (empty when absent)
+  std::vector<FrameLogRecord> frames;       ///< timings.txt (empty when absent)
   std::string config_yaml;               ///< config.yaml (empty when absent)
   std::optional<Trajectory> gt;
   std::vector<TruePlane> true_planes;    ///< planes_gt.json (empty when absent)

@@ -108,7 +108,7 @@ inline void write_summary(const SyntheticRun& r, double t0, double duration) {
 inline void write_timings(const SyntheticRun& r, const Trajectory& est) {
   FrameLogWriter log(r.dir / "timings.txt");
   for (std::size_t i = 0; i < est.size(); ++i) {
-    FrameRecord f;
+    FrameLogRecord f;
     f.t = est.stamps[i];
     f.tracking_ms = 3.0 + std::sin(0.1 * double(i));
     f.propagation_ms = 0.2;

@@ -53,8 +53,8 @@ TEST(Decimate, MinMaxKeepsSpikesAndSkipsGaps) {
 
 TEST(FrameLog, ReadsBackWhatWasWritten) {
   const ScratchDir dir;
-  FrameRecord a{seconds_to_ns(12.5), 9.25, 8.5, 3.0, 0.25, 1.5, 4.0, 0.125, 0.0625, 180, 25, 6};
-  FrameRecord b = a;
+  FrameLogRecord a{seconds_to_ns(12.5), 9.25, 8.5, 3.0, 0.25, 1.5, 4.0, 0.125, 0.0625, 180, 25, 6};
+  FrameLogRecord b = a;
   b.t += seconds_to_ns(1.0 / 30);
   b.tracked_points = 0;
   {

@@ -12,7 +12,7 @@
 namespace pgdvio {
 
 /// One processed frame. Times are wall-clock ms of the stages of Estimator::process_frame.
-struct FrameRecord {
+struct FrameLogRecord {
   Timestamp t = 0;               ///< frame time, camera clock (the stamp in trajectory.tum), ns
   double total_ms = 0.0;         ///< the whole frame
   double cpu_total_ms = 0.0;     ///< thread CPU time of the whole frame
@@ -36,7 +36,7 @@ class FrameLogWriter {
   FrameLogWriter& operator=(const FrameLogWriter&) = delete;
   ~FrameLogWriter();
 
-  void write(const FrameRecord& r);
+  void write(const FrameLogRecord& r);
   /// Closes the file; throws InputError if any write failed.
   void finish();
 
@@ -48,6 +48,6 @@ class FrameLogWriter {
 
 /// Reads timings.txt. Throws InputError (file:line) on a missing file, a row without the header's
 /// column count or a stamp that does not increase.
-std::vector<FrameRecord> read_frame_log(const std::filesystem::path& file);
+std::vector<FrameLogRecord> read_frame_log(const std::filesystem::path& file);
 
 }  // namespace pgdvio
