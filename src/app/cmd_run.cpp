@@ -309,9 +309,11 @@ void add_input_report(const InputReport& r, nlohmann::json& summary, StderrLogge
                                             r.imu_rate_measured, r.imu_rate_configured));
 }
 
-/// Checks the mode and the options the command line cannot leave to the library's asserts.
-void validate(const RunArgs& args, EstimatorOptions& opts) {
+/// Checks the mode and the options the command line cannot leave to the library's asserts: first
+/// against the config file (naming the key and its line), then the library's own checks.
+void validate(const RunArgs& args, const Config& config, EstimatorOptions& opts) {
   if (!args.mode.empty()) opts.mode = args.mode;
+  check_estimator_options(opts, config);
   validate_estimator_options(opts);
   if (args.output_frame != "auto" && args.output_frame != "imu" && args.output_frame != "camera")
     throw InputError("--output-frame " + args.output_frame + ": expected imu or camera");
@@ -321,8 +323,7 @@ int run(const RunArgs& args) {
   const Config config = args.config.empty() ? Config{} : load_config(args.config);
   EstimatorOptions opts;
   load_estimator_options(config, opts);
-  validate(args, opts);
-  check_estimator_options(opts, config);
+  validate(args, config, opts);
   const DatasetKind kind = detect_dataset(args.dataset, config.dataset.format);
   // The ground truth's frame: VCU-RVI bags give the IMU (body) pose, the folders the camera's.
   const bool imu_frame = args.output_frame == "auto" ? kind == DatasetKind::kBag : args.output_frame == "imu";

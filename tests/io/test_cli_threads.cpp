@@ -23,11 +23,13 @@ std::string read_text(const std::string& p) {
 }
 
 /// summary.json without what measures time: wall time, real-time factor, stage timings, the
-/// drift stage's ms and --profile's table.
+/// drift stage's ms, the covariance checks' CPU time and --profile's table.
 nlohmann::json summary_without_timings(const std::string& run_dir) {
   nlohmann::json j = nlohmann::json::parse(read_text(run_dir + "/summary.json"));
   for (const char* k : {"wall_time_s", "real_time_factor", "timings_ms", "profile"}) j.erase(k);
   if (j.contains("drift")) j["drift"].erase("ms");
+  if (j.contains("health") && j["health"].contains("covariance_checks"))
+    j["health"]["covariance_checks"].erase("cpu_ms_total");
   return j;
 }
 

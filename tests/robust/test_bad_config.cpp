@@ -46,7 +46,7 @@ const ConfigCase kCases[] = {
     {"ImageSizeOutOfRange", "sensors:\n  camera:\n    width: 100000\n", "sensors.camera: image size outside"},
     {"DistortionOfTheOtherModel", "sensors:\n  camera:\n    k4: 0.1\n", "k4 belongs to the equidistant model"},
     {"DepthScaleZero", "dataset:\n  depth_scale: 0\n", "dataset.depth_scale: must be > 0"},
-    {"UnknownFormat", "dataset:\n  format: kitti\n", "dataset.format: expected auto, cid_sims, tum or bag"},
+    {"UnknownFormat", "dataset:\n  format: kitti\n", "dataset.format: expected auto, cid_sims, tum, bag, realsense or ros2"},
 };
 
 class BadConfig : public SequenceTest, public ::testing::WithParamInterface<ConfigCase> {};
