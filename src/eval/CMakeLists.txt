@@ -9,6 +9,7 @@ add_library(pgdvio_eval
   error_stats.cpp
   trajectory_eval.cpp
   trajectory_plot.cpp
+  plot_device.cpp
   plane_map_eval.cpp
 )
 target_include_directories(pgdvio_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -11,30 +11,10 @@
 #include <vector>
 
 #include "pgdvio/core/error.hpp"
+#include "pgdvio/eval/plot_device.hpp"
 
 namespace pgdvio {
 namespace {
-
-/// PLplot exits the process on an unknown device, so the device is checked before it is used.
-bool plplot_has_device(const std::string& name) {
-  int n = 128;
-  std::vector<const char*> menu(n), devs(n);
-  const char** pm = menu.data();
-  const char** pd = devs.data();
-  plgDevs(&pm, &pd, &n);
-  for (int i = 0; i < n; ++i) {
-    if (devs[i] && name == devs[i]) return true;
-  }
-  return false;
-}
-
-std::string device_for(const std::filesystem::path& file) {
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".png") return "pngcairo";
-  if (ext == ".svg") return "svg";
-  throw InputError(file.string(), 0, "plot file must end in .png or .svg");
-}
 
 /// Square, padded bounds of both trajectories, so the equal-scale top view fills its box.
 void square_bounds(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double& x0, double& x1, double& y0,
@@ -116,10 +96,7 @@ void error_over_time(const TrajectoryEvalResult& r) {
 }  // namespace
 
 void plot_trajectory_eval(const TrajectoryEvalResult& r, const std::filesystem::path& file) {
-  const std::string device = device_for(file);
-  if (!plplot_has_device(device)) {
-    throw InputError(file.string(), 0, "PLplot device '" + device + "' is not installed (plplot-driver-cairo)");
-  }
+  const std::string device = plplot_device(file);
   if (r.stamps.empty()) throw InputError(file.string(), 0, "nothing to plot");
   std::filesystem::path tmp = file;
   tmp += ".tmp" + std::to_string(static_cast<long>(::getpid())) + file.extension().string();

@@ -10,28 +10,10 @@
 #include <vector>
 
 #include "pgdvio/core/error.hpp"
+#include "pgdvio/eval/plot_device.hpp"
 
 namespace pgdvio::suite {
 namespace {
-
-/// PLplot exits the process on an unknown device, so the device is checked first.
-bool has_device(const std::string& name) {
-  int n = 128;
-  std::vector<const char*> menu(n), devs(n);
-  const char** pm = menu.data();
-  const char** pd = devs.data();
-  plgDevs(&pm, &pd, &n);
-  for (int i = 0; i < n; ++i)
-    if (devs[i] && name == devs[i]) return true;
-  return false;
-}
-
-std::string device_for(const std::filesystem::path& file) {
-  const std::string ext = file.extension().string();
-  if (ext == ".png") return "pngcairo";
-  if (ext == ".svg") return "svg";
-  throw InputError(file.string(), 0, "plot file must end in .png or .svg");
-}
 
 // Colour-blind-safe palette (Okabe-Ito), in cmap0 slots 2.. (0 background, 1 axes).
 constexpr int kPalette[][3] = {{0, 114, 178}, {230, 159, 0}, {0, 158, 115}, {204, 121, 167},
@@ -107,8 +89,7 @@ void draw(const Results& r) {
 }  // namespace
 
 void plot_ate(const Results& r, const std::filesystem::path& file) {
-  const std::string device = device_for(file);
-  if (!has_device(device)) throw InputError(file.string(), 0, "PLplot device '" + device + "' is not installed");
+  const std::string device = plplot_device(file);
   if (r.rows.empty() || r.columns.empty()) throw InputError(file.string(), 0, "nothing to plot");
   std::filesystem::path tmp = file;
   tmp += ".tmp" + std::to_string(static_cast<long>(::getpid())) + file.extension().string();
