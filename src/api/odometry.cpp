@@ -8,6 +8,7 @@
 #include <string>
 
 #include "pgdvio/core/error.hpp"
+#include "pgdvio/estimator/options_check.hpp"
 #include "pgdvio/io/options_yaml.hpp"
 
 namespace pgdvio {
@@ -32,11 +33,7 @@ YAML::Node estimator_section(const std::string& text) {
 
 }  // namespace
 
-void validate_estimator_options(const EstimatorOptions& o) {
-  if (o.mode != "points" && o.mode != "planes" && o.mode != "full" && o.mode != "mono")
-    throw InputError("mode " + o.mode + ": expected points, planes, full or mono");
-  if (o.max_clones < 2) throw InputError("estimator.max_clones must be at least 2");
-}
+void validate_estimator_options(const EstimatorOptions& o) { check_estimator_options(o); }
 
 EstimatorOptions make_estimator_options(const OdometryOptions& options) {
   EstimatorOptions opts;
@@ -87,7 +84,13 @@ RgbdFrame Odometry::checked(const RgbdFrame& frame) const {
   return out;
 }
 
-std::vector<PoseEstimate> Odometry::add_imu(const ImuSample& sample) { return estimator_->process(sample); }
+std::vector<PoseEstimate> Odometry::add_imu(const ImuSample& sample) {
+  // A NaN reading would spread through the state's covariance at the next propagation; `run`
+  // drops such samples with a counted warning (io's CheckedSource), the library refuses them.
+  if (!sample.gyro.allFinite() || !sample.accel.allFinite())
+    throw InputError("IMU sample at t = " + seconds_text(sample.t) + ": a reading is NaN or infinite");
+  return estimator_->process(sample);
+}
 
 std::vector<PoseEstimate> Odometry::add_frame(const RgbdFrame& frame) { return estimator_->process(checked(frame)); }
 

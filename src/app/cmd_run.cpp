@@ -309,12 +309,11 @@ void add_input_report(const InputReport& r, nlohmann::json& summary, StderrLogge
                                             r.imu_rate_measured, r.imu_rate_configured));
 }
 
-/// Checks the mode and the options the command line cannot leave to the library's asserts: first
-/// against the config file (naming the key and its line), then the library's own checks.
+/// Checks the mode and the options the command line cannot leave to the library's asserts, naming
+/// the config file's key and its line.
 void validate(const RunArgs& args, const Config& config, EstimatorOptions& opts) {
   if (!args.mode.empty()) opts.mode = args.mode;
   check_estimator_options(opts, config);
-  validate_estimator_options(opts);
   if (args.output_frame != "auto" && args.output_frame != "imu" && args.output_frame != "camera")
     throw InputError("--output-frame " + args.output_frame + ": expected imu or camera");
 }

@@ -4,6 +4,7 @@ add_library(pgdvio_estimator
   timing_stats.cpp
   drift_stage.cpp
   health_monitor.cpp
+  options_check.cpp
 )
 target_include_directories(pgdvio_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_estimator

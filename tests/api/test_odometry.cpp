@@ -3,6 +3,7 @@
 // bad images are InputErrors that leave the filter untouched, 16-bit depth is scaled.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "pgdvio/core/error.hpp"
@@ -136,6 +137,10 @@ TEST(Odometry, BadImagesAreInputErrorsAndChangeNothing) {
   for (const RgbdFrame* bad : {&small, &signed_depth, &no_depth, &float_colour})
     EXPECT_THROW(odo.add_frame(*bad), InputError);
   EXPECT_EQ(odo.stats().frames, 0);
+  ImuSample nan_gyro{.t = 1, .gyro = Eigen::Vector3d(0, std::nan(""), 0)};
+  ImuSample inf_accel{.t = 2, .accel = Eigen::Vector3d(0, 0, INFINITY)};
+  for (const ImuSample& bad : {nan_gyro, inf_accel}) EXPECT_THROW(odo.add_imu(bad), InputError);
+  EXPECT_EQ(odo.stats().imu_samples, 0);
   // The same Odometry then runs the sequence exactly as a fresh one.
   Odometry fresh(seq.calib);
   expect_same(run(odo, seq), run(fresh, seq));
@@ -164,6 +169,22 @@ TEST(Odometry, OptionsComeFromConfigText) {
   EXPECT_NE(message("estimator: [1, 2\n").find("YAML syntax"), std::string::npos);
   EXPECT_NE(message("", "bogus").find("bogus"), std::string::npos);
   EXPECT_NE(message("max_clones: 1\n").find("max_clones"), std::string::npos);
+  // The library checks every option as `run` does, not only the mode and the window.
+  EXPECT_NE(message("estimator:\n  tracker:\n    klt_window: 1\n").find("estimator.tracker.klt_window: must be at least 3"),
+            std::string::npos);
+  EXPECT_NE(message("points:\n  pixel_sigma: -1\n").find("estimator.points.pixel_sigma: must be > 0"),
+            std::string::npos);
+  EXPECT_NE(message("drift:\n  detector:\n    matcher: rrwm\n").find("estimator.drift.detector.matcher"),
+            std::string::npos);
+  EstimatorOptions contradicting;
+  contradicting.plane_extractor.min_depth = 5.0;
+  contradicting.plane_extractor.max_depth = 4.0;
+  try {
+    Odometry odo(office_start().calib, contradicting);
+    ADD_FAILURE() << "a minimum depth above the maximum was accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "estimator.plane_extractor.min_depth: must be below estimator.plane_extractor.max_depth");
+  }
   EXPECT_THROW(Odometry(office_start().calib, OdometryOptions{.depth_scale = 0.0}), InputError);
 }
 

@@ -116,6 +116,8 @@ def test_bad_input_raises(office_folder, tmp_path):
         pgdvio.Odometry(sim.calibration, mode="bogus")
     with pytest.raises(pgdvio.InputError, match="estimator.no_such_key"):
         pgdvio.Odometry(sim.calibration, config_yaml="estimator:\n  no_such_key: 1\n")
+    with pytest.raises(pgdvio.InputError, match="estimator.tracker.klt_window: must be at least 3"):
+        pgdvio.Odometry(sim.calibration, config_yaml="estimator:\n  tracker:\n    klt_window: 1\n")
     with pytest.raises(pgdvio.InputError):
         pgdvio.Dataset(str(tmp_path / "missing"))
     bad = tmp_path / "bad.tum"

@@ -37,8 +37,9 @@ struct OdometryOptions {
 /// defaults, then `mode`; checked as `pgdvio run` checks them. Throws InputError naming the key.
 EstimatorOptions make_estimator_options(const OdometryOptions& options);
 
-/// Throws InputError for options the estimator cannot run with (an unknown mode, a window of
-/// fewer than 2 clones): the checks the library otherwise leaves to its asserts.
+/// Throws InputError ("estimator.KEY: reason") for options the estimator cannot run with: every
+/// check of check_estimator_options (pgdvio/estimator/options_check.hpp), which the estimator
+/// itself leaves to its asserts.
 void validate_estimator_options(const EstimatorOptions& options);
 
 /// Which body a pose is given for: the camera {C} (TUM / CID-SIMS ground truth) or the IMU {I}.
@@ -65,7 +66,9 @@ class Odometry {
   Odometry& operator=(const Odometry&) = delete;
 
   /// One IMU reading (IMU clock). Returns the poses of frames that this reading made ready: a
-  /// frame waits until the IMU covers its time plus the camera-IMU offset.
+  /// frame waits until the IMU covers its time plus the camera-IMU offset. Throws InputError for
+  /// a NaN or infinite reading (the filter is left untouched); a stamp that does not increase is
+  /// dropped and counted (stats().imu_out_of_order).
   std::vector<PoseEstimate> add_imu(const ImuSample& sample);
   /// One RGB-D frame (camera clock). Colour CV_8UC3 (BGR) or CV_8UC1; depth CV_32FC1 in metres
   /// or CV_16UC1 in 1/depth_scale m, 0 = none, the colour's size. The images are shared, not
