@@ -11,7 +11,7 @@ namespace {
 
 using test::read_text;
 using test::run_pgdvio;
-using test::RunResult;
+using test::ShellResult;
 
 class CliEval : public ::testing::Test {
  protected:
@@ -27,7 +27,7 @@ class CliEval : public ::testing::Test {
 };
 
 TEST_F(CliEval, JsonMatchesEvo) {
-  const RunResult r = run_pgdvio(files() + " --align se3 --json");
+  const ShellResult r = run_pgdvio(files() + " --align se3 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j.at("rmse").get<double>(), 0.013470088849733686, 1e-6 * 0.0134);
@@ -42,7 +42,7 @@ TEST_F(CliEval, JsonMatchesEvo) {
 TEST_F(CliEval, BadOptionsExitTwoWithOneLine) {
   const auto err = (dir_.path() / "err.txt").string();
   for (const std::string bad : {" --align affine", " --max-dt -1", " --rpe-delta 0", " --align-first x", " --bogus"}) {
-    const RunResult r = run_pgdvio(files() + bad, err);
+    const ShellResult r = run_pgdvio(files() + bad, err);
     EXPECT_EQ(r.code, 2) << bad;
     const std::string msg = read_text(err);
     EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << bad << ": " << msg;
@@ -53,7 +53,7 @@ TEST_F(CliEval, BadOptionsExitTwoWithOneLine) {
 TEST_F(CliEval, MalformedInputNamesFileAndLine) {
   const auto bad = dir_.write("bad.txt", "1 0 0 0 0 0 0 1\n2 0 0 0 0 0 1\n");
   const auto err = (dir_.path() / "err.txt").string();
-  const RunResult r = run_pgdvio("eval --gt " + gt_ + " --est " + bad.string(), err);
+  const ShellResult r = run_pgdvio("eval --gt " + gt_ + " --est " + bad.string(), err);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(read_text(err).find(bad.string() + ":2:"), std::string::npos) << read_text(err);
   // Segments on a ground truth without a gap is bad input too.

@@ -15,13 +15,13 @@ namespace {
 
 using test::read_text;
 using test::run_pgdvio;
-using test::RunResult;
+using test::ShellResult;
 
 TEST(CliEvalMap, FixtureNumbersAsJson) {
   const test::TempDir dir;
   const auto gt = dir.write("planes_gt.json", test::fixture_planes_gt());
   const auto map = dir.write("planes.json", test::fixture_planes_map());
-  const RunResult r = run_pgdvio("eval-map --gt " + gt.string() + " --map " + map.string() + " --json");
+  const ShellResult r = run_pgdvio("eval-map --gt " + gt.string() + " --map " + map.string() + " --json");
   ASSERT_EQ(r.code, 0);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["align"], "none");
@@ -34,11 +34,11 @@ TEST(CliEvalMap, FixtureNumbersAsJson) {
   EXPECT_NEAR(j["planes"][0]["covered_fraction"].get<double>(), 0.4, 1e-12);
   EXPECT_NEAR(j["median_offset"].get<double>(), 0.025, 1e-12);
   // The gates are options.
-  const RunResult tight = run_pgdvio("eval-map --gt " + gt.string() + " --map " + map.string() + " --json --max-offset 0.1");
+  const ShellResult tight = run_pgdvio("eval-map --gt " + gt.string() + " --map " + map.string() + " --json --max-offset 0.1");
   ASSERT_EQ(tight.code, 0);
   EXPECT_EQ(nlohmann::json::parse(tight.out)["ghosts"], 0);
   // Text output ends with the totals.
-  const RunResult text = run_pgdvio("eval-map --gt " + gt.string() + " --map " + map.string());
+  const ShellResult text = run_pgdvio("eval-map --gt " + gt.string() + " --map " + map.string());
   ASSERT_EQ(text.code, 0);
   EXPECT_NE(text.out.find("ghosts 1"), std::string::npos) << text.out;
 }
@@ -48,7 +48,7 @@ TEST(CliEvalMap, BadInputIsOneLineAndExitCode2) {
   const auto gt = dir.write("planes_gt.json", test::fixture_planes_gt());
   const auto bad = dir.write("planes.json", "{\"planes\": [{\"id\": 3}]}");
   const auto err = dir.path() / "err.txt";
-  RunResult r = run_pgdvio("eval-map --gt " + gt.string() + " --map " + bad.string(), err.string());
+  ShellResult r = run_pgdvio("eval-map --gt " + gt.string() + " --map " + bad.string(), err.string());
   EXPECT_EQ(r.code, 2);
   std::string e = read_text(err);
   EXPECT_EQ(e.find("planes[0].n: missing"), e.find("planes.json: ") + 13) << e;
@@ -72,7 +72,7 @@ TEST(CliEvalMap, ShortSimulatedRunEndToEnd) {
             0);
   ASSERT_EQ(run_pgdvio("run --quiet --mode planes --dataset " + seq + " --out " + run).code, 0);
   const std::string files = "--gt " + seq + "/planes_gt.json --map " + run + "/planes.json";
-  const RunResult r = run_pgdvio("eval-map " + files + " --gt-trajectory " + seq + "/groundtruth.txt --est-trajectory " +
+  const ShellResult r = run_pgdvio("eval-map " + files + " --gt-trajectory " + seq + "/groundtruth.txt --est-trajectory " +
                                  run + "/trajectory.tum --json");
   ASSERT_EQ(r.code, 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -85,7 +85,7 @@ TEST(CliEvalMap, ShortSimulatedRunEndToEnd) {
   EXPECT_LT(j["median_angle_deg"].get<double>(), 2.0);
   EXPECT_LT(j["median_offset"].get<double>(), 0.05);
   // The run's {G} is not the simulation's: taken as the same frame, the map matches less.
-  const RunResult same = run_pgdvio("eval-map " + files + " --json");
+  const ShellResult same = run_pgdvio("eval-map " + files + " --json");
   ASSERT_EQ(same.code, 0);
   EXPECT_LT(nlohmann::json::parse(same.out)["matched"].get<int>(), j["matched"].get<int>());
 }
