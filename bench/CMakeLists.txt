@@ -32,3 +32,8 @@ target_include_directories(bench_drift PRIVATE ${PROJECT_SOURCE_DIR}/tests/drift
 add_executable(bench_long_run long_run.cpp)
 target_link_libraries(bench_long_run PRIVATE pgdvio::estimator pgdvio::sim pgdvio::warnings)
 target_compile_definitions(bench_long_run PRIVATE PGDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# PNG decoding and encoding per frame (src/io/png against OpenCV), TUM fr1/rpy and simulator frames.
+add_executable(bench_io io_png.cpp)
+target_link_libraries(bench_io PRIVATE pgdvio::png pgdvio::sim opencv_imgcodecs benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
+target_compile_definitions(bench_io PRIVATE PGDVIO_SHARED_DATA="${PGDVIO_SHARED_DATA}" PGDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

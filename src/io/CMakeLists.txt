@@ -1,4 +1,5 @@
 # pgdvio_io: dataset readers, calibration and configuration files.
+add_subdirectory(png)
 add_subdirectory(ros_common)
 add_subdirectory(rosbag)
 add_subdirectory(ros2)
@@ -20,5 +21,5 @@ add_library(pgdvio_io
 target_include_directories(pgdvio_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_io
   PUBLIC pgdvio::core yaml-cpp opencv_core Threads::Threads
-  PRIVATE pgdvio::rosbag pgdvio::ros2 pgdvio::ros_common opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
+  PRIVATE pgdvio::png pgdvio::rosbag pgdvio::ros2 pgdvio::ros_common opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json pgdvio::warnings)
 add_library(pgdvio::io ALIAS pgdvio_io)

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pgdvio/core/error.hpp"
+#include "pgdvio/png/png_decoder.hpp"
 
 namespace fs = std::filesystem;
 
@@ -43,6 +44,22 @@ bool png_truncated(const std::vector<uchar>& bytes) {
   return bytes.size() < 20 || std::memcmp(bytes.data() + bytes.size() - 12, kIend, 12) != 0;
 }
 
+/// The image as cv::imdecode(bytes, IMREAD_UNCHANGED) gives it: PNGs of the formats datasets use
+/// by pgdvio's own decoder (about half the cost, png_decoder.hpp), anything else by OpenCV. A PNG
+/// the decoder finds damaged goes to OpenCV too, which accepts some damage; if OpenCV refuses it
+/// as well, `damage` says what the decoder found. Empty if the bytes do not decode.
+cv::Mat decode_image(const std::vector<uchar>& bytes, std::string& damage) {
+  if (bytes.empty()) return {};
+  png::DecodeResult r = png::decode(bytes.data(), bytes.size());
+  if (r.status == png::DecodeStatus::kDecoded) return r.image;
+  if (r.status == png::DecodeStatus::kCorrupt) damage = r.reason;
+  try {
+    return cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    return {};
+  }
+}
+
 /// The file's bytes (timed as reading), then the image decoded from them (timed as decoding).
 cv::Mat read_image(const std::string& file, const FrameRecord& rec, const char* what, DecodeTimes* times) {
   std::error_code ec;
@@ -68,15 +85,12 @@ cv::Mat read_image(const std::string& file, const FrameRecord& rec, const char* 
   if (png_truncated(bytes)) {
     throw InputError(rec.list_file, rec.line, std::string(what) + " image " + file + ": cannot decode (truncated PNG)");
   }
-  cv::Mat m;
-  try {
-    if (!bytes.empty()) m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    m.release();
-  }
+  std::string damage;
+  cv::Mat m = decode_image(bytes, damage);
   if (times) times->decode.add(source_wall_ms() - w0, source_thread_cpu_ms() - c0);
   if (m.empty()) {
-    throw InputError(rec.list_file, rec.line, std::string(what) + " image " + file + ": cannot decode");
+    throw InputError(rec.list_file, rec.line, std::string(what) + " image " + file + ": cannot decode" +
+                                                  (damage.empty() ? "" : " (" + damage + ")"));
   }
   return m;
 }

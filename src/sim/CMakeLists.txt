@@ -15,7 +15,7 @@ add_library(pgdvio_sim
 target_include_directories(pgdvio_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pgdvio_sim
   PUBLIC pgdvio::core opencv_core
-  PRIVATE yaml-cpp opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json Threads::Threads pgdvio::warnings)
+  PRIVATE pgdvio::png yaml-cpp opencv_imgproc opencv_imgcodecs fmt::fmt nlohmann_json::nlohmann_json Threads::Threads pgdvio::warnings)
 add_library(pgdvio::sim ALIAS pgdvio_sim)
 # The renderer's per-pixel loops: sqrt and friends need not set errno (IEEE results unchanged).
 target_compile_options(pgdvio_sim PRIVATE -fno-math-errno)

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <Eigen/Geometry>
 #include <filesystem>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "pgdvio/core/error.hpp"
+#include "pgdvio/png/png_encoder.hpp"
 #include "pgdvio/sim/source.hpp"
 
 namespace pgdvio::sim {
@@ -65,8 +65,11 @@ void write_imu(const Simulation& sim, const fs::path& dir) {
   gt.close();
 }
 
+// pgdvio's own encoder (src/io/png: libdeflate, the Sub filter, level 1) writes the same pixels
+// as cv::imwrite at about half its CPU time, the largest cost of `simulate`; the files differ in
+// bytes from OpenCV's (another deflate, one IDAT chunk) and are about 8 % smaller.
 void write_png(const fs::path& p, const cv::Mat& m) {
-  if (!cv::imwrite(p.string(), m)) throw InputError(p.string(), 0, "cannot write image");
+  if (!png::write_file(p.string(), m)) throw InputError(p.string(), 0, "cannot write image");
 }
 
 /// Renders frame k and writes its colour and depth PNGs.
@@ -78,7 +81,7 @@ void write_frame_images(const SimulatedSource& source, const Simulation& sim, co
   write_png(dir / "depth" / (stamp_name(sim.depth_stamp(k)) + ".png"), depth_mm);
 }
 
-/// PNG encoding (zlib) costs more than rendering, so `threads` workers each take the next frame,
+/// PNG encoding costs more than rendering, so `threads` workers each take the next frame,
 /// render it and write both images. A frame depends on its index alone (Renderer: the noise is
 /// keyed by (seed, k)), so the files are the same for any thread count. Each worker holds one
 /// frame, so memory does not grow with the sequence. The first error stops the workers and is

@@ -23,3 +23,6 @@ add_subdirectory(ros2)
 # Not a test: writes a long CID-SIMS folder to measure peak memory of reading it.
 add_executable(make_long_cid_sims make_long_cid_sims.cpp)
 target_link_libraries(make_long_cid_sims PRIVATE opencv_core opencv_imgcodecs pgdvio::warnings)
+# pgdvio's PNG decoder and encoder against OpenCV/libpng (real fixtures when present).
+find_package(PNG REQUIRED)
+pgdvio_add_test(test_io_png SOURCES test_png.cpp LIBS pgdvio::png opencv_imgcodecs PNG::PNG)

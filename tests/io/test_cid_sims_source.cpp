@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "folder_writer.hpp"
 #include "pgdvio/core/error.hpp"
@@ -176,6 +177,26 @@ TEST(CidSimsSource, CorruptPngAndWrongSizeAreRejected) {
   cfg.sensors.camera.width = 640;
   EXPECT_NE(error_reading(dir.path(), cfg).find("but the calibration says 640x6"),
             std::string::npos);
+}
+
+// A PNG damaged inside its image data (a flipped byte: the IDAT chunk's CRC no longer matches)
+// is refused by libpng too; the message says what pgdvio's decoder found.
+TEST(CidSimsSource, DamagedPngSaysWhere) {
+  const TempDir dir;
+  write_cid_sims(dir.path(), 2);
+  const std::string png = dir.path() + "/depth/" + stamp(1000.0) + ".png";
+  std::string bytes;
+  {
+    std::ifstream in(png, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::size_t idat = bytes.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  bytes[idat + 6] = static_cast<char>(bytes[idat + 6] ^ 0x21);
+  std::ofstream(png, std::ios::binary | std::ios::trunc) << bytes;
+  const std::string msg = error_reading(dir.path());
+  EXPECT_NE(msg.find("associations.txt:1: depth image "), std::string::npos) << msg;
+  EXPECT_NE(msg.find(".png: cannot decode (IDAT: CRC mismatch)"), std::string::npos) << msg;
 }
 
 TEST(CidSimsSource, MissingFilesAreReported) {

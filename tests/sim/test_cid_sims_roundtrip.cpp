@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -66,6 +67,25 @@ TEST(CidSimsRoundTrip, ReaderSeesWhatTheSimulatorWrote) {
   }
   EXPECT_EQ(frames, sim.frame_count());
   EXPECT_EQ(imu, sim.imu().size());
+}
+
+// The simulator writes its PNGs with pgdvio's own encoder: any reader (here OpenCV's libpng)
+// gets the rendered pixels back, colour bit for bit and depth as the millimetres written.
+TEST(CidSimsRoundTrip, ImagesOpenInOpenCvWithTheRenderedPixels) {
+  const Simulation sim = room("{}", 161, 121);  // odd sizes
+  const std::filesystem::path dir = write_fresh(sim, "opencv_reads");
+  const SimulatedSource direct(sim);
+  for (std::size_t k = 0; k < sim.frame_count(); ++k) {
+    const RgbdFrame g = direct.render_frame(k);
+    const cv::Mat color = cv::imread((dir / "color" / (stamp_name(g.t) + ".png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(color.type(), CV_8UC3) << k;
+    EXPECT_EQ(cv::norm(color, g.color, cv::NORM_INF), 0.0) << k;
+    cv::Mat mm;
+    g.depth.convertTo(mm, CV_16UC1, 1000.0);
+    const cv::Mat depth = cv::imread((dir / "depth" / (stamp_name(sim.depth_stamp(k)) + ".png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(depth.type(), CV_16UC1) << k;
+    EXPECT_EQ(cv::norm(depth, mm, cv::NORM_INF), 0.0) << k;
+  }
 }
 
 /// The order of events (frame or IMU, and stamp) a source delivers.
