@@ -4,6 +4,8 @@ add_library(pgdvio_planes
   plane_measurement.cpp
   plane_fit.cpp
   plane_extractor.cpp
+  plane_extractor_blocks.cpp
+  plane_extractor_refine.cpp
   plane_updater.cpp
 )
 target_include_directories(pgdvio_planes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -15,5 +17,5 @@ add_library(pgdvio::planes ALIAS pgdvio_planes)
 # errno; -fno-trapping-math lets GCC if-convert the float compares; -fassociative-math (with
 # -fno-signed-zeros) lets it split the float sums of a block into SIMD lanes (the order of
 # additions changes, deterministically for a given build).
-set_source_files_properties(plane_extractor.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(plane_extractor.cpp plane_extractor_blocks.cpp plane_extractor_refine.cpp PROPERTIES COMPILE_OPTIONS
   "-fno-math-errno;-fno-trapping-math;-fassociative-math;-fno-signed-zeros")

@@ -61,65 +61,13 @@ double squared_distance_sum(const PlaneSums& s, const Eigen::Vector3d& n, double
   return std::max(nSn - 2.0 * d * n.dot(s.sum()) + s.n * d * d, 0.0);
 }
 
-/// Float sums q = p − o over the pixels of a block labelled `k`, about a point o of the block,
-/// returned as the double sums of p (Σp = Σq + N·o, Σppᵀ = Σqqᵀ + Σq·oᵀ + o·Σqᵀ + N·o·oᵀ).
-/// Branch-free, so that it vectorizes; another pixel enters with weight 0.
-PlaneSums labelled_block_sums(const cv::Mat& depth, const cv::Mat& labels, int k, const float* ray_x,
-                              const float* ray_y, int x0, int y0, int s, const Eigen::Vector3f& o) {
-  const int w = depth.cols;
-  float n = 0, qx = 0, qy = 0, qz = 0, qxx = 0, qxy = 0, qxz = 0, qyy = 0, qyz = 0, qzz = 0, z3 = 0, z4 = 0;
-  for (int y = y0; y < y0 + s; ++y) {
-    const float* z = depth.ptr<float>(y);
-    const int* l = labels.ptr<int>(y);
-    const float* rx = ray_x + static_cast<std::size_t>(y) * w;
-    const float* ry = ray_y + static_cast<std::size_t>(y) * w;
-    for (int x = x0; x < x0 + s; ++x) {
-      // Masked by bits (all ones or zero), which vectorizes; depth elsewhere may be NaN.
-      const std::int32_t mask = -static_cast<std::int32_t>(l[x] == k);
-      const float m = std::bit_cast<float>(std::bit_cast<std::int32_t>(1.0f) & mask);
-      const float zm = std::bit_cast<float>(std::bit_cast<std::int32_t>(z[x]) & mask);
-      const float dx = rx[x] * zm - m * o.x(), dy = ry[x] * zm - m * o.y(), dz = zm - m * o.z();
-      n += m;
-      qx += dx, qy += dy, qz += dz;
-      qxx += dx * dx, qxy += dx * dy, qxz += dx * dz;
-      qyy += dy * dy, qyz += dy * dz, qzz += dz * dz;
-      const float zz = zm * zm;
-      z3 += zz * zm, z4 += zz * zz;
-    }
-  }
-  PlaneSums acc;
-  const double ox = o.x(), oy = o.y(), oz = o.z();
-  acc.n = n;
-  acc.sx = qx + n * ox, acc.sy = qy + n * oy, acc.sz = qz + n * oz;
-  acc.sxx = qxx + 2.0 * qx * ox + n * ox * ox;
-  acc.sxy = qxy + qx * oy + qy * ox + n * ox * oy;
-  acc.sxz = qxz + qx * oz + qz * ox + n * ox * oz;
-  acc.syy = qyy + 2.0 * qy * oy + n * oy * oy;
-  acc.syz = qyz + qy * oz + qz * oy + n * oy * oz;
-  acc.szz = qzz + 2.0 * qz * oz + n * oz * oz;
-  acc.szzz = z3, acc.szzzz = z4;
-  return acc;
-}
-
 }  // namespace
 
 PlaneExtractor::PlaneExtractor(const CameraModel& cam, const PlaneExtractorOptions& opt)
-    : cam_(cam), opt_(opt) {
+    : cam_(cam), opt_(opt), rays_(cam) {
   PGDVIO_ASSERT(opt_.block_size >= 2);
-  PGDVIO_ASSERT(cam_.width > 0 && cam_.height > 0 && cam_.fx > 0.0 && cam_.fy > 0.0);
   bw_ = cam_.width / opt_.block_size;  // pixels beyond the last whole block are not used
   bh_ = cam_.height / opt_.block_size;
-  const int w = cam_.width, h = cam_.height;
-  ray_x_.resize(static_cast<std::size_t>(w) * h);
-  ray_y_.resize(ray_x_.size());
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const Eigen::Vector2d r = cam_.has_distortion()
-                                    ? cam_.undistort(Eigen::Vector2d(x, y))
-                                    : Eigen::Vector2d((x - cam_.cx) / cam_.fx, (y - cam_.cy) / cam_.fy);
-      ray_x_[y * w + x] = static_cast<float>(r.x());
-      ray_y_[y * w + x] = static_cast<float>(r.y());
-    }
   const std::size_t nb = static_cast<std::size_t>(bw_) * bh_;
   blocks_.resize(nb);
   nodes_.resize(nb);
@@ -136,70 +84,22 @@ double PlaneExtractor::tolerance_mse(const PlaneSums& s) const {
   return (sg * sg * s.szzzz + 2.0 * sg * e * s.szz) / s.n + e * e;
 }
 
-void PlaneExtractor::fit_one_block(const cv::Mat& depth, int bx, int by, Block& b,
-                                   PlaneExtractorStats& st) const {
-  const int s = opt_.block_size, w = cam_.width;
-  const int x0 = bx * s, y0 = by * s;
-  const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
-  const float jump = static_cast<float>(opt_.depth_jump_ratio);
-  // Sums in float about a point o of the block (its centre pixel's ray at that depth), so that
-  // the second moments keep their precision; a missing pixel enters with weight 0. The loops are
-  // branch-free so that they vectorize.
-  const std::size_t ic = static_cast<std::size_t>(y0 + s / 2) * w + x0 + s / 2;
-  const float zc = depth.ptr<float>(y0 + s / 2)[x0 + s / 2];
-  const float zo = in_range(zc, lo, hi) ? zc : 0.5f * (lo + hi);
-  const float ox = ray_x_[ic] * zo, oy = ray_y_[ic] * zo;
-  float n = 0, qx = 0, qy = 0, qz = 0, qxx = 0, qxy = 0, qxz = 0, qyy = 0, qyz = 0, qzz = 0, z3 = 0, z4 = 0;
-  int step = 0;
-  for (int y = y0; y < y0 + s; ++y) {
-    const float* z = depth.ptr<float>(y);
-    const float* zu = depth.ptr<float>(y > y0 ? y - 1 : y);  // the first row has no upper neighbour
-    const float* rx = ray_x_.data() + static_cast<std::size_t>(y) * w;
-    const float* ry = ray_y_.data() + static_cast<std::size_t>(y) * w;
-    for (int x = x0; x < x0 + s; ++x) {
-      const float zi = z[x];
-      const bool ok = zi >= lo && zi <= hi;  // false for NaN
-      // A step to the left or upper neighbour larger than the ratio of depth: two surfaces.
-      const float zl = z[x > x0 ? x - 1 : x], zt = zu[x];
-      const bool ok_l = zl >= lo && zl <= hi, ok_t = zt >= lo && zt <= hi;
-      const float tol = jump * zi;
-      step |= (ok & ok_l & (std::abs(zi - zl) > tol)) | (ok & ok_t & (std::abs(zi - zt) > tol));
-      const float m = ok ? 1.0f : 0.0f;
-      const float zm = ok ? zi : 0.0f;
-      const float dx = rx[x] * zm - m * ox, dy = ry[x] * zm - m * oy, dz = zm - m * zo;
-      n += m;
-      qx += dx, qy += dy, qz += dz;
-      qxx += dx * dx, qxy += dx * dy, qxz += dx * dz;
-      qyy += dy * dy, qyz += dy * dz, qzz += dz * dz;
-      const float zz = zm * zm;
-      z3 += zz * zm, z4 += zz * zz;
-    }
-  }
-  // Back to sums of p = o + q: Σp = Σq + N·o, Σppᵀ = Σqqᵀ + Σq·oᵀ + o·Σqᵀ + N·o·oᵀ.
-  PlaneSums acc;
-  const double o[3] = {ox, oy, zo};
-  acc.n = n;
-  acc.sx = qx + n * o[0], acc.sy = qy + n * o[1], acc.sz = qz + n * o[2];
-  acc.sxx = qxx + 2.0 * qx * o[0] + n * o[0] * o[0];
-  acc.sxy = qxy + qx * o[1] + qy * o[0] + n * o[0] * o[1];
-  acc.sxz = qxz + qx * o[2] + qz * o[0] + n * o[0] * o[2];
-  acc.syy = qyy + 2.0 * qy * o[1] + n * o[1] * o[1];
-  acc.syz = qyz + qy * o[2] + qz * o[1] + n * o[1] * o[2];
-  acc.szz = qzz + 2.0 * qz * o[2] + n * o[2] * o[2];
-  acc.szzz = z3, acc.szzzz = z4;
-  const bool discontinuous = step != 0;
-  b.sums = acc;
+void PlaneExtractor::classify_block(const BlockSums& bs, Block& b, PlaneExtractorStats& st) const {
+  // Feng Sec. III-A: a block is a node of the graph unless it misses depth, holds a depth step
+  // or its points do not fit a plane within the depth-dependent tolerance.
+  const int s = opt_.block_size;
+  b.sums = bs.sums;
   b.ok = false;
-  if (acc.n < (1.0 - opt_.max_missing_ratio) * s * s) {
+  if (bs.sums.n < (1.0 - opt_.max_missing_ratio) * s * s) {
     ++st.blocks_missing;
     return;
   }
-  if (discontinuous) {
+  if (bs.step) {
     ++st.blocks_discontinuous;
     return;
   }
-  const PlaneFit f = fit_plane(acc);
-  if (!f.valid || f.mse > tolerance_mse(acc)) {
+  const PlaneFit f = fit_plane(bs.sums);
+  if (!f.valid || f.mse > tolerance_mse(bs.sums)) {
     ++st.blocks_nonplanar;
     return;
   }
@@ -209,8 +109,10 @@ void PlaneExtractor::fit_one_block(const cv::Mat& depth, int bx, int by, Block& 
 }
 
 void PlaneExtractor::fit_blocks(const cv::Mat& depth, PlaneExtractorStats& st) {
-  for (int by = 0; by < bh_; ++by)
-    for (int bx = 0; bx < bw_; ++bx) fit_one_block(depth, bx, by, blocks_[by * bw_ + bx], st);
+  const BlockSweepParams p{opt_.block_size, static_cast<float>(opt_.min_depth), static_cast<float>(opt_.max_depth),
+                           static_cast<float>(opt_.depth_jump_ratio)};
+  sweep_.run(depth, rays_, p, block_sums_);
+  for (std::size_t i = 0; i < blocks_.size(); ++i) classify_block(block_sums_[i], blocks_[i], st);
 }
 
 std::vector<int> PlaneExtractor::cluster(PlaneExtractorStats& st) {
@@ -451,136 +353,6 @@ void PlaneExtractor::merge_touching(std::vector<int>& clusters, PlaneExtractorSt
   clusters = std::move(alive);
 }
 
-}  // namespace pgdvio
-
-namespace pgdvio {
-
-void PlaneExtractor::claim_pixels(const cv::Mat& depth, int b, int k, const PlaneFit& fit) {
-  const int s = opt_.block_size, w = cam_.width;
-  const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
-  const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
-  const float nx = static_cast<float>(fit.normal.x()), ny = static_cast<float>(fit.normal.y());
-  const float nz = static_cast<float>(fit.normal.z()), d = static_cast<float>(fit.d);
-  const float scale = static_cast<float>(opt_.refine_dist_scale);
-  const float sig = static_cast<float>(opt_.mse_sigma), eps = static_cast<float>(opt_.mse_eps);
-  for (int y = y0; y < y0 + s; ++y) {
-    const float* z = depth.ptr<float>(y);
-    int* l = labels_.ptr<int>(y);
-    float* bd = best_dist_.ptr<float>(y);
-    const float* rx = ray_x_.data() + static_cast<std::size_t>(y) * w;
-    const float* ry = ray_y_.data() + static_cast<std::size_t>(y) * w;
-    for (int x = x0; x < x0 + s; ++x) {  // branch-free, so that it vectorizes
-      const float zi = z[x], b0 = bd[x];
-      const int l0 = l[x];
-      const float e = std::abs(zi * (nx * rx[x] + ny * ry[x] + nz) - d);
-      const float lim = std::min(scale * (sig * zi * zi + eps), b0);
-      const bool take = (zi >= lo) & (zi <= hi) & (e < lim);
-      l[x] = take ? k : l0;
-      bd[x] = take ? e : b0;
-    }
-  }
-}
-
-void PlaneExtractor::refine_borders(const cv::Mat& depth, const std::vector<int>& clusters) {
-  // Feng Sec. III-D: blocks on a plane's border may hold pixels of the next surface, and the
-  // rejected blocks next to it pixels of this one; those blocks are re-decided pixel by pixel.
-  const int nb = bw_ * bh_;
-  std::fill(block_redo_.begin(), block_redo_.end(), 0);
-  const auto for_neighbours = [&](int b, bool diagonal, auto&& f) {
-    const int bx = b % bw_, by = b / bw_;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if ((dx == 0 && dy == 0) || (!diagonal && dx != 0 && dy != 0)) continue;
-        const int x = bx + dx, y = by + dy;
-        if (x >= 0 && y >= 0 && x < bw_ && y < bh_) f(y * bw_ + x);
-      }
-  };
-  for (int b = 0; b < nb; ++b) {
-    const int k = block_label_[b];
-    if (k >= 0)
-      for_neighbours(b, false, [&](int j) { if (block_label_[j] != k) block_redo_[b] = 1; });
-  }
-  for (int b = 0; b < nb; ++b)
-    if (block_redo_[b] == 1)
-      for_neighbours(b, true, [&](int j) { if (block_label_[j] < 0) block_redo_[j] = 2; });
-  best_dist_.create(cam_.height, cam_.width, CV_32FC1);
-  const int s = opt_.block_size;
-  const float inf = std::numeric_limits<float>::infinity();
-  for (int b = 0; b < nb; ++b) {
-    if (!block_redo_[b]) continue;
-    const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
-    for (int y = y0; y < y0 + s; ++y) {
-      std::fill_n(labels_.ptr<int>(y) + x0, s, -1);
-      std::fill_n(best_dist_.ptr<float>(y) + x0, s, inf);
-    }
-  }
-  // Each plane claims the pixels near it in its border blocks and their re-decided neighbours;
-  // a pixel near two planes goes to the nearer one.
-  std::vector<int> stamp(nb, -1);
-  for (std::size_t k = 0; k < clusters.size(); ++k) {
-    const int ki = static_cast<int>(k);
-    const PlaneFit fit = fit_plane(nodes_[clusters[k]].sums);
-    for (int b = nodes_[clusters[k]].head; b >= 0; b = block_next_[b]) {
-      if (block_redo_[b] != 1) continue;
-      const auto visit = [&](int j) {
-        if (block_redo_[j] == 0 || stamp[j] == ki) return;
-        stamp[j] = ki;
-        claim_pixels(depth, j, ki, fit);
-      };
-      visit(b);
-      for_neighbours(b, true, visit);
-    }
-  }
-}
-
-std::vector<PlaneSums> PlaneExtractor::final_sums(const cv::Mat& depth, const std::vector<int>& clusters) {
-  std::vector<PlaneSums> sums(clusters.size());
-  const int h = cam_.height;
-  row_min_.assign(clusters.size() * h, cam_.width);  // see fill_hulls()
-  row_max_.assign(clusters.size() * h, -1);
-  if (!opt_.refine) {
-    for (std::size_t k = 0; k < clusters.size(); ++k) sums[k] = nodes_[clusters[k]].sums;
-    return sums;
-  }
-  const int s = opt_.block_size;
-  std::vector<int> first(clusters.size(), -1), last(clusters.size(), -1), seen, present;
-  std::vector<char> in_block(clusters.size(), 0);
-  for (int b = 0; b < bw_ * bh_; ++b) {
-    const int k = block_label_[b];
-    if (!block_redo_[b]) {
-      if (k >= 0) sums[k] += blocks_[b].sums;  // interior block: all its pixels stay
-      continue;
-    }
-    const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
-    for (int y = y0; y < y0 + s; ++y) {
-      const int* l = labels_.ptr<int>(y);
-      for (int x = x0; x < x0 + s; ++x) {
-        const int li = l[x];
-        if (li < 0) continue;
-        if (first[li] < 0) first[li] = x, seen.push_back(li);
-        last[li] = x;
-      }
-      // A plane's first and last pixel in this row of the block: candidates for its hull.
-      for (int li : seen) {
-        const std::size_t i = static_cast<std::size_t>(li) * h + y;
-        row_min_[i] = std::min(row_min_[i], first[li]);
-        row_max_[i] = std::max(row_max_[i], last[li]);
-        first[li] = -1;
-        if (!in_block[li]) in_block[li] = 1, present.push_back(li);
-      }
-      seen.clear();
-    }
-    // The sums of each plane's pixels in the block, about the block's own mean point.
-    const Eigen::Vector3f o = (blocks_[b].sums.n > 0 ? blocks_[b].sums.mean() : Eigen::Vector3d::Zero()).cast<float>();
-    for (int li : present) {
-      sums[li] += labelled_block_sums(depth, labels_, li, ray_x_.data(), ray_y_.data(), x0, y0, s, o);
-      in_block[li] = 0;
-    }
-    present.clear();
-  }
-  return sums;
-}
-
 Eigen::Matrix4d plane_covariance(const PlaneSums& s, const Eigen::Vector3d& n, double sigma2) {
   // Residual of point i: e_i = n·p_i − d with variance σ². Fisher information of θ = (n, d):
   // F = Σ [p_i; −1][p_i; −1]ᵀ / σ² = [Σppᵀ, −Σp; −Σpᵀ, N] / σ². The unit norm of n leaves three
@@ -641,7 +413,7 @@ void PlaneExtractor::fill_hulls(const std::vector<int>& index,
   // pixels; a block whose 8 neighbours are all interior blocks of its own is off the outline of
   // their union and is skipped) and
   // its first and last pixel in each row of a re-decided block (final_sums()).
-  const int s = opt_.block_size, w = cam_.width, h = cam_.height;
+  const int s = opt_.block_size, h = cam_.height;
   const auto enclosed = [&](int b) {  // inside the union of interior squares: not on its outline
     const int bx = b % bw_, by = b / bw_, l = block_label_[b];
     if (bx == 0 || by == 0 || bx == bw_ - 1 || by == bh_ - 1) return false;
@@ -669,8 +441,8 @@ void PlaneExtractor::fill_hulls(const std::vector<int>& index,
       const std::size_t i = k * h + y;
       if (row_max_[i] < 0) continue;
       for (int x : {row_min_[i], row_max_[i]}) {
-        const std::size_t j = static_cast<std::size_t>(y) * w + x;
-        const Eigen::Vector3d r(ray_x_[j], ray_y_[j], 1.0);
+        const Eigen::Vector2f ray = rays_.at(x, y);
+        const Eigen::Vector3d r(ray.x(), ray.y(), 1.0);
         const double nr = o.n.dot(r);
         if (!(nr > 1e-6)) continue;
         const Eigen::Vector3d q = r * (o.d / nr) - o.Pi_C;  // the ray meets the plane, about Π
@@ -731,11 +503,7 @@ std::vector<PlaneObservation> PlaneExtractor::extract(const cv::Mat& depth, Plan
   st.ms_ahc = ms_since(t);
   t = Clock::now();
   labels_.create(cam_.height, cam_.width, CV_32SC1);  // written in re-decided blocks only
-  if (opt_.refine)
-    refine_borders(depth, clusters);
-  else
-    std::fill(block_redo_.begin(), block_redo_.end(), 0);
-  const std::vector<PlaneSums> sums = final_sums(depth, clusters);
+  const std::vector<PlaneSums> sums = refine_and_sum(depth, clusters);
   st.ms_refine = ms_since(t);
   t = Clock::now();
   std::vector<int> index(clusters.size(), -1);  // cluster -> plane returned, −1 = dropped

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "pgdvio/core/camera.hpp"
+#include "pgdvio/planes/plane_extractor_blocks.hpp"
 #include "pgdvio/planes/plane_fit.hpp"
 
 namespace pgdvio {
@@ -139,7 +140,7 @@ class PlaneExtractor {
 
  private:
   void fit_blocks(const cv::Mat& depth, PlaneExtractorStats& st);
-  void fit_one_block(const cv::Mat& depth, int bx, int by, Block& b, PlaneExtractorStats& st) const;
+  void classify_block(const BlockSums& bs, Block& b, PlaneExtractorStats& st) const;
   std::vector<int> cluster(PlaneExtractorStats& st);
   int absorb_neighbours(int vi, double cos_max);
   int best_merge(int vi, double cos_max, PlaneSums* sums, PlaneFit* fit) const;
@@ -148,9 +149,11 @@ class PlaneExtractor {
   void merge_nodes(int vi, int ui, const PlaneSums& sums, const PlaneFit& fit);
   void assign_block_labels(const std::vector<int>& clusters);
   void merge_touching(std::vector<int>& clusters, PlaneExtractorStats& st);
-  void refine_borders(const cv::Mat& depth, const std::vector<int>& clusters);
-  void claim_pixels(const cv::Mat& depth, int block, int k, const PlaneFit& fit);
-  std::vector<PlaneSums> final_sums(const cv::Mat& depth, const std::vector<int>& clusters);
+  void mark_border_blocks();
+  std::vector<PlaneSums> refine_and_sum(const cv::Mat& depth, const std::vector<int>& clusters);
+  void block_candidates(int b, std::vector<int>& out) const;
+  void redecide_block(const cv::Mat& depth, int b, const std::vector<int>& cand, const std::vector<PlaneFit>& fits,
+                      std::vector<PlaneSums>& sums);
   void fill_hulls(const std::vector<int>& index, std::vector<PlaneObservation>& planes);
   void write_labels(const cv::Mat& depth, const std::vector<int>& index, cv::Mat& out) const;
   std::optional<PlaneObservation> make_observation(const PlaneSums& s, int cluster_root) const;
@@ -161,7 +164,9 @@ class PlaneExtractor {
   CameraModel cam_;
   PlaneExtractorOptions opt_;
   int bw_ = 0, bh_ = 0;                 ///< block grid size
-  std::vector<float> ray_x_, ray_y_;    ///< undistorted normalized coordinates per pixel
+  RayTable rays_;                       ///< undistorted normalized ray per pixel
+  BlockSweep sweep_;                    ///< the block sums pass and its scratch
+  std::vector<BlockSums> block_sums_;   ///< its output
   std::vector<Block> blocks_;
   std::vector<Node> nodes_;
   std::vector<int> block_next_;         ///< member list of a node: next block, −1 = end
@@ -170,7 +175,7 @@ class PlaneExtractor {
   cv::Mat labels_;                      ///< CV_32SC1 cluster per pixel, in re-decided blocks only
   std::vector<std::pair<double, int>> absorb_scratch_;  ///< (distance², node) candidates
   std::vector<int> row_min_, row_max_;  ///< per cluster and image row: member column range (hulls)
-  cv::Mat best_dist_;                   ///< CV_32FC1 distance to the labelled plane (refinement)
+  std::vector<float> block_dist_;       ///< distance to the labelled plane in one block (refinement)
 };
 
 /// One-shot extraction (builds the ray table each call; keep a PlaneExtractor for a stream).

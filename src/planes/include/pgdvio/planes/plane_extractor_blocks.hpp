@@ -1,0 +1,91 @@
+#pragma once
+// The first pass of the plane extractor (Feng et al. 2014, Sec. III-A): one sweep over the depth
+// image that back-projects each pixel along its ray and sums, per square block, the points with
+// depth (N, Σp, Σppᵀ, Σz³, Σz⁴), and tells whether a depth step lies inside the block.
+//
+// Why a sweep over whole image rows rather than block by block: a block row is summed column by
+// column first (each image column of the block row keeps its own running sums), so the inner
+// loop runs along a whole 640-pixel row and vectorizes without the remainders a 10 px block row
+// leaves; the s columns of a block are added at the end of the block row, the way cell-based
+// extractors sum a cell once. A pinhole camera without distortion has separable rays (x from the
+// column, y from the row), so the ray table is two short arrays that stay in cache instead of two
+// 1.2 MB images read per pass.
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "pgdvio/core/camera.hpp"
+#include "pgdvio/planes/plane_fit.hpp"
+
+namespace pgdvio {
+
+/// Undistorted normalized rays (x, y, 1) of every pixel, a point at depth z being z·(x, y, 1).
+class RayTable {
+ public:
+  RayTable() = default;
+  explicit RayTable(const CameraModel& cam);
+
+  /// True for a camera without distortion: x depends on the column only, y on the row only.
+  bool separable() const { return separable_; }
+  /// The rays' x of image row `row` (width entries).
+  const float* row_x(int row) const { return separable_ ? x_.data() : x_.data() + static_cast<std::size_t>(row) * w_; }
+  /// The rays' y of image row `row`: width entries, or (separable) the one value of the row.
+  const float* row_y(int row) const { return separable_ ? y_.data() + row : y_.data() + static_cast<std::size_t>(row) * w_; }
+  /// The ray of pixel (col, row) as (x, y).
+  Eigen::Vector2f at(int col, int row) const {
+    return {row_x(row)[col], separable_ ? row_y(row)[0] : row_y(row)[col]};
+  }
+  int width() const { return w_; }
+  int height() const { return h_; }
+
+ private:
+  int w_ = 0, h_ = 0;
+  bool separable_ = false;
+  std::vector<float> x_, y_;
+};
+
+/// Feng Sec. III-A: a pixel and its neighbour lie on two surfaces when both have depth (within
+/// [lo, hi], m) and their depths differ by more than `ratio`·z (a step that grows with depth, as
+/// the sensor noise does). F is float (returns 1/0) or a SIMD vector of floats (returns a lane
+/// mask, all ones where true), so that the block sweep tests 4 pixels at once with the same code.
+template <class F>
+inline auto depth_step(F z, F z_nbr, float lo, float hi, float ratio) {
+  const F l = F{} + lo, u = F{} + hi, tol = ratio * z, diff = z - z_nbr;
+  return ((z >= l) & (z <= u)) & ((z_nbr >= l) & (z_nbr <= u)) & ((diff > tol) | (-diff > tol));  // false for NaN
+}
+
+/// Sums of one block's points with depth, and whether a depth step (depth_step() between a pixel
+/// and its left or upper neighbour inside the block) lies in it.
+struct BlockSums {
+  PlaneSums sums;
+  bool step = false;
+};
+
+/// What the sweep needs to know: block side and the depth range and step ratio.
+struct BlockSweepParams {
+  int block = 10;          ///< block side, pixels
+  float min_depth = 0.3f;  ///< nearer depth counts as missing, m
+  float max_depth = 6.0f;  ///< farther depth counts as missing, m
+  float jump_ratio = 0.04f;  ///< depth_step() ratio, –
+};
+
+/// The sweep; holds its column sums between calls (not thread-safe, one per extractor).
+class BlockSweep {
+ public:
+  /// `depth`: CV_32FC1, the rays' size. `out` gets (width/block)·(height/block) blocks, row-major;
+  /// pixels beyond the last whole block are not used. Each block's sums are taken in float about
+  /// a point o of the block (its centre pixel's ray at that depth, or at mid-range when the centre
+  /// has none), which keeps the second moments precise, then returned in double about {C}.
+  void run(const cv::Mat& depth, const RayTable& rays, const BlockSweepParams& p, std::vector<BlockSums>& out);
+
+ private:
+  void block_row(const cv::Mat& depth, const RayTable& rays, const BlockSweepParams& p, int by, BlockSums* out);
+  std::vector<float> col_;     ///< column sums of one block row: kSums arrays of the used width
+  std::vector<float> origin_;  ///< per column: its block's o (x, y, z arrays)
+  std::vector<int> step_;      ///< per column: a depth step in this column of the block row
+  std::vector<int> inner_;     ///< per column: all ones unless the column is its block's first (no left test)
+};
+
+}  // namespace pgdvio

@@ -1,0 +1,175 @@
+#include "pgdvio/planes/plane_extractor_blocks.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+
+#include "pgdvio/core/assert.hpp"
+
+namespace pgdvio {
+namespace {
+
+/// The float sums a column keeps, about its block's point o (q = p − o): count, Σq (3), Σqqᵀ (6),
+/// and Σz³, Σz⁴ of the depth itself (for the area and the tolerance, no cancellation there).
+enum Sum { kN, kQx, kQy, kQz, kQxx, kQxy, kQxz, kQyy, kQyz, kQzz, kZ3, kZ4, kSums };
+
+/// 4 floats / 4 lane masks (GCC/Clang vector extensions: SSE2 on baseline x86-64, NEON on ARM).
+using F4 = float __attribute__((vector_size(16)));
+using I4 = std::int32_t __attribute__((vector_size(16)));
+
+template <class F>
+F load(const float* p) {
+  F v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class F>
+void store(float* p, F v) { std::memcpy(p, &v, sizeof v); }
+inline float masked(int ok, float a) { return ok ? a : 0.0f; }
+inline F4 masked(I4 ok, F4 a) { return reinterpret_cast<F4>(reinterpret_cast<I4>(a) & ok); }
+inline int lane_mask(int m) { return m; }  // scalar inner flag: all ones or 0
+inline I4 lane_mask(const int* m) { I4 v; std::memcpy(&v, m, sizeof v); return v; }
+inline int any_lane(int m) { return m != 0; }
+inline int any_lane(I4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+
+/// The column sums of one block row over `sizeof(F)/4` adjacent columns from `x`: each of the
+/// block row's s pixels of a column back-projected along its ray, q = p − o, and the products,
+/// accumulated in registers (a missing pixel enters with weight 0, branch-free); and whether a
+/// depth step to the left neighbour (inside the block) or the upper one (inside the block row)
+/// lies in the column. F is F4 for 4 columns at once, float for the remainder of the row.
+template <class F, bool kSeparable>
+void sum_columns(const cv::Mat& depth, const RayTable& rays, const BlockSweepParams& p, int x, int y0,
+                 const float* origin, int w, const int* inner, float* col, int* step) {
+  constexpr int kLanes = sizeof(F) / sizeof(float);
+  const float lo = p.min_depth, hi = p.max_depth;
+  const F l = F{} + lo, u = F{} + hi, one = F{} + 1.0f;
+  const F ox = load<F>(origin + x), oy = load<F>(origin + w + x), oz = load<F>(origin + 2 * w + x);
+  const auto in = [&] {
+    if constexpr (kLanes == 1) return lane_mask(inner[x]); else return lane_mask(inner + x);
+  }();
+  F acc[kSums] = {};
+  decltype(depth_step(F{}, F{}, lo, hi, 0.0f)) st{};
+  F zu = load<F>(depth.ptr<float>(y0) + x);  // the block row's first row: its own upper neighbour
+  for (int y = y0; y < y0 + p.block; ++y) {
+    const float* row = depth.ptr<float>(y);
+    const F z = load<F>(row + x);
+    F zl;  // the left neighbours; column 0 is a block's first column, whose left is not tested
+    if constexpr (kLanes == 1)
+      zl = x > 0 ? row[x - 1] : z;
+    else
+      zl = x > 0 ? load<F>(row + x - 1) : __builtin_shuffle(z, I4{0, 0, 1, 2});
+    st |= (in & depth_step(z, zl, lo, hi, p.jump_ratio)) | depth_step(z, zu, lo, hi, p.jump_ratio);
+    zu = z;
+    const auto ok = (z >= l) & (z <= u);  // false for NaN
+    const F m = masked(ok, one), zm = masked(ok, z);
+    const F rx = load<F>(rays.row_x(y) + x);
+    const F ry = kSeparable ? F{} + rays.row_y(y)[0] : load<F>(rays.row_y(y) + x);
+    const F dx = rx * zm - m * ox, dy = ry * zm - m * oy, dz = zm - m * oz;
+    acc[kN] += m;
+    acc[kQx] += dx, acc[kQy] += dy, acc[kQz] += dz;
+    acc[kQxx] += dx * dx, acc[kQxy] += dx * dy, acc[kQxz] += dx * dz;
+    acc[kQyy] += dy * dy, acc[kQyz] += dy * dz, acc[kQzz] += dz * dz;
+    const F zz = zm * zm;
+    acc[kZ3] += zz * zm, acc[kZ4] += zz * zz;
+  }
+  for (int k = 0; k < kSums; ++k) store(col + static_cast<std::size_t>(k) * w + x, acc[k]);
+  if constexpr (kLanes == 1)
+    step[x] = st != 0;
+  else
+    for (int i = 0; i < kLanes; ++i) step[x + i] = st[i] != 0;
+}
+
+}  // namespace
+
+RayTable::RayTable(const CameraModel& cam) : w_(cam.width), h_(cam.height), separable_(!cam.has_distortion()) {
+  PGDVIO_ASSERT(w_ > 0 && h_ > 0 && cam.fx > 0.0 && cam.fy > 0.0);
+  if (separable_) {  // pinhole: x = (u − cx)/fx, y = (v − cy)/fy
+    x_.resize(w_);
+    y_.resize(h_);
+    for (int u = 0; u < w_; ++u) x_[u] = static_cast<float>((u - cam.cx) / cam.fx);
+    for (int v = 0; v < h_; ++v) y_[v] = static_cast<float>((v - cam.cy) / cam.fy);
+    return;
+  }
+  x_.resize(static_cast<std::size_t>(w_) * h_);
+  y_.resize(x_.size());
+  for (int v = 0; v < h_; ++v)
+    for (int u = 0; u < w_; ++u) {
+      const Eigen::Vector2d r = cam.undistort(Eigen::Vector2d(u, v));
+      x_[static_cast<std::size_t>(v) * w_ + u] = static_cast<float>(r.x());
+      y_[static_cast<std::size_t>(v) * w_ + u] = static_cast<float>(r.y());
+    }
+}
+
+void BlockSweep::run(const cv::Mat& depth, const RayTable& rays, const BlockSweepParams& p,
+                     std::vector<BlockSums>& out) {
+  PGDVIO_ASSERT(p.block >= 2);
+  PGDVIO_ASSERT(depth.type() == CV_32FC1 && depth.cols == rays.width() && depth.rows == rays.height());
+  const int bw = depth.cols / p.block, bh = depth.rows / p.block, w = bw * p.block;
+  out.resize(static_cast<std::size_t>(bw) * bh);
+  col_.resize(static_cast<std::size_t>(kSums) * w);
+  origin_.resize(3 * static_cast<std::size_t>(w));
+  step_.resize(w);
+  inner_.resize(w);
+  for (int x = 0; x < w; ++x) inner_[x] = x % p.block != 0 ? -1 : 0;
+  for (int by = 0; by < bh; ++by) block_row(depth, rays, p, by, out.data() + static_cast<std::size_t>(by) * bw);
+}
+
+void BlockSweep::block_row(const cv::Mat& depth, const RayTable& rays, const BlockSweepParams& p, int by,
+                           BlockSums* out) {
+  const int s = p.block, bw = depth.cols / s, w = bw * s, y0 = by * s;
+  const float lo = p.min_depth, hi = p.max_depth;
+  float* ox = origin_.data();
+  float* oy = ox + w;
+  float* oz = oy + w;
+  for (int bx = 0; bx < bw; ++bx) {  // o: the centre pixel's ray at its depth (or mid-range)
+    const int xc = bx * s + s / 2, yc = y0 + s / 2;
+    const float zc = depth.ptr<float>(yc)[xc];
+    const float zo = (zc >= lo && zc <= hi) ? zc : 0.5f * (lo + hi);
+    const Eigen::Vector2f rc = rays.at(xc, yc);
+    std::fill_n(ox + bx * s, s, rc.x() * zo);
+    std::fill_n(oy + bx * s, s, rc.y() * zo);
+    std::fill_n(oz + bx * s, s, zo);
+  }
+  int x = 0;
+  const int* inner = inner_.data();
+  for (; x + 4 <= w; x += 4) {
+    if (rays.separable())
+      sum_columns<F4, true>(depth, rays, p, x, y0, ox, w, inner, col_.data(), step_.data());
+    else
+      sum_columns<F4, false>(depth, rays, p, x, y0, ox, w, inner, col_.data(), step_.data());
+  }
+  for (; x < w; ++x) {  // a width that is no multiple of 4
+    if (rays.separable())
+      sum_columns<float, true>(depth, rays, p, x, y0, ox, w, inner, col_.data(), step_.data());
+    else
+      sum_columns<float, false>(depth, rays, p, x, y0, ox, w, inner, col_.data(), step_.data());
+  }
+  float* c[kSums];
+  for (int k = 0; k < kSums; ++k) c[k] = col_.data() + static_cast<std::size_t>(k) * w;
+  const int* step = step_.data();
+  for (int bx = 0; bx < bw; ++bx) {
+    const int x0 = bx * s;
+    float q[kSums];
+    bool any_step = false;
+    for (int k = 0; k < kSums; ++k) q[k] = 0.0f;
+    for (int x = x0; x < x0 + s; ++x) {
+      for (int k = 0; k < kSums; ++k) q[k] += c[k][x];
+      any_step |= step[x] != 0;
+    }
+    // Back to sums of p = o + q: Σp = Σq + N·o, Σppᵀ = Σqqᵀ + Σq·oᵀ + o·Σqᵀ + N·o·oᵀ.
+    const double n = q[kN], o0 = ox[x0], o1 = oy[x0], o2 = oz[x0];
+    PlaneSums& a = out[bx].sums;
+    a.n = n;
+    a.sx = q[kQx] + n * o0, a.sy = q[kQy] + n * o1, a.sz = q[kQz] + n * o2;
+    a.sxx = q[kQxx] + 2.0 * q[kQx] * o0 + n * o0 * o0;
+    a.sxy = q[kQxy] + q[kQx] * o1 + q[kQy] * o0 + n * o0 * o1;
+    a.sxz = q[kQxz] + q[kQx] * o2 + q[kQz] * o0 + n * o0 * o2;
+    a.syy = q[kQyy] + 2.0 * q[kQy] * o1 + n * o1 * o1;
+    a.syz = q[kQyz] + q[kQy] * o2 + q[kQz] * o1 + n * o1 * o2;
+    a.szz = q[kQzz] + 2.0 * q[kQz] * o2 + n * o2 * o2;
+    a.szzz = q[kZ3], a.szzzz = q[kZ4];
+    out[bx].step = any_step;
+  }
+}
+
+}  // namespace pgdvio
