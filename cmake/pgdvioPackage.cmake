@@ -44,7 +44,7 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
 
 # libpgdvio.so: every static library whole (so every installed header has its code), their own
 # dependencies (OpenCV modules, ROS bag libraries, PLplot, ...) linked privately. Its public
-# interface is the headers plus Eigen, OpenCV core and yaml-cpp, which they include.
+# interface is the headers plus Eigen, OpenCV core, yaml-cpp and nlohmann-json, which they include.
 add_library(pgdvio_shared SHARED ${PROJECT_SOURCE_DIR}/src/api/library_version.cpp)
 set_target_properties(pgdvio_shared PROPERTIES
   OUTPUT_NAME pgdvio EXPORT_NAME pgdvio
@@ -56,7 +56,7 @@ endforeach()
 target_link_options(pgdvio_shared PRIVATE "SHELL:-Wl,--whole-archive${pgdvio_whole} -Wl,--no-whole-archive"
                     "LINKER:--no-undefined")
 target_link_libraries(pgdvio_shared
-  PUBLIC Eigen3::Eigen opencv_core yaml-cpp
+  PUBLIC Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE ${PGDVIO_STATIC_LIBRARIES} pgdvio::warnings)
 target_include_directories(pgdvio_shared PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
@@ -107,5 +107,5 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "pgdvio developers <pgdvio@users.noreply.github.com>")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libeigen3-dev (>= 3.4), libopencv-core-dev, libyaml-cpp-dev, python3-numpy")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libeigen3-dev (>= 3.4), libopencv-core-dev, libyaml-cpp-dev, nlohmann-json3-dev, python3-numpy")
 include(CPack)

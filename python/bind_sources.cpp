@@ -90,11 +90,12 @@ void bind_sources(py::module_& m) {
           d["stats"] = stats_dict(run.stats);
           d["health"] = health_dict(run.health, run.stats);
           d["planes"] = plane_map_list(run.planes);
+          d["summary"] = py::module_::import("json").attr("loads")(run.summary.dump());
           return d;
         },
         py::arg("path"), py::arg("config") = "", py::arg("mode") = "",
         "Runs a whole recording (as `pgdvio run`, without writing files): a dict with poses (N, 8) in the "
-        "ground truth's frame, stats, health, planes");
+        "ground truth's frame, stats, health, planes, and summary (summary.json as `pgdvio run` writes it)");
 }
 
 }  // namespace pgdvio::python

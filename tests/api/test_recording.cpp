@@ -66,6 +66,39 @@ TEST(Recording, RunGivesTheCommandLinesTrajectory) {
   std::printf("4 s office, points: %zu poses, ATE RMSE %.4f m\n", run.poses.size(), ate.translation.rmse);
 }
 
+/// summary.json without what depends on the machine's speed (wall time, stage timings).
+nlohmann::json without_timings(nlohmann::json j) {
+  j.erase("wall_time_s");
+  j.erase("real_time_factor");
+  j.erase("timings_ms");
+  j["health"]["covariance_checks"].erase("cpu_ms_total");
+  return j;
+}
+
+// The library's run_summary is the record `pgdvio run` writes: the same keys and the same numbers
+// (the command line adds only its input checks' section), in planes mode so the plane counters are
+// covered too.
+TEST(RunSummary, EqualsTheCommandLinesSummaryJson) {
+  const std::string config = std::string(PGDVIO_SOURCE_DIR) + "/config/sim.yaml";
+  Recording rec = open_recording(office_folder(), config, "planes");
+  const RecordingRun run = run_recording(rec);
+  ASSERT_TRUE(run.initialized) << run.init_status;
+
+  TempDir out;
+  ASSERT_EQ(run_pgdvio("run --dataset " + office_folder() + " --config " + config + " --mode planes --quiet --out " +
+                       out.path() + "/run"),
+            0);
+  nlohmann::json cli = nlohmann::json::parse(std::ifstream(out.path() + "/run/summary.json"));
+  ASSERT_TRUE(cli.contains("input"));
+  EXPECT_FALSE(run.summary.contains("input"));
+  cli.erase("input");
+  EXPECT_GT(run.summary["landmarks"]["plane_updates"].get<long>(), 0);
+  EXPECT_EQ(run.summary["poses"].get<long>(), static_cast<long>(run.poses.size()));
+  EXPECT_GT(run.summary["data_duration_s"].get<double>(), 3.5);
+  EXPECT_EQ(without_timings(cli), without_timings(run.summary)) << without_timings(cli).dump(1) << "\n"
+                                                               << without_timings(run.summary).dump(1);
+}
+
 TEST(Recording, BadPathsAndConfigsAreInputErrors) {
   EXPECT_THROW(open_recording("/nonexistent/folder"), InputError);
   TempDir dir;

@@ -79,6 +79,12 @@ def test_numpy_feeding_matches_run_dataset_and_the_cli(office_folder, tmp_path):
     # The reader normalizes the quaternion once more: equal to the last bits.
     assert np.abs(cli[:, 4:] - run["poses"][:, 4:]).max() < 1e-15
     assert run["stats"]["frames_processed"] == len(cli)
+    # The summary is summary.json's record, apart from the machine's timings and the input checks.
+    summary = json.loads((tmp_path / "run/summary.json").read_text())
+    for key in ("frames", "frames_processed", "poses", "landmarks", "observations", "warnings",
+                "calibration_estimate", "mode", "data_duration_s"):
+        assert run["summary"][key] == summary[key], key
+    assert run["summary"]["health"]["visual_update_share"] == summary["health"]["visual_update_share"]
 
 
 def test_evaluate_gives_the_numbers_of_pgdvio_eval(office_folder, tmp_path):

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "pgdvio/core/dataset_source.hpp"
 #include "pgdvio/io/dataset.hpp"
 #include "pgdvio/odometry.hpp"
@@ -15,6 +17,7 @@ namespace pgdvio {
 
 /// An opened dataset: its event stream and calibration, the estimator options of its config.
 struct Recording {
+  std::string path;  ///< the dataset as opened
   std::unique_ptr<DatasetSource> source;
   DatasetKind kind = DatasetKind::kCidSims;
   /// The config's `estimator:` section, `mode` applied, checked (validate_estimator_options).
@@ -40,6 +43,9 @@ struct RecordingRun {
   EstimatorStats stats;
   HealthStats health;
   std::vector<MapPlane> planes;
+  /// summary.json as `pgdvio run` writes it (pgdvio/run_summary.hpp), without `input`: the
+  /// stream is not passed through the command line's input checks.
+  nlohmann::json summary;
 };
 
 /// Streams the recording through an Odometry, event by event, keeping only the poses.
