@@ -22,4 +22,4 @@ target_compile_options(pgdvio_sim PRIVATE -fno-math-errno)
 # The renderer's per-pixel loops are written to vectorize (baseline x86-64, no -march): -O3
 # gives GCC's full vectorizer and emulated gathers for the noise tables; -fno-trapping-math lets
 # it if-convert float compares and conversions (FP exception flags only; results unchanged).
-set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-trapping-math")
+set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-trapping-math;-ffp-contract=off")

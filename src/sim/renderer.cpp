@@ -18,6 +18,10 @@
 // file is compiled with -O3; table look-ups become emulated gathers). Shading walks each image
 // row in runs of one primitive, so the texture is chosen once per run, not per pixel. Noise is
 // counter-based (a hash of pixel index and frame), so no pixel waits for another's draw.
+// The per-pixel loops are also compiled for AVX2 (8 lanes, hardware gathers) and chosen at load
+// time by the CPU (GCC function multiversioning). The AVX2 clone does the same IEEE operations
+// in the same order: the file is compiled with -ffp-contract=off and AVX2 alone has no FMA, so
+// both clones write the same bytes.
 
 namespace pgdvio::sim {
 
@@ -69,6 +73,8 @@ inline float fast_acos(float x) {
 /// Nearest integer without a library call (|x| < 2^23).
 [[gnu::always_inline]] inline std::int32_t fround(float x) { return detail::ffloor(x + 0.5f); }
 
+#define PGDVIO_PIXEL_LOOP gnu::noinline, gnu::target_clones("avx2", "default")
+
 template <class T>
 std::unique_ptr<T[]> uninitialized(int n) {
   return std::unique_ptr<T[]>(new T[static_cast<std::size_t>(n)]);
@@ -101,10 +107,17 @@ struct FrameBuffers {
         u(uninitialized<float>(count)), v(uninitialized<float>(count)), cosi(uninitialized<float>(count)),
         cb(uninitialized<std::uint8_t>(count)), cg(uninitialized<std::uint8_t>(count)),
         cr(uninitialized<std::uint8_t>(count)) {}
+  /// The state of a new frame: nothing in view. The other buffers are written before they are read.
+  void clear() {
+    std::fill(z.begin(), z.end(), kInf);
+    std::fill(id.begin(), id.end(), -1);
+    mirrored.clear();
+    next_mirror = 0;
+  }
 };
 
 /// Z-buffers one rectangle into a run of n pixels of a row (z and primitive id only).
-void raster_row(const RectView& r, const float* __restrict rx, const float* __restrict ry, float* __restrict zb,
+[[PGDVIO_PIXEL_LOOP]] void raster_row(const RectView& r, const float* __restrict rx, const float* __restrict ry, float* __restrict zb,
                 std::int32_t* __restrict idb, int n, std::int32_t id) {
   const float nx = r.nx, ny = r.ny, nz = r.nz, d = r.d, ux = r.ux, uy = r.uy, uz = r.uz, cu = r.cu;
   const float vx = r.vx, vy = r.vy, vz = r.vz, cv = r.cv, lu = r.lu, lv = r.lv;
@@ -228,7 +241,7 @@ struct Shading {
 
 // The run loops take every buffer as a __restrict parameter (GCC trusts restrict on parameters,
 // not on locals) and the frame constants by value, so they vectorize.
-[[gnu::noinline]] void background_run(Shading s, int n, int i0, float* __restrict cosi, std::uint8_t* __restrict cb,
+[[PGDVIO_PIXEL_LOOP]] void background_run(Shading s, int n, int i0, float* __restrict cosi, std::uint8_t* __restrict cb,
                                       std::uint8_t* __restrict cg, std::uint8_t* __restrict cr,
                                       const float* __restrict gauss) {
   for (int x = 0; x < n; ++x) {
@@ -241,7 +254,7 @@ struct Shading {
 }
 
 template <bool kRect, class Albedo>
-[[gnu::noinline]] void surface_run(Shading s, RectView r, Albedo albedo, int n, int i0, const float* __restrict rx,
+[[PGDVIO_PIXEL_LOOP]] void surface_run(Shading s, RectView r, Albedo albedo, int n, int i0, const float* __restrict rx,
                                    const float* __restrict ry, const float* __restrict rn, const float* __restrict z,
                                    const float* __restrict bu, const float* __restrict bv, float* __restrict cosi,
                                    std::uint8_t* __restrict cb, std::uint8_t* __restrict cg,
@@ -276,7 +289,7 @@ template <bool kRect, class Albedo>
   return at ? -z : z;
 }
 
-void depth_edges(FrameBuffers& b, int w, int h, float edge) {
+[[PGDVIO_PIXEL_LOOP]] void depth_edges(FrameBuffers& b, int w, int h, float edge) {
   for (int y = 0; y < h; ++y) {
     const float* __restrict c = b.zd.get() + y * w;
     const float* __restrict up = y > 0 ? c - w : c;  // outside the image: compare with itself
@@ -301,7 +314,7 @@ struct DepthModel {
 };
 
 /// One row y of measured depth from zd (validity), ze (signed by depth edges) and cosi.
-[[gnu::noinline]] void depth_row(const DepthModel m, int y, const float* __restrict zd, const float* __restrict ze,
+[[PGDVIO_PIXEL_LOOP]] void depth_row(const DepthModel m, int y, const float* __restrict zd, const float* __restrict ze,
                const float* __restrict cosi, const float* __restrict gauss, const float* __restrict ratio,
                float* __restrict out) {
   const int w = m.w;
@@ -555,7 +568,12 @@ RenderedFrame Renderer::render(const Mat3& R_CtoG, const Vec3& p_CinG, std::size
 RenderedFrame Renderer::render_rows(const std::vector<CameraPose>& poses, int rows_per_band, std::size_t k,
                                     RenderOutput what, bool with_truth) const {
   PGDVIO_ASSERT(!poses.empty() && rows_per_band >= 1);
-  Buffers b(cam_.width * cam_.height);
+  // One set of buffers per thread, kept across frames: a fresh 10 MB per frame cost more in page
+  // faults (first touch of newly mapped memory) than shading the frame.
+  thread_local std::unique_ptr<Buffers> kept;
+  if (!kept || kept->n != cam_.width * cam_.height) kept = std::make_unique<Buffers>(cam_.width * cam_.height);
+  else kept->clear();
+  Buffers& b = *kept;
   const bool want_depth = what != RenderOutput::kColor;
   const int bands = static_cast<int>(poses.size());
   for (int j = 0; j < bands; ++j) {
