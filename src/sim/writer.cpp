@@ -76,7 +76,7 @@ void write_png(const fs::path& p, const cv::Mat& m) {
 void write_frame_images(const SimulatedSource& source, const Simulation& sim, const fs::path& dir, std::size_t k) {
   RgbdFrame f = source.render_frame(k);
   write_png(dir / "color" / (stamp_name(f.t) + ".png"), f.color);
-  cv::Mat depth_mm;
+  thread_local cv::Mat depth_mm;  // kept: a fresh image per frame costs page faults
   f.depth.convertTo(depth_mm, CV_16UC1, 1000.0);
   write_png(dir / "depth" / (stamp_name(sim.depth_stamp(k)) + ".png"), depth_mm);
 }

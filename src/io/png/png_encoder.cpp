@@ -68,10 +68,10 @@ void filter_row(int filter, const std::uint8_t* x, const std::uint8_t* up, std::
   }
 }
 
-/// The filtered rows, each a filter byte then the row (PNG spec §7.3).
-std::vector<std::uint8_t> filtered_rows(const cv::Mat& m, int filter, int bpp) {
+/// The filtered rows, each a filter byte then the row (PNG spec §7.3), into out (every byte written).
+void filtered_rows(const cv::Mat& m, int filter, int bpp, std::vector<std::uint8_t>& out) {
   const std::size_t n = static_cast<std::size_t>(m.cols) * static_cast<std::size_t>(bpp);
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(m.rows) * (n + 1));
+  out.resize(static_cast<std::size_t>(m.rows) * (n + 1));
   std::vector<std::uint8_t> rows[2] = {std::vector<std::uint8_t>(n, 0), std::vector<std::uint8_t>(n, 0)};
   for (int y = 0; y < m.rows; ++y) {
     std::vector<std::uint8_t>& x = rows[y & 1];
@@ -84,20 +84,21 @@ std::vector<std::uint8_t> filtered_rows(const cv::Mat& m, int filter, int bpp) {
       filter_row(filter, x.data(), rows[(y + 1) & 1].data(), dst + 1, n, bpp);
     }
   }
-  return out;
 }
 
-}  // namespace
-
-std::vector<std::uint8_t> encode(const cv::Mat& image, const EncodeOptions& opt) {
+/// The PNG file of image into out. The filtered rows and the deflate stream go through buffers
+/// kept per thread: fresh ones for every image of a sequence cost more in page faults (first
+/// touch of newly mapped memory) than filtering the image.
+void encode_into(const cv::Mat& image, const EncodeOptions& opt, std::vector<std::uint8_t>& out) {
   PGDVIO_ASSERT(image.type() == CV_8UC1 || image.type() == CV_8UC3 || image.type() == CV_16UC1);
   PGDVIO_ASSERT(!image.empty() && opt.filter >= 0 && opt.filter <= 4 && opt.level >= 0 && opt.level <= 12);
   const int bpp = static_cast<int>(image.elemSize());
-  const std::vector<std::uint8_t> raw = filtered_rows(image, opt.filter, bpp);
+  thread_local std::vector<std::uint8_t> raw, z;
+  filtered_rows(image, opt.filter, bpp, raw);
   libdeflate_compressor* c = compressor(opt.level);
-  std::vector<std::uint8_t> z(libdeflate_zlib_compress_bound(c, raw.size()));
-  z.resize(libdeflate_zlib_compress(c, raw.data(), raw.size(), z.data(), z.size()));
-  PGDVIO_ASSERT(!z.empty());  // the bound always suffices
+  z.resize(libdeflate_zlib_compress_bound(c, raw.size()));
+  const std::size_t zn = libdeflate_zlib_compress(c, raw.data(), raw.size(), z.data(), z.size());
+  PGDVIO_ASSERT(zn > 0);  // the bound always suffices
 
   std::uint8_t ihdr[13];
   store_be32(ihdr, static_cast<std::uint32_t>(image.cols));
@@ -105,16 +106,24 @@ std::vector<std::uint8_t> encode(const cv::Mat& image, const EncodeOptions& opt)
   ihdr[8] = image.depth() == CV_16U ? 16 : 8;
   ihdr[9] = image.channels() == 3 ? detail::kColorRgb : detail::kColorGray;
   ihdr[10] = ihdr[11] = ihdr[12] = 0;  // deflate, adaptive filtering method 0, not interlaced
-  std::vector<std::uint8_t> out(detail::kSignature, detail::kSignature + 8);
-  out.reserve(8 + 25 + 12 + z.size() + 12);
+  out.assign(detail::kSignature, detail::kSignature + 8);
+  out.reserve(8 + 25 + 12 + zn + 12);
   put_chunk(out, "IHDR", ihdr, sizeof ihdr);
-  put_chunk(out, "IDAT", z.data(), z.size());
+  put_chunk(out, "IDAT", z.data(), zn);
   put_chunk(out, "IEND", nullptr, 0);
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode(const cv::Mat& image, const EncodeOptions& opt) {
+  std::vector<std::uint8_t> out;
+  encode_into(image, opt, out);
   return out;
 }
 
 bool write_file(const std::string& path, const cv::Mat& image, const EncodeOptions& opt) {
-  const std::vector<std::uint8_t> bytes = encode(image, opt);
+  thread_local std::vector<std::uint8_t> bytes;
+  encode_into(image, opt, bytes);
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return false;
   const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
