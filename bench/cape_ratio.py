@@ -61,10 +61,25 @@ def found_share(a, b, max_angle, max_dist):
     return hit / total if total else 0.0, total
 
 
+def default_cape(bench):
+    """anchors/cape/run in the shared folder whose data/ the bench's build reads (its CMakeCache)."""
+    cache = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(bench))), "CMakeCache.txt")
+    try:
+        with open(cache) as f:
+            for line in f:
+                if line.startswith("PGDVIO_SHARED_DATA:"):
+                    return os.path.join(os.path.dirname(line.split("=", 1)[1].strip().rstrip("/")), "anchors", "cape", "run")
+    except OSError:
+        pass
+    return os.path.join(ROOT, "..", "shared", "anchors", "cape", "run")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bench", default=os.path.join(ROOT, "build", "bench", "bench_planes"))
-    ap.add_argument("--cape", default=os.path.join(ROOT, "..", "shared", "anchors", "cape", "run"))
+    ap.add_argument("--cape", default=None,
+                    help="CAPE's run script (default: anchors/cape/run beside the data folder the build was "
+                         "configured with, PGDVIO_SHARED_DATA, else ../shared/anchors/cape/run)")
     ap.add_argument("--block", type=int, default=20, help="our block size, px (10 or 20)")
     ap.add_argument("--no-refine", action="store_true", help="ours without the pixel refinement")
     ap.add_argument("--cell", type=int, default=20, help="CAPE's cell size, px")
@@ -73,6 +88,8 @@ def main():
     ap.add_argument("--max-angle", type=float, default=10.0, help="degrees, for recall")
     ap.add_argument("--max-dist", type=float, default=0.05, help="m, for recall")
     a = ap.parse_args()
+    if a.cape is None:
+        a.cape = default_cape(a.bench)
     with open("/proc/loadavg") as f:
         load0 = f.read().split()[:3]
     tmp = tempfile.mkdtemp(prefix="cape_ratio_")
