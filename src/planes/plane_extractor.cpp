@@ -110,7 +110,8 @@ void PlaneExtractor::classify_block(const BlockSums& bs, Block& b, PlaneExtracto
 
 void PlaneExtractor::fit_blocks(const cv::Mat& depth, PlaneExtractorStats& st) {
   const BlockSweepParams p{opt_.block_size, static_cast<float>(opt_.min_depth), static_cast<float>(opt_.max_depth),
-                           static_cast<float>(opt_.depth_jump_ratio)};
+                           static_cast<float>(opt_.depth_jump_ratio), static_cast<float>(opt_.depth_jump_slope_scale),
+                           static_cast<float>(opt_.depth_sigma_const), static_cast<float>(opt_.depth_sigma_quad)};
   sweep_.run(depth, rays_, p, block_sums_);
   for (std::size_t i = 0; i < blocks_.size(); ++i) classify_block(block_sums_[i], blocks_[i], st);
 }

@@ -100,6 +100,49 @@ RayTable::RayTable(const CameraModel& cam) : w_(cam.width), h_(cam.height), sepa
     }
 }
 
+bool depth_step_on_slope(const float* z, std::ptrdiff_t stride, int s, float lo, float hi, float ratio,
+                         float slope_scale, float sigma_const, float sigma_quad, std::vector<float>& scratch) {
+  const std::size_t cap = static_cast<std::size_t>(s) * s;
+  scratch.resize(3 * cap);
+  float* w = scratch.data();  // inverse depth per pixel, 0 = missing
+  float* gl = w + cap;        // steps of w to the left neighbour
+  float* gu = gl + cap;       // ... and to the upper one
+  double zsum = 0.0;
+  int nz = 0, nl = 0, nu = 0;
+  for (int y = 0; y < s; ++y) {
+    const float* row = z + y * stride;
+    for (int x = 0; x < s; ++x) {
+      const float zi = row[x];
+      const bool ok = zi >= lo && zi <= hi;  // false for NaN
+      w[y * s + x] = ok ? 1.0f / zi : 0.0f;
+      if (ok) zsum += zi, ++nz;
+    }
+  }
+  float l_min = 0, l_max = 0, u_min = 0, u_max = 0;
+  for (int y = 0; y < s; ++y)
+    for (int x = 0; x < s; ++x) {
+      const int i = y * s + x;
+      if (w[i] == 0.0f) continue;
+      if (x > 0 && w[i - 1] != 0.0f) {
+        const float g = w[i] - w[i - 1];
+        l_min = nl ? std::min(l_min, g) : g, l_max = nl ? std::max(l_max, g) : g, gl[nl++] = g;
+      }
+      if (y > 0 && w[i - s] != 0.0f) {
+        const float g = w[i] - w[i - s];
+        u_min = nu ? std::min(u_min, g) : g, u_max = nu ? std::max(u_max, g) : g, gu[nu++] = g;
+      }
+    }
+  if (nl < 4 || nu < 4) return true;
+  std::nth_element(gl, gl + nl / 2, gl + nl);
+  std::nth_element(gu, gu + nu / 2, gu + nu);
+  const float g_l = gl[nl / 2], g_u = gu[nu / 2];
+  const double zm = zsum / nz;
+  const double sigma_w = (sigma_const + sigma_quad * zm * zm) / (zm * zm);
+  const float tol = static_cast<float>(ratio / zm + 4.0 * std::sqrt(2.0) * sigma_w) +
+                    slope_scale * (std::abs(g_l) + std::abs(g_u));
+  return l_max - g_l > tol || g_l - l_min > tol || u_max - g_u > tol || g_u - u_min > tol;
+}
+
 void BlockSweep::run(const cv::Mat& depth, const RayTable& rays, const BlockSweepParams& p,
                      std::vector<BlockSums>& out) {
   PGDVIO_ASSERT(p.block >= 2);
@@ -168,6 +211,11 @@ void BlockSweep::block_row(const cv::Mat& depth, const RayTable& rays, const Blo
     a.syz = q[kQyz] + q[kQy] * o2 + q[kQz] * o1 + n * o1 * o2;
     a.szz = q[kQzz] + 2.0 * q[kQz] * o2 + n * o2 * o2;
     a.szzz = q[kZ3], a.szzzz = q[kZ4];
+    // The ratio test flags every block of a steep surface (a floor at grazing incidence): those
+    // are re-tested against their own slope.
+    if (any_step && p.slope_scale > 0.0f)
+      any_step = depth_step_on_slope(depth.ptr<float>(y0) + x0, static_cast<std::ptrdiff_t>(depth.step1()), s, lo, hi,
+                                     p.jump_ratio, p.slope_scale, p.sigma_const, p.sigma_quad, slope_);
     out[bx].step = any_step;
   }
 }

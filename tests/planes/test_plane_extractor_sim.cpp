@@ -289,7 +289,7 @@ TEST(PlaneExtractorSim, ExactDepthThroughRadtanDistortion) {
 
 TEST(PlaneExtractorSim, OptionsListEveryFieldWithADoc) {
   const std::vector<OptionField> fields = list_options(PlaneExtractorOptions{});
-  EXPECT_EQ(fields.size(), 15u);
+  EXPECT_EQ(fields.size(), 16u);
   for (const OptionField& f : fields) EXPECT_FALSE(f.doc.empty()) << f.path;
 }
 

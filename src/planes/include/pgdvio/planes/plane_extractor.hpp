@@ -33,6 +33,9 @@ struct PlaneExtractorOptions {
   double max_depth = 6.0;           ///< farther depth counts as missing, m
   double max_missing_ratio = 0.1;   ///< share of missing pixels above which a block is rejected
   double depth_jump_ratio = 0.04;   ///< neighbour depth step / depth that marks a discontinuity
+  /// A block the ratio test cuts is re-tested against its own slope (depth_step_on_slope(): a
+  /// floor at grazing incidence is no step); this many slopes of lateral jitter, –. 0: off.
+  double depth_jump_slope_scale = 4.0;
   double mse_sigma = 1.6e-3;        ///< Feng's tolerance √T_MSE = mse_sigma·z² + mse_eps: z² term, 1/m
   double mse_eps = 0.004;           ///< Feng's tolerance √T_MSE: constant term, m
   double merge_mse_scale = 1.0;     ///< a merge needs MSE ≤ merge_mse_scale·T_MSE(z of the union)
@@ -51,6 +54,7 @@ struct PlaneExtractorOptions {
     v("max_depth", max_depth, "farther depth counts as missing, m");
     v("max_missing_ratio", max_missing_ratio, "share of missing pixels that rejects a block");
     v("depth_jump_ratio", depth_jump_ratio, "neighbour depth step / depth that marks a discontinuity");
+    v("depth_jump_slope_scale", depth_jump_slope_scale, "blocks cut by the ratio test are re-tested against their slope: slopes of lateral jitter allowed (0: off)");
     v("mse_sigma", mse_sigma, "plane tolerance sqrt(T_MSE) = mse_sigma*z^2 + mse_eps: z^2 term, 1/m");
     v("mse_eps", mse_eps, "plane tolerance sqrt(T_MSE): constant term, m");
     v("merge_mse_scale", merge_mse_scale, "a merge needs MSE <= merge_mse_scale*T_MSE(z)");

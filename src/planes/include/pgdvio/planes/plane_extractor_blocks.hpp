@@ -14,6 +14,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include "pgdvio/core/camera.hpp"
@@ -56,19 +57,41 @@ inline auto depth_step(F z, F z_nbr, float lo, float hi, float ratio) {
   return ((z >= l) & (z <= u)) & ((z_nbr >= l) & (z_nbr <= u)) & ((diff > tol) | (-diff > tol));  // false for NaN
 }
 
+/// Sec. III-A's test refined for surfaces seen obliquely (a floor or ceiling at grazing
+/// incidence). On a plane seen by a pinhole camera the inverse depth w = 1/z is affine in the
+/// pixel, w = (n·ray)/d, so the step of w to the left (or upper) neighbour is one constant g over
+/// the plane, however steep its depth gradient: a step of w that departs from the block's g is
+/// a second surface. What departs by noise alone:
+/// - lateral jitter: a pixel takes the depth of a neighbour a pixel or two away (Nguyen 2012; σ
+///   grows towards grazing incidence), in both image directions, so a step changes by multiples of
+///   |g_left| + |g_up|: `slope_scale` of them;
+/// - axial noise: the difference of two depths of σ_z(z̄) each, in w σ_z/z̄², at 4σ (the largest of
+///   the ~180 steps of a 10 px block stays inside);
+/// plus Feng's `ratio` of w (the test of depth_step(), which a frontal surface keeps, g ≈ 0).
+/// g is the median step (a true step in the block does not pull it). `z`: the block's s × s
+/// depths, rows `stride` floats apart. Returns true when a step departs from g by more than the
+/// tolerance; blocks with fewer than 4 steps per direction keep their step.
+bool depth_step_on_slope(const float* z, std::ptrdiff_t stride, int s, float lo, float hi, float ratio,
+                         float slope_scale, float sigma_const, float sigma_quad, std::vector<float>& scratch);
+
 /// Sums of one block's points with depth, and whether a depth step (depth_step() between a pixel
-/// and its left or upper neighbour inside the block) lies in it.
+/// and its left or upper neighbour inside the block, then, with a slope scale, confirmed by
+/// depth_step_on_slope()) lies in it.
 struct BlockSums {
   PlaneSums sums;
   bool step = false;
 };
 
-/// What the sweep needs to know: block side and the depth range and step ratio.
+/// What the sweep needs to know: block side, the depth range, the step ratio and the slope test.
 struct BlockSweepParams {
   int block = 10;          ///< block side, pixels
   float min_depth = 0.3f;  ///< nearer depth counts as missing, m
   float max_depth = 6.0f;  ///< farther depth counts as missing, m
   float jump_ratio = 0.04f;  ///< depth_step() ratio, –
+  /// depth_step_on_slope()'s lateral-jitter scale, –; 0: depth_step() alone decides (Feng).
+  float slope_scale = 0.0f;
+  float sigma_const = 0.0012f;  ///< depth noise σ_z = const + quad·z² (for the slope test), m
+  float sigma_quad = 0.0019f;   ///< depth noise σ_z: z² coefficient, 1/m
 };
 
 /// The sweep; holds its column sums between calls (not thread-safe, one per extractor).
@@ -86,6 +109,7 @@ class BlockSweep {
   std::vector<float> origin_;  ///< per column: its block's o (x, y, z arrays)
   std::vector<int> step_;      ///< per column: a depth step in this column of the block row
   std::vector<int> inner_;     ///< per column: all ones unless the column is its block's first (no left test)
+  std::vector<float> slope_;   ///< depth_step_on_slope()'s scratch
 };
 
 }  // namespace pgdvio
