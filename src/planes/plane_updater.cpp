@@ -42,12 +42,16 @@ PlaneUpdater::PlaneUpdater(const PlaneUpdaterOptions& options) : options_(option
   PGDVIO_ASSERT(options_.chi2_confidence > 0.0 && options_.chi2_confidence < 1.0);
 }
 
-std::optional<PlaneUpdater::Observation> PlaneUpdater::prepare(const PlaneObservation& p, Timestamp t) const {
+Mat3 PlaneUpdater::measurement_covariance(const PlaneObservation& p) const {
   // The extractor's covariance comes from thousands of points with independent noise; real depth
-  // errors are correlated across the plane, hence the floor.
+  // errors are correlated across the plane, hence the floor. It also holds the bias of fits at
+  // grazing incidence, which the Cramér-Rao bound leaves out (tests/planes/test_plane_grazing.cpp).
   const double k = options_.sigma_scale * options_.sigma_scale;
-  const Mat3 C = k * p.cov_Pi + options_.sigma_floor * options_.sigma_floor * Mat3::Identity();
-  const Eigen::LLT<Mat3> llt(C);
+  return k * p.cov_Pi + options_.sigma_floor * options_.sigma_floor * Mat3::Identity();
+}
+
+std::optional<PlaneUpdater::Observation> PlaneUpdater::prepare(const PlaneObservation& p, Timestamp t) const {
+  const Eigen::LLT<Mat3> llt(measurement_covariance(p));
   if (llt.info() != Eigen::Success) return std::nullopt;
   Observation o;
   o.t = t;

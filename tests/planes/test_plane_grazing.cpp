@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "pgdvio/planes/plane_extractor.hpp"
+#include "pgdvio/planes/plane_updater.hpp"
 #include "pgdvio/sim/renderer.hpp"
 #include "pgdvio/sim/simulation.hpp"
 #include "pgdvio/sim/trajectory.hpp"
@@ -56,6 +57,13 @@ struct Frame {
   }
 };
 
+/// The extractor with the slope test (depth_jump_slope_scale, off by default).
+PlaneExtractorOptions sloped() {
+  PlaneExtractorOptions o;
+  o.depth_jump_slope_scale = 4.0;
+  return o;
+}
+
 /// The extracted plane closest to the true plane (within 5° and 5 cm), or nullptr.
 const PlaneObservation* find(const std::vector<PlaneObservation>& planes, const Eigen::Vector3d& n, double d) {
   const PlaneObservation* best = nullptr;
@@ -89,7 +97,7 @@ TEST(PlaneGrazing, FloorCeilingAndWallsOfACorridorAreFound) {
   PlaneExtractor ex_plain(f.cam, plain);
   PlaneExtractorStats st_plain;
   const auto planes_plain = ex_plain.extract(r.depth, &st_plain);
-  PlaneExtractor ex(f.cam, PlaneExtractorOptions{});
+  PlaneExtractor ex(f.cam, sloped());
   PlaneExtractorStats st;
   const auto planes = ex.extract(r.depth, &st);
   const PlaneObservation* floor = nullptr;
@@ -120,7 +128,7 @@ TEST(PlaneGrazing, RealDepthStepsStayDiscontinuous) {
   const sim::Renderer renderer(geo, cam, scene.sensors, 1);
   const Eigen::Matrix3d R_CtoG = sim::R_CtoB();
   const sim::RenderedFrame r = renderer.render(R_CtoG, Eigen::Vector3d(1.0, 0.0, 1.0), 0);
-  PlaneExtractor ex(cam, PlaneExtractorOptions{});
+  PlaneExtractor ex(cam, sloped());
   PlaneExtractorStats st;
   ex.extract(r.depth, &st);
   // The box's front face (4 → 6 m at its left and right edges, 1 m high: about 64 × 64 px at
@@ -143,6 +151,8 @@ struct MonteCarlo {
   Eigen::Matrix3d sample_cov = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d reported_cov = Eigen::Matrix3d::Zero();
   double mean_rms = 0.0;
+  double nees_extractor = 0.0;  ///< mean eᵀC⁻¹e of the errors under the extractor's covariance
+  double nees_filter = 0.0;     ///< ... under the covariance the plane updater uses
 };
 
 MonteCarlo monte_carlo(const Frame& f, const std::string& kind, int n, const PlaneExtractorOptions& opt) {
@@ -155,12 +165,16 @@ MonteCarlo monte_carlo(const Frame& f, const std::string& kind, int n, const Pla
   std::vector<Eigen::Vector3d> err;
   MonteCarlo mc;
   PlaneExtractor ex(f.cam, opt);
+  const PlaneUpdater updater{PlaneUpdaterOptions{}};
   for (int k = 0; k < n; ++k) {
     const sim::Renderer renderer(f.geo, f.cam, f.scene.sensors, 100 + k);
     const auto planes = ex.extract(renderer.render(f.R_CtoG, f.p_CinG, k).depth);
     const PlaneObservation* o = find(planes, n_true, d_true);
     if (!o) continue;
-    err.push_back(o->Pi_C - Pi_true);
+    const Eigen::Vector3d e = o->Pi_C - Pi_true;
+    err.push_back(e);
+    mc.nees_extractor += e.dot(o->cov_Pi.ldlt().solve(e));
+    mc.nees_filter += e.dot(updater.measurement_covariance(*o).ldlt().solve(e));
     mc.reported_cov += o->cov_Pi;
     mc.mean_rms += o->rms;
   }
@@ -170,19 +184,27 @@ MonteCarlo monte_carlo(const Frame& f, const std::string& kind, int n, const Pla
   for (const auto& e : err) mc.sample_cov += (e - mc.bias) * (e - mc.bias).transpose() / (mc.found - 1);
   mc.reported_cov /= mc.found;
   mc.mean_rms /= mc.found;
+  mc.nees_extractor /= mc.found;
+  mc.nees_filter /= mc.found;
   return mc;
 }
 
 TEST(PlaneGrazing, MonteCarloOfFits) {
   const Frame f;
   for (const char* kind : {"floor", "ceiling", "wall"}) {
-    const MonteCarlo mc = monte_carlo(f, kind, 30, PlaneExtractorOptions{});
+    const MonteCarlo mc = monte_carlo(f, kind, 30, sloped());
     EXPECT_EQ(mc.found, 30) << kind;  // in every render, not in a lucky one
     const Eigen::Vector3d s_mc = mc.sample_cov.diagonal().cwiseSqrt();
     const Eigen::Vector3d s_rep = mc.reported_cov.diagonal().cwiseSqrt();
-    std::printf("%-7s found %d/30  rms %.4f m  bias [%.5f %.5f %.5f] m  sigma MC [%.5f %.5f %.5f]  reported [%.5f %.5f %.5f] m\n",
+    std::printf("%-7s found %d/30  rms %.4f m  bias [%.5f %.5f %.5f] m  sigma MC [%.5f %.5f %.5f]  reported [%.5f %.5f %.5f] m"
+                "  NEES extractor %.1f, filter %.3f\n",
                 kind, mc.found, mc.mean_rms, mc.bias.x(), mc.bias.y(), mc.bias.z(), s_mc.x(), s_mc.y(), s_mc.z(),
-                s_rep.x(), s_rep.y(), s_rep.z());
+                s_rep.x(), s_rep.y(), s_rep.z(), mc.nees_extractor, mc.nees_filter);
+    // The errors are mostly a bias that the Cramér-Rao bound of thousands of points leaves out
+    // (measured: mean NEES 164 floor, 14 ceiling, 13 wall under the extractor's covariance);
+    // the covariance the filter takes a plane with (sigma_floor added) must hold them: a mean
+    // NEES at most that of a consistent 3-dof estimate.
+    EXPECT_LE(mc.nees_filter, 3.0) << kind;
   }
 }
 

@@ -81,6 +81,10 @@ class PlaneUpdater {
   /// ones with their last.
   std::vector<MapPlane> plane_map(const State& state) const;
 
+  /// The covariance an extracted plane's ^C Π enters the filter with: the extractor's
+  /// (Cramér-Rao over its points) × sigma_scale², plus sigma_floor² on every axis, m².
+  Mat3 measurement_covariance(const PlaneObservation& p) const;
+
   // ---- Drift suppression (Sec. III-F) ----------------------------------------------------------
   /// The local map: every plane landmark in the state observed in the last `frames` frames, as its
   /// nearest observation: that frame's plane and hull moved to {G} with the clone's current
