@@ -34,8 +34,10 @@ struct PlaneExtractorOptions {
   double max_missing_ratio = 0.1;   ///< share of missing pixels above which a block is rejected
   double depth_jump_ratio = 0.04;   ///< neighbour depth step / depth that marks a discontinuity
   /// A block the ratio test cuts is re-tested against its own slope (depth_step_on_slope(): a
-  /// floor at grazing incidence is no step); this many slopes of lateral jitter, –. 0: off.
-  double depth_jump_slope_scale = 4.0;
+  /// floor at grazing incidence is no step); this many slopes of lateral jitter, –. 0: off, the
+  /// default: with 4, planes mode on long-floor (320×240, seeds 1-3) had more ghosts and a worse
+  /// median ATE, see README "Drift suppression".
+  double depth_jump_slope_scale = 0.0;
   double mse_sigma = 1.6e-3;        ///< Feng's tolerance √T_MSE = mse_sigma·z² + mse_eps: z² term, 1/m
   double mse_eps = 0.004;           ///< Feng's tolerance √T_MSE: constant term, m
   double merge_mse_scale = 1.0;     ///< a merge needs MSE ≤ merge_mse_scale·T_MSE(z of the union)
