@@ -119,8 +119,10 @@ trajectory:
 
 // NOT YET SURVIVED within 2x: the filter keeps running through the 2.6 s without features, but
 // the IMU-only stretch costs too much (median ATE 0.058 m against 0.014 m clean, 4.2x; see
-// docs/robustness.md). Disabled until the estimator bridges it; run it with
-// --gtest_also_run_disabled_tests.
+// docs/robustness.md). `planes` mode does not hold it either: the wall's plane updates the
+// filter throughout, but one plane fixes only the distance to it and two tilt angles, not the
+// motion along it (0.0512 m against 0.0131 m clean in planes mode, 3.9x). Disabled until the
+// estimator bridges it; run it with --gtest_also_run_disabled_tests.
 TEST(Faults, DISABLED_FacingAPlainWall) {
   testing::FaultRunSetup setup;
   setup.duration = 20.0;
