@@ -7,9 +7,13 @@
 //   bench_long_run [--minutes M] [--width W --height H] [--scene FILE] [--csv FILE]
 //
 // Times are the thread's CPU time (the machine is shared; wall time would measure the load).
+// Each minute's row also gives the CPU time of the whole process (every thread) and the wall
+// time it took: their ratio is the share of a core the run got, which on a loaded machine sets
+// how long the run lasts.
 // Defaults: 30 minutes of the corridor-loop scene driven in loops, 320x240. The simulator's IMU
 // stream is synthesized for the whole sequence up front (Simulation), before the first frame, so
 // it counts in the first minute's peak and not in the growth after it.
+#include <sys/resource.h>
 #include <time.h>
 
 #include <cmath>
@@ -21,16 +25,24 @@
 #include <vector>
 
 #include "pgdvio/estimator/estimator.hpp"
+#include "pgdvio/points/stage_clock.hpp"
 #include "pgdvio/sim/simulation.hpp"
 #include "pgdvio/sim/source.hpp"
 
 namespace {
 
-/// CPU time of this thread, ms: per-frame cost that load from other processes does not inflate.
-double thread_cpu_ms() {
+/// CPU time of the whole process (every thread, user + system), s: what the run costs the machine.
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+/// Wall-clock time, s.
+double wall_s() {
   timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 /// A field of /proc/self/status in kB (VmRSS: now, VmHWM: peak), 0 if unavailable.
@@ -73,6 +85,7 @@ struct Minute {
   long frames = 0;
   double est_ms = 0.0, est_max_ms = 0.0, render_ms = 0.0;  ///< per pose, max per call, per pose
   long rss_kb = 0, hwm_kb = 0;
+  double cpu_s = 0.0, wall_s = 0.0;  ///< process CPU time and wall time of the minute, s
 };
 
 }  // namespace
@@ -97,12 +110,14 @@ int main(int argc, char** argv) {
   std::printf("%s, %d loops, %.0f s, %zu frames at %dx%d; peak RSS after setup %.1f MB\n", scene.name.c_str(),
               scene.trajectory.loops, o.duration, simulation.frame_count(), args.width, args.height,
               proc_status_kb("VmHWM:") / 1024.0);
-  std::printf("%6s %7s %12s %12s %12s %9s %9s\n", "minute", "frames", "est cpu ms", "max ms", "render ms",
-              "RSS MB", "peak MB");
+  std::printf("%6s %7s %12s %12s %12s %9s %9s %9s %9s\n", "minute", "frames", "est cpu ms", "max ms", "render ms",
+              "RSS MB", "peak MB", "cpu s", "wall s");
   std::vector<Minute> minutes;
   Minute cur;
   const Timestamp t0 = simulation.t_begin();
   long poses = 0;
+  const double cpu_start = process_cpu_s(), wall_start = wall_s();
+  double cpu_mark = cpu_start, wall_mark = wall_start;
   while (true) {
     const double r0 = thread_cpu_ms();
     auto e = source.next();
@@ -116,8 +131,12 @@ int main(int argc, char** argv) {
       cur.render_ms /= static_cast<double>(cur.frames);
       cur.rss_kb = proc_status_kb("VmRSS:");
       cur.hwm_kb = proc_status_kb("VmHWM:");
-      std::printf("%6d %7ld %12.2f %12.2f %12.2f %9.1f %9.1f\n", cur.index + 1, cur.frames, cur.est_ms,
-                  cur.est_max_ms, cur.render_ms, cur.rss_kb / 1024.0, cur.hwm_kb / 1024.0);
+      cur.cpu_s = process_cpu_s() - cpu_mark;
+      cur.wall_s = wall_s() - wall_mark;
+      cpu_mark += cur.cpu_s;
+      wall_mark += cur.wall_s;
+      std::printf("%6d %7ld %12.2f %12.2f %12.2f %9.1f %9.1f %9.1f %9.1f\n", cur.index + 1, cur.frames, cur.est_ms,
+                  cur.est_max_ms, cur.render_ms, cur.rss_kb / 1024.0, cur.hwm_kb / 1024.0, cur.cpu_s, cur.wall_s);
       std::fflush(stdout);
       minutes.push_back(cur);
       cur = Minute{};
@@ -157,14 +176,16 @@ int main(int argc, char** argv) {
               est.health().lost_intervals.size(), est.health().reinitializations);
   std::printf("peak RSS growth after minute 1: %.1f MB (%.1f -> %.1f MB)\n",
               (last.hwm_kb - first.hwm_kb) / 1024.0, first.hwm_kb / 1024.0, last.hwm_kb / 1024.0);
+  std::printf("whole run: %.0f s process CPU (all threads), %.0f s wall\n", process_cpu_s() - cpu_start,
+              wall_s() - wall_start);
   std::printf("per-frame time, first %zu min %.2f ms, last %zu min %.2f ms (ratio %.2f)\n", k, early, k, late,
               late / early);
   if (!args.csv.empty()) {
     std::ofstream csv(args.csv);
-    csv << "minute,frames,est_ms,est_max_ms,render_ms,rss_mb,peak_mb\n";
+    csv << "minute,frames,est_ms,est_max_ms,render_ms,rss_mb,peak_mb,cpu_s,wall_s\n";
     for (const Minute& mi : minutes)
       csv << mi.index + 1 << ',' << mi.frames << ',' << mi.est_ms << ',' << mi.est_max_ms << ',' << mi.render_ms
-          << ',' << mi.rss_kb / 1024.0 << ',' << mi.hwm_kb / 1024.0 << '\n';
+          << ',' << mi.rss_kb / 1024.0 << ',' << mi.hwm_kb / 1024.0 << ',' << mi.cpu_s << ',' << mi.wall_s << '\n';
   }
   return 0;
 }
