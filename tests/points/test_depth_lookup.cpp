@@ -60,6 +60,37 @@ TEST(DepthLookup, RejectsDepthEdgesAndHoles) {
   EXPECT_EQ(lookup_depth(flying, {40, 30}, o).status, DepthStatus::kDiscontinuous);
 }
 
+TEST(DepthLookup, SubpixelDepthOnSlantedPlane) {
+  // A floor-like plane seen at an angle: n·X = d in the camera frame, so at pixel (u, v) the
+  // depth is z = d / (n · ((u − cx)/f, (v − cy)/f, 1)), exact at every pixel centre.
+  const double f = 250.0, cx = 40.0, cy = 30.0, d = 1.3;
+  const Eigen::Vector3d n = Eigen::Vector3d(0.1, 0.8, 0.45).normalized();
+  const auto z_at = [&](double u, double v) { return d / n.dot(Eigen::Vector3d((u - cx) / f, (v - cy) / f, 1.0)); };
+  cv::Mat plane(60, 80, CV_32FC1);
+  for (int y = 0; y < plane.rows; ++y)
+    for (int x = 0; x < plane.cols; ++x) plane.at<float>(y, x) = static_cast<float>(z_at(x, y));
+  DepthLookupOptions o;
+  o.tolerance = 0.2;  // the slope is steep for the default tolerance: the geometry is under test
+  const Eigen::Vector2d px(41.4, 33.35);
+  const double exact = z_at(px.x(), px.y());
+  const DepthSample s = lookup_depth(plane, px, o);
+  ASSERT_EQ(s.status, DepthStatus::kValid);
+  // On the fitted plane: within the curvature of z over the 5×5 window (z'' ≈ 2 z'²/z, about
+  // 0.25 mm here) and float rounding.
+  EXPECT_NEAR(s.depth, exact, 5e-4);
+  // The slope is the depth gradient per pixel (central differences of the exact depth).
+  const double gu = 0.5 * (z_at(px.x() + 1, px.y()) - z_at(px.x() - 1, px.y()));
+  const double gv = 0.5 * (z_at(px.x(), px.y() + 1) - z_at(px.x(), px.y() - 1));
+  EXPECT_NEAR(s.slope, std::hypot(gu, gv), 0.02 * std::hypot(gu, gv));
+  // The nearest pixel's median is off by the slope times the sub-pixel offset, many mm here.
+  o.subpixel = false;
+  const DepthSample nearest = lookup_depth(plane, px, o);
+  ASSERT_EQ(nearest.status, DepthStatus::kValid);
+  EXPECT_NEAR(nearest.depth, z_at(41, 33), 1e-6);
+  EXPECT_GT(std::abs(nearest.depth - exact), 10.0 * std::abs(s.depth - exact));
+  EXPECT_GT(std::abs(nearest.depth - exact), 0.005);
+}
+
 TEST(DepthLookup, ToleratesRangeDependentNoise) {
   // 5 m with Kinect-like noise σ ≈ 0.0012 + 0.0019 (z − 0.4)² ≈ 4 cm.
   cv::Mat d(60, 80, CV_32FC1);

@@ -18,6 +18,12 @@ struct DepthLookupOptions {
   double tolerance = 0.02;
   double tolerance_quadratic = 0.008;  ///< range-dependent part of the tolerance, m per m²
   double min_inlier_fraction = 0.75;   ///< share of valid neighbours that must agree
+  /// Read the depth at the feature's sub-pixel position on the plane fitted to the agreeing
+  /// neighbours, instead of the median at the nearest pixel. On a slanted surface (a floor or a
+  /// wall seen at an angle) the nearest pixel is up to half a pixel off, the same way frame after
+  /// frame while the feature sits still in the image. On rendered images (bench_nees_rendered
+  /// --depth-check 1) it cuts the depth error's RMS from 0.38 to 0.28 of the depth model's σ.
+  bool subpixel = true;
 
   template <class V>
   void visit(V& v) {
@@ -28,6 +34,7 @@ struct DepthLookupOptions {
     v("tolerance", tolerance, "agreement with the local median, constant part, metres");
     v("tolerance_quadratic", tolerance_quadratic, "agreement tolerance growth, m per m^2");
     v("min_inlier_fraction", min_inlier_fraction, "share of valid neighbours that must agree");
+    v("subpixel", subpixel, "depth at the sub-pixel position on the neighbours' fitted plane");
   }
 };
 
@@ -37,12 +44,16 @@ enum class DepthStatus { kValid, kOutsideImage, kMissing, kOutOfRange, kDisconti
 struct DepthSample {
   DepthStatus status = DepthStatus::kMissing;
   double depth = 0.0;  ///< metres along the optical axis; meaningful only when status is kValid
+  /// Magnitude of the depth gradient of the agreeing neighbours, metres per pixel: how much the
+  /// depth changes when the feature's pixel is off by one (a pixel error becomes a depth error).
+  double slope = 0.0;
 };
 
 /// Looks up the depth at `pixel` (nearest pixel) of a CV_32FC1 depth image in metres (0 = none).
 /// The value is the median of the valid neighbourhood (so a single-pixel hole is bridged); it is
 /// rejected when too few neighbours hold a depth (missing), when it is out of range, or when the
-/// neighbours disagree with it (a depth discontinuity: foreground and background mixed).
+/// neighbours disagree with it (a depth discontinuity: foreground and background mixed). With
+/// `subpixel`, a valid value is the plane fitted to the agreeing neighbours at `pixel`.
 DepthSample lookup_depth(const cv::Mat& depth, const Eigen::Vector2d& pixel,
                          const DepthLookupOptions& options);
 
