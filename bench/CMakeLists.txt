@@ -37,3 +37,9 @@ target_compile_definitions(bench_long_run PRIVATE PGDVIO_SOURCE_DIR="${PROJECT_S
 add_executable(bench_io io_png.cpp)
 target_link_libraries(bench_io PRIVATE pgdvio::png pgdvio::sim opencv_imgcodecs benchmark::benchmark benchmark::benchmark_main pgdvio::warnings)
 target_compile_definitions(bench_io PRIVATE PGDVIO_SHARED_DATA="${PGDVIO_SHARED_DATA}" PGDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Monte-Carlo NEES on rendered images (src/estimator over src/sim): the filter's consistency with
+# the whole front end (README, "The filter core").
+add_executable(bench_nees_rendered nees_rendered.cpp)
+target_link_libraries(bench_nees_rendered PRIVATE pgdvio::estimator pgdvio::sim pgdvio::io opencv_core pgdvio::warnings)
+target_include_directories(bench_nees_rendered PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # sim_truth.hpp

@@ -1,0 +1,291 @@
+// Monte-Carlo NEES of the whole image pipeline: the simulator renders colour and depth images
+// (in memory, as `pgdvio simulate` would write them), and the Estimator runs on them exactly as
+// `pgdvio run` does (FAST + KLT, depth look-up, depth rows, SLAM points, online noise). The
+// feature-level tests (tests/estimator/test_nees_pipeline.cpp) skip the front end; this program
+// measures the filter's consistency where the measurements have the errors real image
+// processing makes (KLT drift, depth read across edges, the same surface frame after frame).
+//
+// Alignment: a VIO cannot observe its global yaw and position, and the estimator starts with
+// them fixed (a σ of 1e-4). Each run's truth is therefore aligned to the first estimate by the
+// yaw and the translation that make the first state's yaw and position equal; the errors after
+// that are errors of the motion since the start, which the filter's covariance does describe.
+// Roll, pitch, velocity and biases are not aligned. NEES per frame is eᵀ P⁻¹ e of the 3×3 blocks
+// of position and orientation (IMU frame, the filter's error convention), averaged over the
+// frames from `--skip` s after initialization on and over the seeds (3 is ideal).
+//
+//   bench_nees_rendered [--seeds 1-10] [--duration 20] [--width 320 --height 240]
+//                       [--config FILE] [--mode points] [--scene FILE] [--skip 1] [--csv DIR]
+//                       [--depth-check 1]   (the tracker's depth and pixel errors instead, no filter)
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <opencv2/core/utility.hpp>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+
+#include "pgdvio/estimator/estimator.hpp"
+#include "pgdvio/io/config.hpp"
+#include "pgdvio/points/point_tracker.hpp"
+#include "pgdvio/points/triangulation.hpp"
+#include "pgdvio/sim/scene.hpp"
+#include "pgdvio/sim/simulation.hpp"
+#include "pgdvio/sim/source.hpp"
+#include "pgdvio/state/state.hpp"
+#include "sim_truth.hpp"
+
+namespace pgdvio {
+namespace {
+
+/// A hand-held walk through a textured room with a box in it (the filter tests' room).
+const char* kRoomScene =
+    "name: nees_room\n"
+    "seed: 1\n"
+    "floor_z: 0.0\n"
+    "ceiling_z: 2.6\n"
+    "walls:\n"
+    "  - {from: [0, 0], to: [8, 0], texture: brick}\n"
+    "  - {from: [8, 0], to: [8, 6], texture: poster}\n"
+    "  - {from: [8, 6], to: [0, 6], texture: wood}\n"
+    "  - {from: [0, 6], to: [0, 0], texture: noise}\n"
+    "boxes:\n"
+    "  - {min: [3.5, 2.5, 0.0], max: [4.5, 3.5, 1.2], texture: wood}\n"
+    "trajectory:\n"
+    "  kind: handheld\n"
+    "  waypoints: [[1.5, 1.5, 1.3], [6.5, 1.5, 1.5], [6.5, 4.5, 1.4], [1.5, 4.5, 1.2]]\n"
+    "  speed: 0.6\n"
+    "  start_still: 1.0\n"
+    "  look_around_deg: 20\n";
+
+struct Args {
+  int seed_first = 1, seed_last = 10;
+  double duration = 20.0;  ///< s of data per seed
+  int width = 320, height = 240;
+  std::string config, mode = "points", scene, csv;
+  double skip = 1.0;  ///< s after initialization left out of the average
+  bool depth_check = false;  ///< measure the tracker's depth errors instead (depth_check())
+};
+
+struct SeedResult {
+  double nees_pos = 0.0, nees_ori = 0.0;  ///< sums over the samples
+  double nees_vel = 0.0, nees_bg = 0.0, nees_ba = 0.0;  ///< the same for the other IMU blocks
+  int samples = 0;
+  double final_pos_err = 0.0, final_pos_sigma = 0.0;  ///< m
+  double final_yaw_err = 0.0, final_yaw_sigma = 0.0;  ///< deg
+};
+
+Mat3 rot_z(double a) {
+  Mat3 R;
+  R << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
+  return R;
+}
+
+/// Aligns the truth to the first estimate by yaw and translation (header comment).
+struct Alignment {
+  Mat3 R = Mat3::Identity();
+  Vec3 p_true0 = Vec3::Zero(), p_est0 = Vec3::Zero();
+  ImuState apply(const ImuState& truth) const {
+    ImuState x = truth;
+    x.R_GtoI = truth.R_GtoI * R.transpose();
+    x.p_IinG = R * (truth.p_IinG - p_true0) + p_est0;
+    x.v_IinG = R * truth.v_IinG;
+    return x;
+  }
+};
+
+sim::Simulation make_simulation(const Args& a, std::int64_t seed) {
+  sim::SimulationOverrides o;
+  o.seed = seed;
+  o.duration = a.duration;
+  o.width = a.width;
+  o.height = a.height;
+  return sim::Simulation(a.scene.empty() ? sim::parse_scene(kRoomScene, "nees_room.yaml") : sim::load_scene(a.scene), o);
+}
+
+SeedResult run_seed(const Args& a, const EstimatorOptions& opts, std::int64_t seed) {
+  const sim::Simulation simulation = make_simulation(a, seed);
+  sim::SimulatedSource source(simulation);
+  Estimator est(opts, source.calibration());
+  std::ofstream csv;
+  if (!a.csv.empty()) {
+    csv.open(a.csv + "/seed" + std::to_string(seed) + ".csv");
+    csv << "t,nees_pos,nees_ori,ex,ey,ez,sx,sy,sz,eox,eoy,eoz,sox,soy,soz\n";
+  }
+  SeedResult r;
+  std::optional<Alignment> align;
+  Timestamp t_init = 0;
+  while (auto e = source.next()) {
+    if (est.process(*e).empty() || !est.state()) continue;
+    const State& st = *est.state();
+    const ImuState& x = st.imu();
+    const ImuState truth = testing::true_imu_state(simulation, x.t);
+    if (!align) {
+      const Mat3 M = x.R_ItoG() * truth.R_ItoG().transpose();  // true → estimated, in {G}
+      align = Alignment{rot_z(std::atan2(M(1, 0), M(0, 0))), truth.p_IinG, x.p_IinG};
+      t_init = x.t;
+    }
+    const Vec15 err = local(x, align->apply(truth));
+    const int off = st.imu_pose_var().offset;
+    const Mat3 P_ori = st.covariance().block<3, 3>(off, off);
+    const Mat3 P_pos = st.covariance().block<3, 3>(off + 3, off + 3);
+    const Vec3 eo = err.segment<3>(ImuState::kTheta), ep = err.segment<3>(ImuState::kPos);
+    const double n_pos = ep.dot(P_pos.ldlt().solve(ep)), n_ori = eo.dot(P_ori.ldlt().solve(eo));
+    if (csv.is_open())
+      csv << ns_to_seconds(x.t) << ',' << n_pos << ',' << n_ori << ',' << ep.x() << ',' << ep.y()
+          << ',' << ep.z() << ',' << std::sqrt(P_pos(0, 0)) << ',' << std::sqrt(P_pos(1, 1)) << ','
+          << std::sqrt(P_pos(2, 2)) << ',' << eo.x() << ',' << eo.y() << ',' << eo.z() << ','
+          << std::sqrt(P_ori(0, 0)) << ',' << std::sqrt(P_ori(1, 1)) << ','
+          << std::sqrt(P_ori(2, 2)) << '\n';
+    r.final_pos_err = ep.norm();
+    r.final_pos_sigma = std::sqrt(P_pos.trace());
+    // Yaw in {G}: the error's rotation about gravity (R_ItoG δθ for the body-frame error).
+    r.final_yaw_err = std::abs((x.R_ItoG() * eo).z()) * 180.0 / M_PI;
+    const Mat3 P_g = x.R_ItoG() * P_ori * x.R_GtoI;
+    r.final_yaw_sigma = std::sqrt(P_g(2, 2)) * 180.0 / M_PI;
+    if (ns_to_seconds(x.t - t_init) < a.skip) continue;
+    r.nees_pos += n_pos;
+    r.nees_ori += n_ori;
+    const auto block_nees = [&](int b, const Variable& var) {
+      const Vec3 e = err.segment<3>(b);
+      return e.dot(st.covariance().block<3, 3>(var.offset, var.offset).ldlt().solve(e));
+    };
+    r.nees_vel += block_nees(ImuState::kVel, st.imu_vel_var());
+    r.nees_bg += block_nees(ImuState::kBg, st.imu_bg_var());
+    r.nees_ba += block_nees(ImuState::kBa, st.imu_ba_var());
+    ++r.samples;
+  }
+  return r;
+}
+
+/// --depth-check: the tracker's depths against the ray cast of the true scene at the same
+/// pixel (true pose and intrinsics): bias, spread, and how much of the error persists from one
+/// frame to the next along a track (lag-1 correlation). And the pixel drift: the true
+/// projection of the point under a track's first pixel against the tracked pixel, by track age.
+void depth_check(const Args& a, const EstimatorOptions& opts, std::int64_t seed) {
+  const sim::Simulation simulation = make_simulation(a, seed);
+  const sim::SimulatedSource source(simulation);
+  const CameraModel& cam = simulation.true_calibration().camera;
+  PointTracker tracker(cam, opts.tracker);
+  std::map<FeatureId, double> last;
+  std::map<FeatureId, std::pair<Vec3, int>> first;  // the 3D point under a track's first pixel, its age
+  std::map<int, std::array<double, 5>> by_age;       // n, Σex, Σey, Σe², Σ|e|² of the pixel error
+  double n = 0, sum = 0, sum2 = 0, sumz = 0, sumz2 = 0, lag = 0, lag_n = 0, lag_e2 = 0;
+  for (std::size_t k = 0; k < simulation.frame_count(); ++k) {
+    const FrameObservations obs = tracker.track(source.render_frame(k));
+    const sim::CameraMotion c = simulation.camera_at_frame(k);
+    std::map<FeatureId, double> now;
+    for (const PointObservation& p : obs.points) {
+      // Pixel drift: the true projection of the point the track started on against the track.
+      if (auto it = first.find(p.id); it != first.end()) {
+        const Vec3 pc = c.R_CtoG.transpose() * (it->second.first - c.p_CinG);
+        if (const auto q = cam.project(pc)) {
+          const Vec2 e = p.pixel - *q;
+          auto& b = by_age[std::min(++it->second.second, 30) / 5];
+          b[0] += 1;
+          b[1] += e.x();
+          b[2] += e.y();
+          b[3] += e.squaredNorm();
+        }
+      } else {
+        const Vec3 r0 = c.R_CtoG * Vec3(p.uv_norm.x(), p.uv_norm.y(), 1.0);
+        if (const auto hit = simulation.geometry().cast(c.p_CinG, r0)) first[p.id] = {hit->p, 0};
+      }
+      if (!p.has_depth()) continue;
+      const Vec3 ray = c.R_CtoG * Vec3(p.uv_norm.x(), p.uv_norm.y(), 1.0);
+      const auto hit = simulation.geometry().cast(c.p_CinG, ray);
+      if (!hit) continue;
+      const double z = (c.R_CtoG.transpose() * (hit->p - c.p_CinG)).z();
+      const double e = p.depth - z, en = e / depth_sigma(z, opts.points.triangulation);
+      ++n;
+      sum += e;
+      sum2 += e * e;
+      sumz += en;
+      sumz2 += en * en;
+      now[p.id] = e;
+      if (const auto it = last.find(p.id); it != last.end()) {
+        lag += e * it->second;
+        lag_e2 += e * e;
+        ++lag_n;
+      }
+    }
+    last = std::move(now);
+  }
+  std::printf("seed %lld: %.0f depths, error mean %.2f mm, RMS %.2f mm; over the model sigma: mean "
+              "%.3f, RMS %.3f; lag-1 correlation %.2f\n",
+              static_cast<long long>(seed), n, 1e3 * sum / n, 1e3 * std::sqrt(sum2 / n), sumz / n,
+              std::sqrt(sumz2 / n), lag / lag_e2);
+  for (const auto& [age, b] : by_age)
+    std::printf("  track age %d-%d frames: %.0f pixels, error mean (%.3f, %.3f) px, RMS %.3f px\n", 5 * age,
+                5 * age + 4, b[0], b[1] / b[0], b[2] / b[0], std::sqrt(b[3] / b[0]));
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "%s needs a value\n", k.c_str());
+      std::exit(2);
+    }
+    const std::string v = argv[++i];
+    if (k == "--seeds") {
+      const auto dash = v.find('-');
+      a.seed_first = std::stoi(v.substr(0, dash));
+      a.seed_last = dash == std::string::npos ? a.seed_first : std::stoi(v.substr(dash + 1));
+    } else if (k == "--duration") a.duration = std::stod(v);
+    else if (k == "--width") a.width = std::stoi(v);
+    else if (k == "--height") a.height = std::stoi(v);
+    else if (k == "--config") a.config = v;
+    else if (k == "--mode") a.mode = v;
+    else if (k == "--scene") a.scene = v;
+    else if (k == "--skip") a.skip = std::stod(v);
+    else if (k == "--csv") a.csv = v;
+    else if (k == "--depth-check") a.depth_check = v == "1";
+    else {
+      std::fprintf(stderr, "unknown option %s\n", k.c_str());
+      std::exit(2);
+    }
+  }
+  return a;
+}
+
+}  // namespace
+}  // namespace pgdvio
+
+int main(int argc, char** argv) {
+  using namespace pgdvio;
+  const Args a = parse(argc, argv);
+  cv::setNumThreads(1);  // deterministic, and one core per run on the shared machine
+  EstimatorOptions opts;
+  if (!a.config.empty()) load_estimator_options(load_config(a.config), opts);
+  opts.mode = a.mode;
+  if (a.depth_check) {
+    for (int s = a.seed_first; s <= a.seed_last; ++s) depth_check(a, opts, s);
+    return 0;
+  }
+  double pos = 0.0, ori = 0.0;
+  int n = 0;
+  for (int s = a.seed_first; s <= a.seed_last; ++s) {
+    const SeedResult r = run_seed(a, opts, s);
+    const double k = r.samples ? 1.0 / r.samples : 0.0;
+    std::printf("seed %d: %d samples, NEES position %.2f, orientation %.2f; final position error "
+                "%.1f mm (sigma %.1f), yaw %.3f deg (sigma %.3f); NEES velocity %.2f, gyro bias "
+                "%.2f, accel bias %.2f\n",
+                s, r.samples, k * r.nees_pos, k * r.nees_ori, 1e3 * r.final_pos_err,
+                1e3 * r.final_pos_sigma, r.final_yaw_err, r.final_yaw_sigma, k * r.nees_vel,
+                k * r.nees_bg, k * r.nees_ba);
+    std::fflush(stdout);
+    pos += r.nees_pos;
+    ori += r.nees_ori;
+    n += r.samples;
+  }
+  std::printf("average NEES over %d seeds (%d samples, %.0f s, %dx%d, %s): position %.2f, "
+              "orientation %.2f\n",
+              a.seed_last - a.seed_first + 1, n, a.duration, a.width, a.height, a.mode.c_str(),
+              n ? pos / n : 0.0, n ? ori / n : 0.0);
+  return 0;
+}
