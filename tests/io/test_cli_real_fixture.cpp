@@ -74,7 +74,7 @@ TEST_F(RealFixture, PointsAndPlanesOnTumFr1Rpy) {
   EXPECT_LE(ate_points, 0.02);          // target: 0.02 m, half of standing still
   EXPECT_LE(ate_points, 0.5 * still);
   EXPECT_LE(ate_planes, ate_points);    // target: planes no worse than points
-  // The 1 deg target is not met (1.53 deg measured, README); this bound holds what is reached.
+  // The 1 deg target is not met (1.59 deg measured, README); this bound holds what is reached.
   EXPECT_LE(rot_points, 2.0);
   EXPECT_EQ(sp["poses"].get<long>(), sp["frames_processed"].get<long>());
 }
