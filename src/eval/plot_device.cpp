@@ -1,9 +1,12 @@
 #include "pgdvio/eval/plot_device.hpp"
 
 #include <plplot.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
+#include <system_error>
 #include <vector>
 
 #include "pgdvio/core/error.hpp"
@@ -36,6 +39,33 @@ std::string plplot_device(const std::filesystem::path& file) {
   if (!has_device(device))
     throw InputError(file.string(), 0, "PLplot device '" + device + "' is not installed (plplot-driver-cairo)");
   return device;
+}
+
+void write_plot(const std::filesystem::path& file, int width, int height, const std::function<void()>& before_init,
+                const std::function<void()>& draw) {
+  const std::string device = plplot_device(file);
+  std::filesystem::path tmp = file;
+  tmp += ".tmp" + std::to_string(static_cast<long>(::getpid())) + file.extension().string();
+  if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
+    std::fclose(f);
+  } else {
+    throw InputError(file.string(), 0, "cannot create plot file");
+  }
+  plsdev(device.c_str());
+  plsfnam(tmp.c_str());
+  plspage(0, 0, width, height, 0, 0);
+  plscolbg(255, 255, 255);
+  plscol0(1, 0, 0, 0);
+  before_init();
+  plinit();
+  draw();
+  plend();
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(file.string(), 0, "cannot write plot file");
+  }
 }
 
 }  // namespace pgdvio

@@ -1,13 +1,10 @@
 #include "pgdvio/eval/trajectory_plot.hpp"
 
 #include <plplot.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
-#include <system_error>
 #include <vector>
 
 #include "pgdvio/core/error.hpp"
@@ -96,33 +93,17 @@ void error_over_time(const TrajectoryEvalResult& r) {
 }  // namespace
 
 void plot_trajectory_eval(const TrajectoryEvalResult& r, const std::filesystem::path& file) {
-  const std::string device = plplot_device(file);
   if (r.stamps.empty()) throw InputError(file.string(), 0, "nothing to plot");
-  std::filesystem::path tmp = file;
-  tmp += ".tmp" + std::to_string(static_cast<long>(::getpid())) + file.extension().string();
-  // PLplot also exits on a file it cannot open: prove the path writable first.
-  if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
-    std::fclose(f);
-  } else {
-    throw InputError(file.string(), 0, "cannot create plot file");
-  }
-  plsdev(device.c_str());
-  plsfnam(tmp.c_str());
-  plspage(0, 0, 1400, 650, 0, 0);
-  plscolbg(255, 255, 255);
-  plscol0(1, 0, 0, 0);
-  plscol0(2, 220, 30, 30);
-  plssub(2, 1);
-  plinit();
-  top_view(r);
-  error_over_time(r);
-  plend();
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(file.string(), 0, "cannot write plot file");
-  }
+  write_plot(
+      file, 1400, 650,
+      [] {
+        plscol0(2, 220, 30, 30);
+        plssub(2, 1);
+      },
+      [&r] {
+        top_view(r);
+        error_over_time(r);
+      });
 }
 
 }  // namespace pgdvio

@@ -1,11 +1,9 @@
 #include "pgdvio/suite/ate_plot.hpp"
 
 #include <plplot.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -89,30 +87,13 @@ void draw(const Results& r) {
 }  // namespace
 
 void plot_ate(const Results& r, const std::filesystem::path& file) {
-  const std::string device = plplot_device(file);
   if (r.rows.empty() || r.columns.empty()) throw InputError(file.string(), 0, "nothing to plot");
-  std::filesystem::path tmp = file;
-  tmp += ".tmp" + std::to_string(static_cast<long>(::getpid())) + file.extension().string();
-  if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {  // PLplot exits on a file it cannot open
-    std::fclose(f);
-  } else {
-    throw InputError(file.string(), 0, "cannot create plot file");
-  }
-  plsdev(device.c_str());
-  plsfnam(tmp.c_str());
-  plspage(0, 0, 1200, 600, 0, 0);
-  plscolbg(255, 255, 255);
-  plscol0(1, 0, 0, 0);
-  for (int c = 0; c < kColours; ++c) plscol0(2 + c, kPalette[c][0], kPalette[c][1], kPalette[c][2]);
-  plinit();
-  draw(r);
-  plend();
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(file.string(), 0, "cannot write plot file");
-  }
+  write_plot(
+      file, 1200, 600,
+      [] {
+        for (int c = 0; c < kColours; ++c) plscol0(2 + c, kPalette[c][0], kPalette[c][1], kPalette[c][2]);
+      },
+      [&r] { draw(r); });
 }
 
 }  // namespace pgdvio::suite
