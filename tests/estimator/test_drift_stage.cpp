@@ -12,6 +12,7 @@
 #include <random>
 #include <memory>
 #include <set>
+#include <vector>
 
 #include "pgdvio/core/so3.hpp"
 #include "pgdvio/estimator/drift_stage.hpp"
@@ -156,8 +157,10 @@ TEST(DriftStage, GhostWallsAreDetectedCorrectedAndMerged) {
     EXPECT_FALSE(old_ids.count(l)) << l;
     EXPECT_TRUE(old_ids.count(g)) << g;
     // The pair is one wall: the ghost's first estimate was the old wall moved by the drift.
+    // plane_map() returns a copy: keep it while `ghost` points into it.
+    const std::vector<MapPlane> map = rig.planes.plane_map(rig.state);
     const MapPlane* ghost = nullptr;
-    for (const MapPlane& m : rig.planes.plane_map(rig.state))
+    for (const MapPlane& m : map)
       if (m.id == l) ghost = &m;
     ASSERT_NE(ghost, nullptr);
     EXPECT_EQ(ghost->merged_into, g);
