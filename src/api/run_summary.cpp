@@ -111,6 +111,8 @@ nlohmann::json drift_json(const DriftLog& log) {
 nlohmann::json run_summary(const Odometry& odometry, const RunSummaryInfo& info) {
   const Estimator& est = odometry.estimator();
   const EstimatorStats& s = est.stats();
+  // No state while the filter re-initializes after tracking was lost (the run may end there).
+  const State* st = est.state();
   const double data = info.data_duration_s, wall = info.wall_time_s;
   nlohmann::json summary = {
       {"dataset", info.dataset},
@@ -129,7 +131,7 @@ nlohmann::json run_summary(const Odometry& odometry, const RunSummaryInfo& info)
       {"landmarks",
        {{"msckf_features", s.points_msckf},
         {"slam_points_added", s.points_slam},
-        {"slam_points_final", est.state()->points().size()},
+        {"slam_points_final", st ? st->points().size() : 0},
         {"slam_updates", s.slam_updates},
         {"updates_rejected", s.updates_rejected},
         {"no_triangulation", s.no_triangulation},
@@ -138,7 +140,7 @@ nlohmann::json run_summary(const Odometry& odometry, const RunSummaryInfo& info)
         {"plane_updates_rejected", s.plane_updates_rejected},
         {"planes_added", s.planes_added},
         {"planes_marginalized", s.planes_marginalized},
-        {"planes_final", est.state()->planes().size()}}},
+        {"planes_final", st ? st->planes().size() : 0}}},
       {"observations",
        {{"total", s.observations},
         {"with_depth", s.depth_valid},
@@ -147,7 +149,7 @@ nlohmann::json run_summary(const Odometry& odometry, const RunSummaryInfo& info)
         {"depth_discontinuous", s.depth_discontinuous}}},
       {"warnings", s.warnings},
       {"health", health_json(est.health(), s, est.point_noise())},
-      {"calibration_estimate", calibration_json(*est.state(), odometry.calibration())},
+      {"calibration_estimate", st ? calibration_json(*st, odometry.calibration()) : nlohmann::json()},
   };
   if (info.input) {
     const InputReport& r = *info.input;

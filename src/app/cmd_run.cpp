@@ -118,7 +118,8 @@ class TumStreamWriter {
 };
 
 /// state.txt: after every processed frame, the IMU state, the calibration and the 1σ of the
-/// pose, one row (header in the file). For checking bias and calibration convergence.
+/// pose, one row (header in the file). For checking bias and calibration convergence. No row for
+/// the poses dead-reckoned while the filter re-initializes (there is no state then).
 class StateLogWriter {
  public:
   explicit StateLogWriter(const fs::path& file) : f_(file) {
@@ -188,9 +189,10 @@ void print_new_detections(const Estimator& est, std::size_t* shown, StderrLogger
 /// timings.txt's row for the frame just processed (the newest of the poses one event released).
 FrameLogRecord frame_record(const Estimator& est, Timestamp t, long* observations_before) {
   const FrameTimings& tm = est.timings().last;
+  const State* st = est.state();  // none while re-initializing after tracking was lost
   FrameLogRecord r{t, tm.total, tm.cpu_total, tm.tracking, tm.propagation, tm.update, tm.planes, tm.drift,
                 tm.marginalization, est.stats().observations - *observations_before,
-                static_cast<long>(est.state()->points().size()), static_cast<long>(est.state()->planes().size())};
+                st ? static_cast<long>(st->points().size()) : 0L, st ? static_cast<long>(st->planes().size()) : 0L};
   *observations_before = est.stats().observations;
   return r;
 }
@@ -272,7 +274,7 @@ int run(const RunArgs& args) {
     for (const PoseEstimate& p : poses) {
       const PoseRow row = pose_row(p, imu_frame ? PoseFrame::kImu : PoseFrame::kCamera);
       traj.write(row.t, row.p_BinW, row.q_BtoW);
-      if (state_log) state_log->write(*est.state());
+      if (state_log && est.state()) state_log->write(*est.state());
     }
     if (!poses.empty()) frame_log.write(frame_record(est, poses.back().t, &observations_logged));
     if (profiler) profiler->end_output();
@@ -289,7 +291,9 @@ int run(const RunArgs& args) {
   const double data = first_t < 0 ? 0.0 : ns_to_seconds(last_t - first_t);
   if (show_progress) logger.progress(progress_line(est.stats().frames, total, data, wall));
   logger.end_progress();
-  if (!est.initialized())
+  // Not initialized at the end and no pose written: it never started. A run that ends while it
+  // re-initializes after a loss has its dead-reckoned poses and is written whole.
+  if (!est.initialized() && traj.rows() == 0)
     throw InputError(args.dataset, 0, "the filter never initialized: " + est.init_status());
 
   traj.finish();

@@ -11,3 +11,5 @@ pgdvio_add_test(test_robust_determinism SOURCES test_determinism.cpp LIBS nlohma
 add_dependencies(test_robust_determinism pgdvio)
 # The checks behind the command line's messages, as a library (src/io input_checks).
 pgdvio_add_test(test_robust_input_checks SOURCES test_input_checks.cpp LIBS pgdvio::io)
+pgdvio_add_test(test_robust_lost_tracking SOURCES test_lost_tracking.cpp LIBS nlohmann_json::nlohmann_json opencv_core)
+add_dependencies(test_robust_lost_tracking pgdvio)
