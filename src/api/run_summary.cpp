@@ -103,6 +103,7 @@ nlohmann::json drift_json(const DriftLog& log) {
                         {"pairs_unusable", log.pairs_unusable},
                         {"update_gated", log.gated},
                         {"curved_planes_left_out", log.curved_planes},
+                        {"duplicates_merged", log.duplicates_merged},
                         {"ms", {{"mean", log.ms.mean()}, {"p50", log.ms.quantile(0.5)}, {"p99", log.ms.quantile(0.99)}}}};
 }
 

@@ -6,6 +6,8 @@
 #include <map>
 
 #include "pgdvio/core/assert.hpp"
+#include "pgdvio/drift/patch_geometry.hpp"
+#include "pgdvio/drift/patch_relations.hpp"
 
 namespace pgdvio {
 
@@ -41,6 +43,7 @@ bool DriftStage::run(State& state, PlaneUpdater& planes, Timestamp t) {
   if (++frame_ % options_.every_frames != 0 || !detect_) return false;
   const auto t0 = std::chrono::steady_clock::now();
   const bool applied = detect_and_update(state, planes, t);
+  if (options_.merge_duplicates) log_.duplicates_merged += merge_duplicates(state, planes);
   log_.ms.add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   return applied;
 }
@@ -85,6 +88,49 @@ bool DriftStage::detect_and_update(State& state, PlaneUpdater& planes, Timestamp
   rec.rotation_deg = res.rotation_deg;
   log_.detections.push_back(std::move(rec));
   return true;
+}
+
+int DriftStage::merge_duplicates(State& state, PlaneUpdater& planes) {
+  // Both seen in the last revisit_frames (the planes neither map holds), each as its latest view.
+  std::vector<MapPlane> recent = planes.local_map(state, options_.revisit_frames);
+  std::erase_if(recent, [&](const MapPlane& m) { return m.normal_spread_deg > options_.max_normal_spread_deg; });
+  std::sort(recent.begin(), recent.end(), [](const MapPlane& a, const MapPlane& b) { return a.id < b.id; });
+  std::vector<PlanePatch> patch;
+  for (const MapPlane& m : recent) patch.push_back(to_patch(m));
+  const double cos_max = std::cos(options_.duplicate_angle_deg * M_PI / 180.0);
+  std::vector<bool> used(recent.size(), false);
+  int merged = 0;
+  for (std::size_t a = 0; a < recent.size(); ++a) {
+    for (std::size_t b = a + 1; b < recent.size() && !used[a]; ++b) {
+      if (used[b] || patch[a].hull.size() < 3 || patch[b].hull.size() < 3) continue;
+      // The closest-point form's normal is signed (it points away from the origin of {G}): one
+      // plane gives one sign, the two faces of a wall between which the origin lies give two.
+      if (recent[a].n.dot(recent[b].n) < cos_max || std::abs(recent[a].d - recent[b].d) > options_.duplicate_distance)
+        continue;
+      const double theta = normal_angle(patch[a].n, patch[b].n);
+      const double gap = patch_distance(patch[a], patch[b]);
+      // The views must overlap on the plane (b projected onto a meets a), not only lie side by side.
+      if (gap > options_.duplicate_distance ||
+          projected_overlap(patch[b], patch[a], theta, gap, options_.detector.relations) <= 0.0)
+        continue;
+      const PlaneLandmark* pa = state.plane(recent[a].id);
+      const PlaneLandmark* pb = state.plane(recent[b].id);
+      if (!pa || !pb || !pa->var.active() || !pb->var.active()) continue;
+      const std::vector<const Variable*> vars{&pa->var, &pb->var};
+      // h = Π_a − Π_b, measured 0: r = Π_b − Π_a, H = [I, −I].
+      MatX H(3, 6);
+      H << Mat3::Identity(), -Mat3::Identity();
+      const VecX r = pb->Pi_G - pa->Pi_G;
+      const double s2 = options_.duplicate_sigma * options_.duplicate_sigma;
+      const MatX S = H * state.covariance_of(vars) * H.transpose() + s2 * MatX::Identity(3, 3);
+      if (r.dot(S.ldlt().solve(r)) > options_.duplicate_chi2) continue;
+      state.update(vars, H, r, s2);
+      planes.merge(recent[b].id, recent[a].id);  // the newer into the older
+      used[a] = used[b] = true;
+      ++merged;
+    }
+  }
+  return merged;
 }
 
 }  // namespace pgdvio

@@ -267,6 +267,55 @@ TEST(DriftStage, APlaneSeenAMomentAgoIsNoReference) {
   EXPECT_EQ(rig.drift.log().detections[0].pairs.size(), 4u);
 }
 
+TEST(DriftStage, ADuplicateOfAPlaneSeenAMomentAgoIsFusedWithIt) {
+  // The room tracked, then the estimate jumps 0.25 m along x (the pose's σ says 0.4 m): the walls
+  // facing ±x no longer pass the association gate (0.15 m) and start second landmarks while the
+  // first ones were seen a frame ago. The drift stage fuses each pair (Π_a − Π_b = 0), which
+  // pulls the pose back, and merges the newer into the older.
+  Rig rig;
+  rig.set_pose(rig.R_GtoI_true, rig.p_IinG_true, 1e-3, 1e-3);
+  for (int k = 0; k < 6; ++k) rig.frame(true);
+  ASSERT_EQ(rig.state.planes().size(), 6u);
+  std::set<long> old_ids;
+  for (const auto& [id, p] : rig.state.planes()) old_ids.insert(id);
+  rig.set_pose(rig.R_GtoI_true, rig.p_IinG_true + Vec3(0.25, 0.0, 0.0), 1e-3, 0.4);
+  long added = 0;
+  for (int k = 0; k < 8; ++k) added += rig.frame(true).added;
+  EXPECT_EQ(added, 2);  // the two walls facing ±x, entered again
+  EXPECT_EQ(rig.drift.log().duplicates_merged, 2);
+  EXPECT_TRUE(rig.drift.log().detections.empty());  // no drift detection: no global map
+  const double err = (rig.state.imu().p_IinG - rig.p_IinG_true).norm();
+  std::printf("pose error after the fusion %.4f m (0.25 m before)\n", err);
+  EXPECT_LT(err, 0.03);
+  // The newer landmarks are merged into the older ones and leave the state.
+  std::set<long> in_state;
+  for (const auto& [id, p] : rig.state.planes()) in_state.insert(id);
+  EXPECT_EQ(in_state, old_ids);
+  int merged = 0;
+  for (const MapPlane& m : rig.planes.plane_map(rig.state))
+    if (m.merged_into >= 0) {
+      ++merged;
+      EXPECT_TRUE(old_ids.count(m.merged_into)) << m.id;
+      EXPECT_FALSE(old_ids.count(m.id)) << m.id;
+    }
+  EXPECT_EQ(merged, 2);
+}
+
+TEST(DriftStage, DuplicatesAreLeftAloneWhenTurnedOff) {
+  // The same jump without the fusion: the second landmarks stay and so does the pose's error.
+  DriftSuppressionOptions d = Rig::drift_options();
+  d.merge_duplicates = false;
+  Rig rig;
+  rig.drift = DriftStage(d, stand_in);
+  rig.set_pose(rig.R_GtoI_true, rig.p_IinG_true, 1e-3, 1e-3);
+  for (int k = 0; k < 6; ++k) rig.frame(true);
+  rig.set_pose(rig.R_GtoI_true, rig.p_IinG_true + Vec3(0.25, 0.0, 0.0), 1e-3, 0.4);
+  for (int k = 0; k < 8; ++k) rig.frame(true);
+  EXPECT_EQ(rig.drift.log().duplicates_merged, 0);
+  EXPECT_EQ(rig.state.planes().size(), 8u);
+  EXPECT_GT((rig.state.imu().p_IinG - rig.p_IinG_true).norm(), 0.2);
+}
+
 TEST(DriftStage, TheDetectorFindsTheGhostRoom) {
   // The same ghost with Algorithm 1 itself (default options) instead of the stand-in, on patches
   // of 2 m x 2 m about each plane's closest point to the camera.

@@ -39,6 +39,19 @@ struct DriftSuppressionOptions {
   /// their older fits well, but their normals point at the viewpoint, and aligning them turns the
   /// pose by the change of view (1.4° on twin-rooms at 136 s).
   double max_normal_spread_deg = 2.0;
+  /// Duplicates: two landmarks in the state, both observed in the last `revisit_frames` frames,
+  /// whose latest views overlap on one plane (normals within `duplicate_angle_deg`, offsets within
+  /// `duplicate_distance`, and Π_a − Π_b within the χ² gate `duplicate_chi2` of its joint
+  /// covariance) are one plane entered twice: a plane update that failed the association gate
+  /// while the pose drifted starts a second landmark beside the first. The detector never sees
+  /// them (neither is in the global map). They are fused by the update Π_a − Π_b = 0 (σ
+  /// `duplicate_sigma` per axis), which moves the pose by what the two disagree on, and the newer
+  /// is merged into the older. `merge_duplicates` false: left alone.
+  bool merge_duplicates = true;
+  double duplicate_angle_deg = 10.0;  ///< degrees (the plane stage's association gate)
+  double duplicate_distance = 0.3;    ///< |d_a − d_b| and the gap between the views, m
+  double duplicate_chi2 = 16.27;      ///< χ²(3) at 99.9 %
+  double duplicate_sigma = 0.02;      ///< m per axis, as drift.update.sigma
   /// Algorithm 1's checks and the graph matcher; its `min_local_planes` (the paper's 3) is the
   /// local map's minimum.
   DriftDetectorOptions detector;
@@ -50,6 +63,11 @@ struct DriftSuppressionOptions {
     v("every_frames", every_frames, "drift detection runs on every this many frames");
     v("revisit_frames", revisit_frames, "global map: planes unseen for at least this many frames");
     v("max_normal_spread_deg", max_normal_spread_deg, "planes whose observed normals spread more are in neither map, deg");
+    v("merge_duplicates", merge_duplicates, "fuse two landmarks of one plane that are both seen recently");
+    v("duplicate_angle_deg", duplicate_angle_deg, "duplicates: largest angle between the normals, deg");
+    v("duplicate_distance", duplicate_distance, "duplicates: largest offset difference and gap between the views, m");
+    v("duplicate_chi2", duplicate_chi2, "duplicates: chi^2 gate (3 dof) of the difference of the two planes");
+    v("duplicate_sigma", duplicate_sigma, "duplicates: sigma per axis of the fusing update, m");
     v.section("detector", detector);
     v.section("update", update);
   }
@@ -73,6 +91,7 @@ struct DriftLog {
   DriftCheckCounts checks;   ///< what Algorithm 1 turned away
   long pairs_unusable = 0;   ///< detected pairs that were not a local landmark and a global plane
   long gated = 0;            ///< detections the de-drift update's gate refused (DeDriftOptions)
+  long duplicates_merged = 0;  ///< landmark pairs fused as one plane entered twice (merge_duplicates)
   long curved_planes = 0;    ///< local planes left out as curved (max_normal_spread_deg), summed over attempts
   TimingHistogram ms;        ///< wall time of the stage on the frames it ran (its cadence), ms
 };
@@ -92,6 +111,8 @@ class DriftStage {
 
  private:
   bool detect_and_update(State& state, PlaneUpdater& planes, Timestamp t);
+  /// Fuses duplicate landmarks (DriftSuppressionOptions::merge_duplicates); returns how many.
+  int merge_duplicates(State& state, PlaneUpdater& planes);
 
   DriftSuppressionOptions options_;
   DriftDetectFn detect_;
