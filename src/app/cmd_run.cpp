@@ -10,6 +10,7 @@
 #include <memory>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "pgdvio/core/error.hpp"
 #include "pgdvio/core/options.hpp"
 #include "pgdvio/estimator/estimator.hpp"
+#include "pgdvio/estimator/frame_preparer.hpp"
 #include "pgdvio/io/config.hpp"
 #include "pgdvio/io/dataset.hpp"
 #include "pgdvio/io/input_checks.hpp"
@@ -235,7 +237,22 @@ int run(const RunArgs& args) {
   // the reader thread when there is one.
   auto checked = std::make_unique<CheckedSource>(open_dataset(args.dataset, config), args.dataset);
   const CheckedSource& checks = *checked;
-  RunInput input(std::move(checked), args.threads);
+  StderrLogger logger;
+  Odometry odo(checked->calibration(), opts, 1000.0, &logger);  // the library's streaming interface
+  const Estimator& est = odo.estimator();
+  // With a reader thread, it also does the work on each frame's images that does not depend on
+  // the filter's state (frame_preparer.hpp), ahead of the estimator: the same output.
+  std::shared_ptr<FramePreparer> preparer;
+  if (args.threads > 1) {
+    preparer = std::make_shared<FramePreparer>(odo.calibration(), est.options());
+    // The reader and the estimator keep one core each busy; OpenCV's own worker threads (KLT,
+    // pyramids) would only compete with them: on 2 cores they cost 22 % more CPU per frame for
+    // the same output (README, speed). So OpenCV gets the threads beyond the reader's.
+    cv::setNumThreads(args.threads - 1);
+  }
+  RunInput input(std::move(checked), args.threads, {},
+                 preparer ? FramePrepareFn([preparer](RgbdFrame& f) { return preparer->prepare(f); })
+                          : FramePrepareFn());
   DatasetSource* source = &input.source();
   std::unique_ptr<RunProfiler> profiler;
   if (args.profile) profiler = std::make_unique<RunProfiler>();
@@ -244,10 +261,6 @@ int run(const RunArgs& args) {
   const fs::path out(args.out);
   guard.track(out);
   fs::create_directories(out);
-
-  StderrLogger logger;
-  Odometry odo(source->calibration(), opts, 1000.0, &logger);  // the library's streaming interface
-  const Estimator& est = odo.estimator();
   std::size_t detections_shown = 0;
   TumStreamWriter traj(out / "trajectory.tum");
   FrameLogWriter frame_log(out / "timings.txt");

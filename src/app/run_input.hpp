@@ -13,8 +13,10 @@ namespace pgdvio::app {
 
 class RunInput {
  public:
-  /// `threads` ≥ 2: a reader thread decodes ahead; 1: everything on the calling thread.
-  RunInput(std::unique_ptr<DatasetSource> source, int threads, const PrefetchOptions& prefetch = {});
+  /// `threads` ≥ 2: a reader thread decodes ahead, and runs `prepare` on each frame; 1:
+  /// everything on the calling thread (`prepare` unused).
+  RunInput(std::unique_ptr<DatasetSource> source, int threads, const PrefetchOptions& prefetch = {},
+           FramePrepareFn prepare = {});
 
   DatasetSource& source() { return prefetch_ ? static_cast<DatasetSource&>(*prefetch_) : *timed_; }
   bool reader_thread() const { return prefetch_ != nullptr; }

@@ -72,6 +72,7 @@ nlohmann::json RunProfiler::json(const RunInput& input, double loop_wall_s) cons
     rows.push_back(stage_json("input: image decode", reader, d->decode, frames));
   }
   rows.push_back(stage_json("input: frames total", reader, in.frames, frames));
+  if (in.prepare.count > 0) rows.push_back(stage_json("input: frame preparation", reader, in.prepare, frames));
   // A frame is processed when the IMU covers its time, often on an IMU event: one row for both.
   StageTime process = imu_;
   process.wall_ms += frames_.wall_ms;

@@ -1,5 +1,6 @@
 add_library(pgdvio_estimator
   estimator.cpp
+  frame_preparer.cpp
   dynamic_initializer.cpp
   timing_stats.cpp
   drift_stage.cpp

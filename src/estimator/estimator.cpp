@@ -1,6 +1,7 @@
 #include "pgdvio/estimator/estimator.hpp"
 
 #include "pgdvio/estimator/dynamic_initializer.hpp"
+#include "pgdvio/estimator/frame_preparer.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -168,7 +169,9 @@ std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   auto t0 = std::chrono::steady_clock::now();
   if (state_ && options_.state.estimate_intrinsics) tracker_->set_camera(state_->camera());
   const FrameMotion motion = frame_motion(frame.t);
-  FrameObservations obs = tracker_->track(frame, &motion);
+  // Work on the images alone may have been done ahead (frame_preparer.hpp): the same result.
+  const PreparedFrame* ahead = frame.prepared.get();
+  FrameObservations obs = tracker_->track(frame, &motion, ahead ? &ahead->image : nullptr);
   if (!options_.use_depth())
     for (PointObservation& p : obs.points) p.depth = 0.0;
   tm.tracking = ms_since(t0);
@@ -371,8 +374,11 @@ void Estimator::update_planes(const RgbdFrame& frame, FrameTimings& tm) {
   // Sec. III-E: planes of this frame's depth image update the plane landmarks at its clone.
   const auto t0 = std::chrono::steady_clock::now();
   double c0 = thread_cpu_ms();
+  const PreparedFrame* ahead = frame.prepared.get();
   const std::vector<PlaneObservation> planes =
-      frame.depth.empty() ? std::vector<PlaneObservation>{} : plane_extractor_->extract(frame.depth);
+      ahead && ahead->planes ? *ahead->planes
+      : frame.depth.empty()  ? std::vector<PlaneObservation>{}
+                             : plane_extractor_->extract(frame.depth);
   tm.cpu_plane_extraction = thread_cpu_ms() - c0;
   c0 = thread_cpu_ms();
   const PlaneUpdateStats s = plane_updater_->update(*state_, planes, frame.t);

@@ -6,8 +6,9 @@
 
 namespace pgdvio {
 
-PrefetchSource::PrefetchSource(std::unique_ptr<DatasetSource> inner, const PrefetchOptions& opt)
-    : inner_(std::move(inner)), opt_(opt) {
+PrefetchSource::PrefetchSource(std::unique_ptr<DatasetSource> inner, const PrefetchOptions& opt,
+                               FramePrepareFn prepare)
+    : inner_(std::move(inner)), opt_(opt), prepare_(std::move(prepare)) {
   PGDVIO_ASSERT(inner_ != nullptr);
   PGDVIO_ASSERT(opt_.max_frames >= 1 && opt_.max_events >= 1);
   // Copied before the reader starts: from now on only the reader thread touches inner_.
@@ -38,17 +39,29 @@ void PrefetchSource::read_loop() {
   for (;;) {
     Item item;
     const double w0 = source_wall_ms(), c0 = source_thread_cpu_ms();
+    double wall = 0.0, cpu = 0.0, prepare_wall = 0.0, prepare_cpu = 0.0;
+    std::size_t prepared_bytes = 0;
     try {
       item.event = inner_->next();
+      wall = source_wall_ms() - w0;
+      cpu = source_thread_cpu_ms() - c0;
+      RgbdFrame* f = item.event ? std::get_if<RgbdFrame>(&*item.event) : nullptr;
+      if (f && prepare_) {
+        const double pw0 = source_wall_ms(), pc0 = source_thread_cpu_ms();
+        prepared_bytes = prepare_(*f);
+        prepare_wall = source_wall_ms() - pw0;
+        prepare_cpu = source_thread_cpu_ms() - pc0;
+      }
     } catch (...) {
       item.error = std::current_exception();  // handed to the consumer in stream order
+      item.event.reset();
     }
-    const double wall = source_wall_ms() - w0, cpu = source_thread_cpu_ms() - c0;
     const bool frame = item.event && std::holds_alternative<RgbdFrame>(*item.event);
     const bool last = !item.event;  // the end of the stream, or an error
-    item.bytes = item.event ? event_image_bytes(*item.event) : 0;
+    item.bytes = item.event ? event_image_bytes(*item.event) + prepared_bytes : 0;
     std::unique_lock<std::mutex> lock(mutex_);
     if (item.event) (frame ? profile_.frames : profile_.imu).add(wall, cpu);
+    if (frame && prepare_) profile_.prepare.add(prepare_wall, prepare_cpu);
     not_full_.wait(lock, [&] { return stop_ || has_room(item.bytes, frame); });
     if (stop_) return;
     queued_bytes_ += item.bytes;

@@ -27,6 +27,25 @@ cv::Mat to_gray(const cv::Mat& color) {
 
 Eigen::Vector2d to_eigen(const cv::Point2f& p) { return {p.x, p.y}; }
 
+std::vector<cv::KeyPoint> fast_corners(const cv::Mat& gray, int threshold) {
+  std::vector<cv::KeyPoint> corners;
+  cv::FAST(gray, corners, threshold, true);
+  // Strongest first (ties broken by position so the result is deterministic).
+  std::sort(corners.begin(), corners.end(), [](const cv::KeyPoint& x, const cv::KeyPoint& y) {
+    if (x.response != y.response) return x.response > y.response;
+    if (x.pt.y != y.pt.y) return x.pt.y < y.pt.y;
+    return x.pt.x < y.pt.x;
+  });
+  return corners;
+}
+
+std::vector<cv::Mat> klt_pyramid(const cv::Mat& gray, const TrackerOptions& options) {
+  std::vector<cv::Mat> pyramid;
+  const cv::Size window(options.klt_window, options.klt_window);
+  cv::buildOpticalFlowPyramid(gray, pyramid, window, options.klt_levels, true);
+  return pyramid;
+}
+
 }  // namespace
 
 PointTracker::PointTracker(const CameraModel& camera, const TrackerOptions& options)
@@ -35,19 +54,31 @@ PointTracker::PointTracker(const CameraModel& camera, const TrackerOptions& opti
   PGDVIO_ASSERT(options_.klt_window >= 3 && options_.klt_levels >= 0);
 }
 
-FrameObservations PointTracker::track(const RgbdFrame& frame, const FrameMotion* motion) {
+std::size_t TrackerImage::bytes() const {
+  std::size_t n = gray.total() * gray.elemSize() + corners.size() * sizeof(cv::KeyPoint);
+  for (const cv::Mat& m : pyramid) n += m.total() * m.elemSize();
+  return n;
+}
+
+TrackerImage PointTracker::prepare_image(const cv::Mat& color, const TrackerOptions& options) {
+  TrackerImage im;
+  im.gray = to_gray(color);
+  im.pyramid = klt_pyramid(im.gray, options);
+  im.corners = fast_corners(im.gray, options.fast_threshold);
+  return im;
+}
+
+FrameObservations PointTracker::track(const RgbdFrame& frame, const FrameMotion* motion, const TrackerImage* image) {
   FrameObservations out;
   out.t = frame.t;
   double t0 = thread_cpu_ms();
-  const cv::Mat gray = to_gray(frame.color);
-  std::vector<cv::Mat> pyramid;
-  const cv::Size window(options_.klt_window, options_.klt_window);
-  cv::buildOpticalFlowPyramid(gray, pyramid, window, options_.klt_levels, true);
+  const cv::Mat gray = image ? image->gray : to_gray(frame.color);
+  std::vector<cv::Mat> pyramid = image ? image->pyramid : klt_pyramid(gray, options_);
   out.stats.pyramid_ms = thread_cpu_ms() - t0;
   if (!prev_pyramid_.empty() && !live_.empty()) track_existing(pyramid, out.stats);
   out.stats.tracked = static_cast<int>(live_.size());
   t0 = thread_cpu_ms();
-  detect_new(gray, out.stats);
+  detect_new(gray, image ? &image->corners : nullptr, out.stats);
   out.stats.detection_ms = thread_cpu_ms() - t0;
   t0 = thread_cpu_ms();
   read_depth(frame, motion, out);
@@ -143,7 +174,7 @@ std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<
   return inlier;
 }
 
-void PointTracker::detect_new(const cv::Mat& gray, TrackerStats& stats) {
+void PointTracker::detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoint>* ahead, TrackerStats& stats) {
   const int wanted = options_.max_features - static_cast<int>(live_.size());
   if (wanted <= 0) return;
   // Occupancy mask: existing tracks block a disc of min_distance, the border is never used.
@@ -163,15 +194,8 @@ void PointTracker::detect_new(const cv::Mat& gray, TrackerStats& stats) {
     cv::circle(free, l.pixel, radius, cv::Scalar(0), cv::FILLED);
     ++per_cell[static_cast<size_t>(cell_of(l.pixel))];
   }
-  std::vector<cv::KeyPoint> corners;
-  cv::FAST(gray, corners, options_.fast_threshold, true);
-  // Strongest first (ties broken by position so the result is deterministic); each cell takes at
-  // most its share, which spreads the features over the image.
-  std::sort(corners.begin(), corners.end(), [](const cv::KeyPoint& x, const cv::KeyPoint& y) {
-    if (x.response != y.response) return x.response > y.response;
-    if (x.pt.y != y.pt.y) return x.pt.y < y.pt.y;
-    return x.pt.x < y.pt.x;
-  });
+  const std::vector<cv::KeyPoint> found = ahead ? std::vector<cv::KeyPoint>{} : fast_corners(gray, options_.fast_threshold);
+  const std::vector<cv::KeyPoint>& corners = ahead ? *ahead : found;
   // Pass 0 gives each cell at most its share, which spreads the features over the image; pass 1
   // fills what is left from the strongest remaining corners (textureless cells give nothing).
   const int cap = (options_.max_features + cols * rows - 1) / (cols * rows);

@@ -1,7 +1,8 @@
 // `pgdvio run` decodes ahead on a reader thread by default; `--threads 1` reads and decodes on
 // the estimator's thread. Both must write byte-identical trajectory.tum, planes.json and
 // summary.json (timings aside), on a simulated drive and on the real TUM fr1/rpy fixture.
-// `--profile` adds its table to summary.json and changes nothing else.
+// `--profile` adds its table to summary.json and changes nothing else. With the reader thread the
+// work on each frame's images alone is also done there, ahead (FramePreparer): the same output.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -52,6 +53,12 @@ void expect_identical_runs(const std::string& dir, const std::string& name, cons
     }
     const auto profile = nlohmann::json::parse(read_text(many + "/summary.json"))["profile"];
     EXPECT_EQ(profile["frames"].get<long>(), s1["frames"].get<long>());
+    // The reader thread prepared every frame (grey, pyramid, corners, planes; frame_preparer.hpp),
+    // so the comparison above covers the estimator's use of that work too.
+    long prepared = -1;
+    for (const auto& r : profile["stages"])
+      if (r["stage"] == "input: frame preparation") prepared = r["calls"].get<long>();
+    EXPECT_EQ(prepared, profile["frames"].get<long>()) << name;
     EXPECT_GE(profile["estimator_wait_share"].get<double>(), 0.0);
     EXPECT_LE(profile["estimator_wait_share"].get<double>(), 1.0);
   }
@@ -65,6 +72,7 @@ TEST(CliThreads, SimulatedDriveIdenticalAcrossThreadCounts) {
             0);
   expect_identical_runs(tmp.path(), "points", "--dataset " + seq);
   expect_identical_runs(tmp.path(), "planes", "--mode planes --dataset " + seq);
+  expect_identical_runs(tmp.path(), "full", "--mode full --dataset " + seq);
 }
 
 TEST(CliThreads, RealTumFr1RpyIdenticalAcrossThreadCounts) {

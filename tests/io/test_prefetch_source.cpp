@@ -1,6 +1,7 @@
 // The reader thread of `pgdvio run` (PrefetchSource): the same events in the same order as the
 // wrapped source, a queue that never holds more than its bounds, an error of the source rethrown
-// after exactly the events before it, and a consumer that stops early without hanging.
+// after exactly the events before it, a consumer that stops early without hanging, and the
+// per-frame preparation done on the reader thread.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -93,6 +94,37 @@ TEST(PrefetchSource, QueueStaysWithinItsBounds) {
     EXPECT_EQ(src.profile().queue_max_frames, want);
     EXPECT_LE(src.profile().queue_max_mb, max_mb);
   }
+}
+
+TEST(PrefetchSource, PreparesEveryFrameOnTheReaderAndCountsItsBytes) {
+  // The hook runs on the reader thread, once per frame, before the frame is queued; the bytes it
+  // attaches count against max_mb: 0.0668 MB of images + 0.1 MB prepared, so only 1 frame fits
+  // in 0.25 MB (3 without the hook, above).
+  std::atomic<long> produced{0}, prepared{0};
+  const std::thread::id consumer = std::this_thread::get_id();
+  std::atomic<bool> on_consumer{false};
+  PrefetchOptions opt;
+  opt.max_mb = 0.25;
+  PrefetchSource src(std::make_unique<CountingSource>(400, &produced), opt, [&](RgbdFrame& f) {
+    if (std::this_thread::get_id() == consumer) on_consumer = true;
+    f.source = "prepared " + std::to_string(f.t);
+    ++prepared;
+    return std::size_t{100000};
+  });
+  for (int i = 0; i < 200 && produced.load() < 8; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_LE(produced.load(), 8);
+  long frames = 0;
+  while (auto e = src.next())
+    if (const auto* f = std::get_if<RgbdFrame>(&*e)) {
+      EXPECT_EQ(f->source, "prepared " + std::to_string(f->t));
+      ++frames;
+    }
+  EXPECT_EQ(frames, 100);
+  EXPECT_EQ(prepared.load(), 100);
+  EXPECT_FALSE(on_consumer.load());
+  EXPECT_EQ(src.profile().prepare.count, 100);
+  EXPECT_EQ(src.profile().queue_max_frames, 1);
 }
 
 TEST(PrefetchSource, ErrorArrivesAfterTheEventsBeforeIt) {

@@ -1,6 +1,7 @@
 #pragma once
 // Measurements as every dataset source delivers them, and the sensor calibration.
 #include <Eigen/Core>
+#include <memory>
 #include <opencv2/core/mat.hpp>
 #include <string>
 
@@ -16,6 +17,9 @@ struct ImuSample {
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();
 };
 
+/// What was computed ahead from a frame's images alone (pgdvio/estimator/frame_preparer.hpp).
+struct PreparedFrame;
+
 /// One registered RGB-D frame on the camera clock.
 struct RgbdFrame {
   Timestamp t = 0;
@@ -25,6 +29,9 @@ struct RgbdFrame {
   /// colour with the nearest depth image: TUM fr1/rpy pairs them a median 12.3 ms apart.
   Timestamp t_depth = 0;
   std::string source;  ///< where it came from (file name, bag topic + index), for messages
+  /// Work on these images done ahead, e.g. on a reader thread (FramePreparer); the estimator
+  /// uses it in place of computing the same itself. Null: it computes everything.
+  std::shared_ptr<const PreparedFrame> prepared;
 };
 
 /// Continuous-time IMU noise densities (the Kalibr / OpenVINS convention).

@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -35,10 +36,15 @@ struct PrefetchOptions {
   }
 };
 
+/// Work done on the reader thread on each frame after decoding it (FramePreparer::prepare);
+/// returns the bytes of data it attached, counted against the queue's MB bound.
+using FramePrepareFn = std::function<std::size_t(RgbdFrame&)>;
+
 class PrefetchSource final : public DatasetSource {
  public:
-  /// Starts the reader thread. The inner source is used only by that thread from now on.
-  PrefetchSource(std::unique_ptr<DatasetSource> inner, const PrefetchOptions& opt);
+  /// Starts the reader thread. The inner source is used only by that thread from now on, and
+  /// so is `prepare` (optional), called on every frame before it is queued.
+  PrefetchSource(std::unique_ptr<DatasetSource> inner, const PrefetchOptions& opt, FramePrepareFn prepare = {});
   /// Stops the reader (after the event it is producing) and joins it.
   ~PrefetchSource() override;
   PrefetchSource(const PrefetchSource&) = delete;
@@ -64,6 +70,7 @@ class PrefetchSource final : public DatasetSource {
 
   std::unique_ptr<DatasetSource> inner_;
   PrefetchOptions opt_;
+  FramePrepareFn prepare_;
   SensorCalibration calib_;
   long frame_count_ = -1;
 

@@ -7,6 +7,7 @@
 //   FrameObservations obs = tracker.track(frame);   // one call per RGB-D frame, in time order
 #include <Eigen/Core>
 #include <cstdint>
+#include <opencv2/core/types.hpp>
 #include <opencv2/core/mat.hpp>
 #include <vector>
 
@@ -113,6 +114,16 @@ std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<
                                    const std::vector<Eigen::Vector2d>& cur, double threshold_px,
                                    double confidence);
 
+/// What the tracker computes from a frame's colour image alone: the grey image, its KLT pyramid
+/// and its FAST corners, strongest first. PointTracker::prepare_image makes it, on any thread,
+/// ahead of track(); track() computes the same itself when given none.
+struct TrackerImage {
+  cv::Mat gray;
+  std::vector<cv::Mat> pyramid;
+  std::vector<cv::KeyPoint> corners;
+  std::size_t bytes() const;  ///< image data held, bytes
+};
+
 class PointTracker {
  public:
   explicit PointTracker(const CameraModel& camera, const TrackerOptions& options = {});
@@ -121,7 +132,12 @@ class PointTracker {
   /// new corners and reads their depth. Frames must come in time order. An empty depth image is
   /// allowed (every observation then has no depth).
   /// `motion` (optional) enables the rolling-shutter and depth-time compensation.
-  FrameObservations track(const RgbdFrame& frame, const FrameMotion* motion = nullptr);
+  /// `image` (optional): prepare_image(frame.color, options()) made ahead; the result is the same.
+  FrameObservations track(const RgbdFrame& frame, const FrameMotion* motion = nullptr,
+                          const TrackerImage* image = nullptr);
+
+  /// The grey image, pyramid and corners track() would compute for `color` under `options`.
+  static TrackerImage prepare_image(const cv::Mat& color, const TrackerOptions& options);
 
   /// The camera used to undistort (update it when intrinsics are estimated online).
   void set_camera(const CameraModel& camera) { camera_ = camera; }
@@ -133,7 +149,8 @@ class PointTracker {
     cv::Point2f pixel;
   };
   void track_existing(const std::vector<cv::Mat>& pyramid, TrackerStats& stats);
-  void detect_new(const cv::Mat& gray, TrackerStats& stats);
+  /// `corners`: FAST's corners of `gray` sorted strongest first, or nullptr to find them here.
+  void detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoint>* corners, TrackerStats& stats);
   void read_depth(const RgbdFrame& frame, const FrameMotion* motion, FrameObservations& out);
   /// The pixel at the middle row's time of a feature seen at `pixel` (rolling shutter).
   Eigen::Vector2d to_reference_time(const Eigen::Vector2d& pixel, const FrameMotion& m) const;
