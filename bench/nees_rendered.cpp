@@ -16,6 +16,7 @@
 //   bench_nees_rendered [--seeds 1-10] [--duration 20] [--width 320 --height 240]
 //                       [--config FILE] [--mode points] [--scene FILE] [--skip 1] [--csv DIR]
 //                       [--depth-check 1]   (the tracker's depth and pixel errors instead, no filter)
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -173,6 +174,11 @@ void depth_check(const Args& a, const EstimatorOptions& opts, std::int64_t seed)
   std::map<FeatureId, double> last;
   std::map<FeatureId, std::pair<Vec3, int>> first;  // the 3D point under a track's first pixel, its age
   std::map<int, std::array<double, 5>> by_age;       // n, Σex, Σey, Σe², Σ|e|² of the pixel error
+  // Frame-to-frame step of the pixel error against the true image motion: a tracker that lags
+  // (or leads) the motion shows a slope; an unbiased one a zero mean and slope.
+  std::map<FeatureId, std::pair<Vec2, Vec2>> prev_err;  // last error and true projection per track
+  std::map<int, std::vector<double>> norms_by_age;      // |e| per age bucket, for the quantiles
+  std::array<double, 8> step{};                          // n, Σdx, Σdy, Σfx, Σfy, Σfx², Σfx·dx, Σ|d|²
   double n = 0, sum = 0, sum2 = 0, sumz = 0, sumz2 = 0, lag = 0, lag_n = 0, lag_e2 = 0;
   for (std::size_t k = 0; k < simulation.frame_count(); ++k) {
     const FrameObservations obs = tracker.track(source.render_frame(k));
@@ -184,11 +190,26 @@ void depth_check(const Args& a, const EstimatorOptions& opts, std::int64_t seed)
         const Vec3 pc = c.R_CtoG.transpose() * (it->second.first - c.p_CinG);
         if (const auto q = cam.project(pc)) {
           const Vec2 e = p.pixel - *q;
-          auto& b = by_age[std::min(++it->second.second, 30) / 5];
+          const int age = ++it->second.second;
+          const int bucket = age < 30 ? age / 5 : age < 60 ? 6 : age < 120 ? 7 : 8;
+          auto& b = by_age[bucket];
+          norms_by_age[bucket].push_back(e.norm());
           b[0] += 1;
           b[1] += e.x();
           b[2] += e.y();
           b[3] += e.squaredNorm();
+          if (const auto pe = prev_err.find(p.id); pe != prev_err.end()) {
+            const Vec2 d = e - pe->second.first, f = *q - pe->second.second;
+            step[0] += 1;
+            step[1] += d.x();
+            step[2] += d.y();
+            step[3] += f.x();
+            step[4] += f.y();
+            step[5] += f.x() * f.x();
+            step[6] += f.x() * d.x();
+            step[7] += d.squaredNorm();
+          }
+          prev_err[p.id] = {e, *q};
         }
       } else {
         const Vec3 r0 = c.R_CtoG * Vec3(p.uv_norm.x(), p.uv_norm.y(), 1.0);
@@ -218,9 +239,25 @@ void depth_check(const Args& a, const EstimatorOptions& opts, std::int64_t seed)
               "%.3f, RMS %.3f; lag-1 correlation %.2f\n",
               static_cast<long long>(seed), n, 1e3 * sum / n, 1e3 * std::sqrt(sum2 / n), sumz / n,
               std::sqrt(sumz2 / n), lag / lag_e2);
-  for (const auto& [age, b] : by_age)
-    std::printf("  track age %d-%d frames: %.0f pixels, error mean (%.3f, %.3f) px, RMS %.3f px\n", 5 * age,
-                5 * age + 4, b[0], b[1] / b[0], b[2] / b[0], std::sqrt(b[3] / b[0]));
+  const double sn = step[0], fx = step[3] / sn;
+  std::printf("  frame-to-frame step of the pixel error: %.0f steps, mean (%.4f, %.4f) px, RMS %.3f px; "
+              "true motion mean (%.3f, %.3f) px, slope of the x step on the x motion %.5f\n",
+              sn, step[1] / sn, step[2] / sn, std::sqrt(step[7] / sn), fx, step[4] / sn,
+              (step[6] / sn - fx * step[1] / sn) / (step[5] / sn - fx * fx));
+  for (auto& [age, b] : by_age) {
+    std::vector<double>& v = norms_by_age[age];
+    const auto quantile = [&](double q) {
+      auto at = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+      std::nth_element(v.begin(), at, v.end());
+      return *at;
+    };
+    const int lo = age < 6 ? 5 * age : age == 6 ? 30 : age == 7 ? 60 : 120;
+    const int hi = age < 6 ? 5 * age + 4 : age == 6 ? 59 : age == 7 ? 119 : 9999;
+    std::printf("  track age %d-%d frames: %.0f pixels, error mean (%.3f, %.3f) px, RMS %.3f px, |error| median "
+                "%.3f px, 90th percentile %.3f px\n",
+                lo, hi, b[0], b[1] / b[0], b[2] / b[0], std::sqrt(b[3] / b[0]), quantile(0.5),
+                quantile(0.9));
+  }
 }
 
 Args parse(int argc, char** argv) {

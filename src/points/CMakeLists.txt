@@ -2,6 +2,7 @@
 add_library(pgdvio_points
   depth_lookup.cpp
   point_tracker.cpp
+  reference_patch.cpp
   feature_database.cpp
   triangulation.cpp
   point_projection.cpp

@@ -44,7 +44,7 @@ FrameObservations PointTracker::track(const RgbdFrame& frame, const FrameMotion*
   const cv::Size window(options_.klt_window, options_.klt_window);
   cv::buildOpticalFlowPyramid(gray, pyramid, window, options_.klt_levels, true);
   out.stats.pyramid_ms = thread_cpu_ms() - t0;
-  if (!prev_pyramid_.empty() && !live_.empty()) track_existing(pyramid, out.stats);
+  if (!prev_pyramid_.empty() && !live_.empty()) track_existing(gray, pyramid, out.stats);
   out.stats.tracked = static_cast<int>(live_.size());
   t0 = thread_cpu_ms();
   detect_new(gray, out.stats);
@@ -56,7 +56,7 @@ FrameObservations PointTracker::track(const RgbdFrame& frame, const FrameMotion*
   return out;
 }
 
-void PointTracker::track_existing(const std::vector<cv::Mat>& pyramid, TrackerStats& stats) {
+void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, TrackerStats& stats) {
   std::vector<cv::Point2f> prev_pts, cur_pts;
   prev_pts.reserve(live_.size());
   for (const Live& l : live_) prev_pts.push_back(l.pixel);
@@ -86,8 +86,12 @@ void PointTracker::track_existing(const std::vector<cv::Mat>& pyramid, TrackerSt
       ++stats.lost_fb;
       continue;
     }
+    if (options_.reference_align && !align_to_reference(gray, live_[i], cur_pts[i])) {
+      ++stats.lost_reference;
+      continue;
+    }
     kept_prev.push_back(prev_pts[i]);
-    kept.push_back({live_[i].id, cur_pts[i]});
+    kept.push_back({live_[i].id, cur_pts[i], std::move(live_[i].reference)});
   }
   if (options_.use_ransac) {
     const ScopedCpuTimer timer(stats.ransac_ms);
@@ -109,6 +113,17 @@ void PointTracker::track_existing(const std::vector<cv::Mat>& pyramid, TrackerSt
     kept = std::move(survivors);
   }
   live_ = std::move(kept);
+}
+
+bool PointTracker::align_to_reference(const cv::Mat& gray, const Live& live, cv::Point2f& pixel) const {
+  if (!live.reference.valid()) return true;  // no texture to align on: KLT's pixel as it is
+  const ReferenceAlignOptions o{options_.klt_iterations, options_.klt_epsilon};
+  const std::optional<ReferenceAlignment> a = live.reference.align(gray, to_eigen(pixel), o);
+  if (!a || a->ncc < options_.reference_min_ncc || (a->pixel - to_eigen(pixel)).norm() > options_.reference_max_shift ||
+      !camera_.in_image(a->pixel))
+    return false;
+  pixel = cv::Point2f(static_cast<float>(a->pixel.x()), static_cast<float>(a->pixel.y()));
+  return true;
 }
 
 std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<Eigen::Vector2d>& prev,
@@ -185,7 +200,9 @@ void PointTracker::detect_new(const cv::Mat& gray, TrackerStats& stats) {
       if (pass == 0 && in_cell >= cap) continue;
       ++in_cell;
       ++added;
-      live_.push_back({next_id_++, k.pt});
+      live_.push_back({next_id_++, k.pt,
+                       options_.reference_align ? ReferencePatch(gray, to_eigen(k.pt), options_.klt_window / 2)
+                                                : ReferencePatch()});
       cv::circle(free, k.pt, radius, cv::Scalar(0), cv::FILLED);
     }
   }

@@ -14,6 +14,7 @@
 #include "pgdvio/core/sensor_data.hpp"
 #include "pgdvio/core/time.hpp"
 #include "pgdvio/points/depth_lookup.hpp"
+#include "pgdvio/points/reference_patch.hpp"
 
 namespace pgdvio {
 
@@ -34,6 +35,7 @@ struct TrackerStats {
   int lost_klt = 0;         ///< KLT failed or left the image
   int lost_fb = 0;          ///< rejected by the forward-backward check
   int lost_ransac = 0;      ///< rejected as epipolar outliers
+  int lost_reference = 0;   ///< no longer matching the patch of their first sighting
   int detected = 0;         ///< new corners added
   int depth_valid = 0;      ///< observations with a valid depth
   int depth_missing = 0;    ///< no depth (0 / NaN / outside the image)
@@ -75,6 +77,13 @@ struct TrackerOptions {
   bool use_ransac = true;        ///< reject epipolar outliers with RANSAC
   double ransac_threshold = 1.0; ///< epipolar distance allowed, pixels
   double ransac_confidence = 0.99; ///< RANSAC confidence, probability
+  /// Align each tracked pixel, after frame-to-frame KLT, against the window where the track was
+  /// first seen (reference_patch.hpp): stops KLT's error from adding up along the track. Off:
+  /// on rendered images it brings the NEES from 62 to 17, but on TUM fr1/rpy it costs ATE
+  /// (0.0196 m against 0.0159 m; README, filter core "Consistency").
+  bool reference_align = false;
+  double reference_max_shift = 1.0;  ///< the alignment may move KLT's pixel this far, else the track ends, pixels
+  double reference_min_ncc = 0.7;    ///< the windows' correlation needed there, else the track ends, [-1, 1]
   DepthLookupOptions depth;      ///< per-feature depth look-up
   /// Rolling shutter: time from the first to the last image row, s (0: global shutter). Each
   /// feature is moved to where it would be seen at the middle row's time, by the rotation the
@@ -100,6 +109,9 @@ struct TrackerOptions {
     v("use_ransac", use_ransac, "reject epipolar outliers with RANSAC");
     v("ransac_threshold", ransac_threshold, "epipolar distance allowed, pixels");
     v("ransac_confidence", ransac_confidence, "RANSAC confidence, probability");
+    v("reference_align", reference_align, "align tracks against the window of their first sighting");
+    v("reference_max_shift", reference_max_shift, "largest move of KLT's pixel by that alignment, pixels");
+    v("reference_min_ncc", reference_min_ncc, "correlation with the first window needed to keep a track, [-1, 1]");
     v.section("depth", depth);
     v("rolling_shutter_readout", rolling_shutter_readout, "first-to-last row time of a rolling shutter, s (0 = global)");
     v("compensate_depth_time", compensate_depth_time, "move depth captured apart from colour by the IMU motion");
@@ -131,8 +143,11 @@ class PointTracker {
   struct Live {
     FeatureId id;
     cv::Point2f pixel;
+    ReferencePatch reference;  ///< the window at its first sighting
   };
-  void track_existing(const std::vector<cv::Mat>& pyramid, TrackerStats& stats);
+  void track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, TrackerStats& stats);
+  /// Moves `pixel` onto the best match of the track's first window; false: the track ends.
+  bool align_to_reference(const cv::Mat& gray, const Live& live, cv::Point2f& pixel) const;
   void detect_new(const cv::Mat& gray, TrackerStats& stats);
   void read_depth(const RgbdFrame& frame, const FrameMotion* motion, FrameObservations& out);
   /// The pixel at the middle row's time of a feature seen at `pixel` (rolling shutter).

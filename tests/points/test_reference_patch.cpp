@@ -1,0 +1,134 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "pgdvio/points/point_tracker.hpp"
+#include "pgdvio/points/reference_patch.hpp"
+
+namespace pgdvio {
+namespace {
+
+// Random blobs, smoothed: corners for FAST, gradients for the alignment.
+cv::Mat blobs(int seed, int width, int height) {
+  cv::Mat img(height, width, CV_8UC1, cv::Scalar(128));
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> ux(0, width - 1), uy(0, height - 1), ur(3, 12), ug(0, 255);
+  for (int i = 0; i < width * height / 200; ++i)
+    cv::rectangle(img, cv::Rect(ux(rng), uy(rng), ur(rng), ur(rng)), cv::Scalar(ug(rng)), cv::FILLED);
+  cv::GaussianBlur(img, img, cv::Size(9, 9), 2.0);
+  return img;
+}
+
+/// `img` moved by `shift` pixels (content at x appears at x + shift), times `gain` plus `offset`.
+cv::Mat moved(const cv::Mat& img, const Eigen::Vector2d& shift, double gain = 1.0, double offset = 0.0) {
+  const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, shift.x(), 0, 1, shift.y());
+  cv::Mat out;
+  cv::warpAffine(img, out, M, img.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+  out.convertTo(out, CV_8UC1, gain, offset);
+  return out;
+}
+
+TEST(ReferencePatch, FindsASubPixelShiftUnderAGainAndOffsetChange) {
+  const cv::Mat a = blobs(3, 320, 240);
+  const Eigen::Vector2d shift(2.3, -1.7);
+  const cv::Mat b = moved(a, shift, 0.8, 25.0);  // darker and lifted: an exposure change
+  int checked = 0;
+  double sum2 = 0.0;
+  // At corners, as the tracker uses it (a weakly textured window is pulled around by the
+  // interpolation's own error).
+  std::vector<cv::KeyPoint> corners;
+  cv::FAST(a, corners, 20, true);
+  for (const cv::KeyPoint& c : corners) {
+    const Eigen::Vector2d p(std::round(c.pt.x), std::round(c.pt.y));
+    if (p.x() < 30 || p.y() < 30 || p.x() > a.cols - 30 || p.y() > a.rows - 30) continue;
+    const ReferencePatch ref(a, p, 7);
+    if (!ref.valid()) continue;
+    // Started 0.8 px off, as frame-to-frame KLT would leave it after a few frames of drift.
+    const auto r = ref.align(b, p + shift + Eigen::Vector2d(0.6, -0.5));
+    ASSERT_TRUE(r);
+    // Bilinear interpolation of the new image (the template sits on whole pixels) leaves a few
+    // hundredths of a pixel, as in KLT.
+    EXPECT_LT((r->pixel - (p + shift)).norm(), 0.15) << p.transpose();
+    EXPECT_GT(r->ncc, 0.98);
+    sum2 += (r->pixel - (p + shift)).squaredNorm();
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+  EXPECT_LT(std::sqrt(sum2 / checked), 0.08);
+}
+
+TEST(ReferencePatch, RefusesAFlatWindowAndOneAtTheBorder) {
+  const cv::Mat flat(100, 100, CV_8UC1, cv::Scalar(90));
+  EXPECT_FALSE(ReferencePatch(flat, {50, 50}, 7).valid());
+  cv::Mat stripes(100, 100, CV_8UC1);
+  for (int x = 0; x < 100; ++x) stripes.col(x).setTo(cv::Scalar(x % 8 < 4 ? 40 : 200));
+  cv::GaussianBlur(stripes, stripes, cv::Size(5, 5), 1.0);
+  EXPECT_FALSE(ReferencePatch(stripes, {50, 50}, 7).valid());  // one direction only: aperture problem
+  const cv::Mat tex = blobs(5, 100, 100);
+  EXPECT_FALSE(ReferencePatch(tex, {4, 50}, 7).valid());
+  const ReferencePatch ok(tex, {50, 50}, 7);
+  ASSERT_TRUE(ok.valid());
+  EXPECT_FALSE(ok.align(tex, {95, 50}));  // the window would leave the image
+}
+
+// Frame-to-frame KLT adds its per-frame error up along a track; aligning against the first
+// window does not. The scene slides by a sub-pixel step per frame with fresh noise each frame;
+// the true pixel of every track is known.
+TEST(PointTracker, ReferenceAlignmentKeepsTheErrorOfLongTracksBounded) {
+  const cv::Mat texture = blobs(11, 480, 360);
+  CameraModel cam;
+  cam.fx = cam.fy = 300;
+  cam.cx = 199.5;
+  cam.cy = 149.5;
+  cam.width = 400;
+  cam.height = 300;
+  const Eigen::Vector2d step(0.37, 0.23);
+  constexpr int kFrames = 60;
+  const auto run = [&](bool reference) {
+    TrackerOptions o;
+    o.reference_align = reference;
+    o.use_ransac = false;  // a pure translation: every match fits, and RANSAC needs no testing here
+    PointTracker tracker(cam, o);
+    std::map<FeatureId, Eigen::Vector2d> first;
+    std::mt19937 rng(1);
+    std::normal_distribution<float> noise(0.0f, 6.0f);
+    double sum2 = 0.0;
+    int n = 0;
+    for (int k = 0; k < kFrames; ++k) {
+      const Eigen::Vector2d shift = k * step;
+      cv::Mat img = moved(texture, shift)(cv::Rect(40, 30, cam.width, cam.height)).clone();
+      cv::Mat nz(img.size(), CV_32FC1);
+      for (int i = 0; i < nz.rows * nz.cols; ++i) nz.at<float>(i) = noise(rng);
+      img.convertTo(img, CV_32FC1);
+      img += nz;
+      img.convertTo(img, CV_8UC1);
+      RgbdFrame f;
+      f.t = k * 33'333'333LL;
+      f.color = img;
+      const FrameObservations obs = tracker.track(f);
+      for (const PointObservation& p : obs.points) {
+        if (k == 0) first[p.id] = p.pixel;  // where the content under it sits at zero shift
+        if (k != kFrames - 1) continue;
+        const auto it = first.find(p.id);
+        if (it == first.end()) continue;  // tracks alive since the first frame only
+        sum2 += (p.pixel - shift - it->second).squaredNorm();
+        ++n;
+      }
+    }
+    EXPECT_GT(n, 100);
+    return std::sqrt(sum2 / n);
+  };
+  const double klt = run(false), ref = run(true);
+  std::printf("pixel error after %d frames, RMS: frame to frame %.3f px, against the first window %.3f px\n",
+              kFrames - 1, klt, ref);
+  EXPECT_LT(ref, 0.25);
+  EXPECT_LT(ref, 0.5 * klt);
+}
+
+}  // namespace
+}  // namespace pgdvio
