@@ -9,6 +9,14 @@ option(PGDVIO_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies PGDVIO_
 if(PGDVIO_SANITIZE OR PGDVIO_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # A program not built with the sanitizers (python3) can load an instrumented library only with
+  # the ASan runtime preloaded: it must come first in the process's library list. libstdc++ is
+  # preloaded with it, or the first C++ exception the module throws aborts the process.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE cxx_runtime
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(PGDVIO_SANITIZER_PRELOAD "${asan_runtime}:${cxx_runtime}")
 endif()
 if(PGDVIO_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
