@@ -42,4 +42,4 @@ target_compile_definitions(bench_io PRIVATE PGDVIO_SHARED_DATA="${PGDVIO_SHARED_
 # the whole front end (README, "The filter core").
 add_executable(bench_nees_rendered nees_rendered.cpp)
 target_link_libraries(bench_nees_rendered PRIVATE pgdvio::estimator pgdvio::sim pgdvio::io opencv_core pgdvio::warnings)
-target_include_directories(bench_nees_rendered PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # sim_truth.hpp
+target_include_directories(bench_nees_rendered PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # sim_truth.hpp, test_scenes.hpp

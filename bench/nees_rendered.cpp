@@ -38,29 +38,10 @@
 #include "pgdvio/sim/source.hpp"
 #include "pgdvio/state/state.hpp"
 #include "sim_truth.hpp"
+#include "test_scenes.hpp"
 
 namespace pgdvio {
 namespace {
-
-/// A hand-held walk through a textured room with a box in it (the filter tests' room).
-const char* kRoomScene =
-    "name: nees_room\n"
-    "seed: 1\n"
-    "floor_z: 0.0\n"
-    "ceiling_z: 2.6\n"
-    "walls:\n"
-    "  - {from: [0, 0], to: [8, 0], texture: brick}\n"
-    "  - {from: [8, 0], to: [8, 6], texture: poster}\n"
-    "  - {from: [8, 6], to: [0, 6], texture: wood}\n"
-    "  - {from: [0, 6], to: [0, 0], texture: noise}\n"
-    "boxes:\n"
-    "  - {min: [3.5, 2.5, 0.0], max: [4.5, 3.5, 1.2], texture: wood}\n"
-    "trajectory:\n"
-    "  kind: handheld\n"
-    "  waypoints: [[1.5, 1.5, 1.3], [6.5, 1.5, 1.5], [6.5, 4.5, 1.4], [1.5, 4.5, 1.2]]\n"
-    "  speed: 0.6\n"
-    "  start_still: 1.0\n"
-    "  look_around_deg: 20\n";
 
 struct Args {
   int seed_first = 1, seed_last = 10;
@@ -104,7 +85,7 @@ sim::Simulation make_simulation(const Args& a, std::int64_t seed) {
   o.duration = a.duration;
   o.width = a.width;
   o.height = a.height;
-  return sim::Simulation(a.scene.empty() ? sim::parse_scene(kRoomScene, "nees_room.yaml") : sim::load_scene(a.scene), o);
+  return sim::Simulation(a.scene.empty() ? sim::parse_scene(testing::handheld_room_scene("nees_room", 1, 1.0), "nees_room.yaml") : sim::load_scene(a.scene), o);
 }
 
 SeedResult run_seed(const Args& a, const EstimatorOptions& opts, std::int64_t seed) {

@@ -12,29 +12,10 @@
 #include "pgdvio/sim/features.hpp"
 #include "pgdvio/sim/simulation.hpp"
 #include "sim_truth.hpp"
+#include "test_scenes.hpp"
 
 namespace pgdvio {
 namespace {
-
-std::string room_scene() {
-  return "name: points_room\n"
-         "seed: 3\n"
-         "floor_z: 0.0\n"
-         "ceiling_z: 2.6\n"
-         "walls:\n"
-         "  - {from: [0, 0], to: [8, 0], texture: brick}\n"
-         "  - {from: [8, 0], to: [8, 6], texture: poster}\n"
-         "  - {from: [8, 6], to: [0, 6], texture: wood}\n"
-         "  - {from: [0, 6], to: [0, 0], texture: noise}\n"
-         "boxes:\n"
-         "  - {min: [3.5, 2.5, 0.0], max: [4.5, 3.5, 1.2], texture: wood}\n"
-         "trajectory:\n"
-         "  kind: handheld\n"
-         "  waypoints: [[1.5, 1.5, 1.3], [6.5, 1.5, 1.5], [6.5, 4.5, 1.4], [1.5, 4.5, 1.2]]\n"
-         "  speed: 0.6\n"
-         "  start_still: 0.5\n"
-         "  look_around_deg: 20\n";
-}
 
 /// A state at the true IMU state of the first frame (true biases) with the prior σ `sd`.
 State start_at_truth(const sim::Simulation& sim, const StateOptions& so, const Vec15& sd) {
@@ -113,7 +94,7 @@ Result run(const sim::Simulation& sim, const sim::FeatureSimulator& feats, bool 
 TEST(PointUpdaterSim, HandheldRoomWithOnlineCalibration) {
   sim::SimulationOverrides ov;
   ov.duration = 12.0;
-  const sim::Simulation simulation(sim::parse_scene(room_scene(), "points_room.yaml"), ov);
+  const sim::Simulation simulation(sim::parse_scene(testing::handheld_room_scene("points_room", 3, 0.5), "points_room.yaml"), ov);
   const sim::FeatureSimulator feats(simulation);
   const Result with = run(simulation, feats, true, true);
   const Result paper = run(simulation, feats, true, true, false);
@@ -176,7 +157,7 @@ MatX information_along(const State& s, const MatX& N) {
 TEST(PointUpdaterSim, FirstEstimateUpdateAddsNoInformationOnYawOrPosition) {
   sim::SimulationOverrides ov;
   ov.duration = 4.0;
-  const sim::Simulation simulation(sim::parse_scene(room_scene(), "points_room.yaml"), ov);
+  const sim::Simulation simulation(sim::parse_scene(testing::handheld_room_scene("points_room", 3, 0.5), "points_room.yaml"), ov);
   const sim::FeatureSimulator feats(simulation);
   const SensorCalibration& calib = simulation.true_calibration();
   auto information_gain = [&](bool fej) {
