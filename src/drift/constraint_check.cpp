@@ -6,8 +6,8 @@
 
 namespace pgdvio {
 
-double correction_information(const std::vector<const PlanePatch*>& planes, const Vec3& up_G) {
-  if (planes.empty()) return 0.0;
+Vec3 correction_information(const std::vector<const PlanePatch*>& planes, const Vec3& up_G) {
+  if (planes.empty()) return Vec3::Zero();
   const Vec3 a = up_G.normalized();
   // The normal matrix of align_planes at the identity (de_drift_update.hpp).
   std::vector<Vec3> Pi;
@@ -27,7 +27,7 @@ double correction_information(const std::vector<const PlanePatch*>& planes, cons
   S.block<3, 1>(1, 1) = u;
   S.block<3, 1>(1, 2) = v;
   const Eigen::Matrix3d A_h = S.transpose() * A * S;
-  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(A_h, Eigen::EigenvaluesOnly).eigenvalues()(0);
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(A_h, Eigen::EigenvaluesOnly).eigenvalues();
 }
 
 }  // namespace pgdvio

@@ -154,11 +154,12 @@ std::optional<DriftDetection> DriftDetector::detect(const std::vector<PlanePatch
   const std::vector<Match> kept = binary_check(A, M, matches, o);
   if (static_cast<int>(kept.size()) < o.min_matches) return ++n.binary, std::nullopt;
 
-  // Constraint check: the survivors must fix the yaw and the translation in every direction
+  // Constraint check: the survivors must fix two of the yaw and the two translations across gravity
   // (constraint_check.hpp).
   std::vector<const PlanePatch*> kept_A;
   for (const Match& x : kept) kept_A.push_back(&A.patch(x.a));
-  const double information = correction_information(kept_A, up_G);
+  const Vec3 eig = correction_information(kept_A, up_G);
+  const double information = eig(1);
   if (information < o.min_correction_information) return ++n.unconstrained, std::nullopt;
 
   DriftDetection det;
@@ -166,6 +167,7 @@ std::optional<DriftDetection> DriftDetector::detect(const std::vector<PlanePatch
   det.overlap_ratio = ratio;
   det.score = m.objective;
   det.information = information;
+  det.weakest_information = eig(0);
   ++n.accepted;
   return det;
 }

@@ -146,22 +146,42 @@ std::vector<PlanePatch> run_patches(const std::vector<test::RunPatch>& in) {
 // The false detections of `pgdvio run --mode full` on scenes/twin-rooms.yaml (640×480, no drift),
 // the patches as the detector got them. At 100.0 s: a table's side and two landmarks of a
 // cabinet's front, all facing ±y (normals within 1°), paired with older landmarks of the same
-// faces. Algorithm 1 accepts exactly the run's pairs; the constraint check turns them away, since
-// nothing fixes the correction along x.
-TEST(DriftDetector, RejectsTheTwinRoomsRunMatchOfParallelFaces) {
+// faces. Algorithm 1 accepts exactly the run's pairs. They fix the yaw and the translation along
+// y and nothing along x, as the walls of a corridor do, so the constraint check lets them through
+// and the update would leave x alone; the drift stage keeps these planes from the detector (the
+// references were seen a moment before: DriftStage.APlaneSeenAMomentAgoIsNoReference).
+TEST(DriftDetector, TwinRoomsRunMatchOfParallelFacesFixesTheYawAndTheTranslationAcrossThem) {
   const std::vector<PlanePatch> local = run_patches(test::kTwinRooms100sLocal), map = run_patches(test::kTwinRooms100sMap);
-  DriftDetectorOptions paper;
-  paper.min_correction_information = 0.0;
-  const auto det = DriftDetector(paper).detect(local, map, kUp);
+  DriftCheckCounts n;
+  const auto det = DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n);
   ASSERT_TRUE(det.has_value());
   const std::vector<std::pair<long, long>> run_pairs = {{835, 97}, {891, 144}, {898, 158}};
   EXPECT_EQ(det->pairs, run_pairs);
-  std::printf("twin-rooms run, 100.0 s: %zu pairs, overlap ratio %.3f, information %.2e\n", det->pairs.size(),
-              det->overlap_ratio, det->information);
-  EXPECT_LT(det->information, 1e-3);
+  std::printf("twin-rooms run, 100.0 s: %zu pairs, overlap ratio %.3f, information %.2f (weakest %.2e)\n",
+              det->pairs.size(), det->overlap_ratio, det->information, det->weakest_information);
+  EXPECT_LT(det->weakest_information, 1e-3);
+  EXPECT_GE(det->information, DriftDetectorOptions{}.min_correction_information);
+}
+
+// Planes that all face up (a floor, a table top, a shelf) fix none of the yaw and the horizontal
+// translation: their ghost, moved across gravity, is turned away by the constraint check.
+TEST(DriftDetector, ConstraintCheckRejectsAMatchOfHorizontalPlanesOnly) {
+  std::vector<PlanePatch> map;
+  const auto flat = [&](long id, double z, double x0, double y0, double x1, double y1) {
+    PlanePatch p;
+    p.id = id;
+    p.n = Vec3::UnitZ();
+    p.d = z;
+    p.hull = {Vec3(x0, y0, z), Vec3(x1, y0, z), Vec3(x1, y1, z), Vec3(x0, y1, z)};
+    p.area = (x1 - x0) * (y1 - y0);
+    map.push_back(p);
+  };
+  flat(1, 0.05, 0.0, 0.0, 4.0, 3.0);
+  flat(2, 0.75, 1.0, 1.0, 2.5, 1.8);
+  flat(3, 1.40, 3.0, 0.2, 3.8, 1.2);
   DriftCheckCounts n;
-  EXPECT_FALSE(DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n));
-  EXPECT_EQ(n.unconstrained, 1);
+  EXPECT_FALSE(DriftDetector(DriftDetectorOptions{}).detect(ghost(map, Mat3::Identity(), Vec3(0.2, 0.1, 0.0)), map, kUp, &n));
+  EXPECT_EQ(n.unconstrained, 1) << "overlap " << n.overlap << " binary " << n.binary << " matcher " << n.matcher_empty;
 }
 
 // At 135.8 s: two plane fits to the facets of a cylinder (r = 0.25 m) and the table's side, all

@@ -39,9 +39,11 @@ struct DriftDetection {
   std::vector<std::pair<long, long>> pairs;
   double overlap_ratio = 0.0;  ///< o_AM / (a_A + a_M − o_AM) of the matched sets on the ground
   double score = 0.0;          ///< the matcher's objective at its solution
-  /// The survivors' information on the weakest direction of the yaw + translation correction
-  /// (constraint_check.hpp), unitless
+  /// The survivors' information on the second-weakest direction of the yaw + translation
+  /// correction (constraint_check.hpp), unitless
   double information = 0.0;
+  /// ... and on the weakest (0 along the walls of a corridor)
+  double weakest_information = 0.0;
 };
 
 class DriftDetector {

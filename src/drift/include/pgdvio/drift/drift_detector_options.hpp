@@ -41,13 +41,14 @@ struct DriftDetectorOptions {
   /// gap −o otherwise (drift_detector.cpp says why); 1° of normal noise moves √o of the walls and
   /// floors of a 6 × 5 m room by up to 0.1–0.3 m.
   double binary_overlap = 0.3;
-  /// The constraint check (not in the paper): the surviving matches must fix the yaw and the
-  /// translation across gravity, the directions a ghost shows a drift in (the tracked floor holds
-  /// the height): the smallest eigenvalue of that information (constraint_check.hpp, unitless, a
-  /// sum of squared direction cosines) at least this. 0.05 is one plane within 77° of the
-  /// direction, the floor below which the de-drift alignment leaves a direction alone. A false
-  /// detection of a twin-rooms run had 1.9e-5 (three faces all facing ±y: nothing along x); the
-  /// ghost of a room has 6.0.
+  /// The constraint check (not in the paper): the surviving matches must fix two of the three
+  /// directions a ghost shows a drift in, the yaw and the translation across gravity (the tracked
+  /// floor holds the height; a corridor's walls fix the yaw and the translation across them): the
+  /// middle eigenvalue of that information (constraint_check.hpp, unitless, a sum of squared
+  /// direction cosines) at least this. 0.05 is one plane within 77° of the direction, the floor
+  /// below which the de-drift alignment leaves a direction alone. Floors and table tops alone fix
+  /// none; three faces facing ±y fix the yaw and y (a twin-rooms run: 1.9e-5 along x); the ghost
+  /// of a room fixes all three (6.0 on the weakest).
   double min_correction_information = 0.05;
   std::string matcher = "fgm";     ///< "fgm" or "spectral"
   PatchRelationOptions relations;
@@ -66,7 +67,7 @@ struct DriftDetectorOptions {
     v("binary_angle_deg", binary_angle_deg, "binary check: difference of matched edges' angles, degrees");
     v("binary_distance", binary_distance, "binary check: difference of matched edges' distances, m");
     v("binary_overlap", binary_overlap, "binary check: difference of matched edges' overlaps as lengths (sqrt of areas, gaps), m");
-    v("min_correction_information", min_correction_information, "constraint check: smallest eigenvalue of the matched planes' information on the yaw + translation correction (sum of squared direction cosines)");
+    v("min_correction_information", min_correction_information, "constraint check: middle eigenvalue of the matched planes' information on the yaw + horizontal translation correction (sum of squared direction cosines): two of three directions fixed");
     v("matcher", matcher, "graph matcher: fgm or spectral");
     v.section("relations", relations);
     v.section("affinity", affinity);
