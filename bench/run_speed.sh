@@ -22,7 +22,8 @@ import json, sys
 j = json.load(open(sys.argv[1])); p = j["profile"]
 print(f"{sys.argv[3]} --threads {sys.argv[4]}: real-time factor {j['real_time_factor']:.3f} "
       f"(wall {j['wall_time_s']:.2f} s), estimator CPU per frame {j['timings_ms']['total_cpu']['mean']:.2f} ms, "
-      f"waiting for input {100 * p['estimator_wait_share']:.1f} %, peak RSS {int(sys.argv[2]) / 1024:.1f} MB")
+      f"waiting for input {100 * p['estimator_wait_share']:.1f} %, peak RSS {int(sys.argv[2]) / 1024:.1f} MB, "
+      f"frames left unprepared {p.get('frames_unprepared', 0)}")
 PY
   done
 done

@@ -31,7 +31,7 @@ print(f"{mode} {which}: real-time factor {j['real_time_factor']:.2f} (wall {wall
       f"{st['estimator: tracking']['cpu_ms_per_frame']:.2f}, planes {st['estimator: planes']['cpu_ms_per_frame']:.2f}), "
       f"reader read+decode {st['input: frames total']['cpu_ms_per_frame']:.2f}, preparation {prep:.2f}, "
       f"waiting {100 * p['estimator_wait_share']:.1f} %, peak RSS {int(rss) / 1024:.1f} MB, "
-      f"queue peak {p['queue_max_mb']:.1f} MB")
+      f"queue peak {p['queue_max_mb']:.1f} MB, frames left unprepared {p.get('frames_unprepared', 0)} of {n}")
 PY
   done
 done

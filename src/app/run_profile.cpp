@@ -90,6 +90,7 @@ nlohmann::json RunProfiler::json(const RunInput& input, double loop_wall_s) cons
           {"estimator_wait_share", loop_wall_s > 0 ? wait_s / loop_wall_s : 0.0},
           {"process_cpu_s", process_cpu_s()},
           {"queue_max_frames", in.queue_max_frames},
+          {"frames_unprepared", in.frames_unprepared},
           {"queue_max_mb", in.queue_max_mb}};
 }
 
@@ -107,6 +108,9 @@ std::string RunProfiler::table(const nlohmann::json& p) const {
                    p["process_cpu_s"].get<double>());
   if (p["queue_max_frames"].get<long>() > 0)
     s += fmt::format("; queue peak {} frames, {:.1f} MB", p["queue_max_frames"].get<long>(), p["queue_max_mb"].get<double>());
+  if (p["frames_unprepared"].get<long>() > 0)
+    s += fmt::format("; {} frames handed over unprepared (their preparation is in the estimator's stages)",
+                     p["frames_unprepared"].get<long>());
   return s + "\n";
 }
 

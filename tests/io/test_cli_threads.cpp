@@ -53,12 +53,13 @@ void expect_identical_runs(const std::string& dir, const std::string& name, cons
     }
     const auto profile = nlohmann::json::parse(read_text(many + "/summary.json"))["profile"];
     EXPECT_EQ(profile["frames"].get<long>(), s1["frames"].get<long>());
-    // The reader thread prepared every frame (grey, pyramid, corners, planes; frame_preparer.hpp),
-    // so the comparison above covers the estimator's use of that work too.
-    long prepared = -1;
+    // Every frame was prepared once (grey, pyramid, corners, planes; frame_preparer.hpp): on
+    // the reader thread, or by the estimator itself where the reader handed it over unprepared
+    // (PrefetchOptions::share_preparation), so the comparison above covers both.
+    long prepared = 0;
     for (const auto& r : profile["stages"])
       if (r["stage"] == "input: frame preparation") prepared = r["calls"].get<long>();
-    EXPECT_EQ(prepared, profile["frames"].get<long>()) << name;
+    EXPECT_EQ(prepared + profile["frames_unprepared"].get<long>(), profile["frames"].get<long>()) << name;
     EXPECT_GE(profile["estimator_wait_share"].get<double>(), 0.0);
     EXPECT_LE(profile["estimator_wait_share"].get<double>(), 1.0);
   }

@@ -1,7 +1,8 @@
 // The reader thread of `pgdvio run` (PrefetchSource): the same events in the same order as the
 // wrapped source, a queue that never holds more than its bounds, an error of the source rethrown
 // after exactly the events before it, a consumer that stops early without hanging, and the
-// per-frame preparation done on the reader thread.
+// per-frame preparation done on the reader thread, or left to the consumer when it needs the
+// frame at once.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -105,6 +106,7 @@ TEST(PrefetchSource, PreparesEveryFrameOnTheReaderAndCountsItsBytes) {
   std::atomic<bool> on_consumer{false};
   PrefetchOptions opt;
   opt.max_mb = 0.25;
+  opt.share_preparation = false;
   PrefetchSource src(std::make_unique<CountingSource>(400, &produced), opt, [&](RgbdFrame& f) {
     if (std::this_thread::get_id() == consumer) on_consumer = true;
     f.source = "prepared " + std::to_string(f.t);
@@ -125,6 +127,69 @@ TEST(PrefetchSource, PreparesEveryFrameOnTheReaderAndCountsItsBytes) {
   EXPECT_FALSE(on_consumer.load());
   EXPECT_EQ(src.profile().prepare.count, 100);
   EXPECT_EQ(src.profile().queue_max_frames, 1);
+}
+
+TEST(PrefetchSource, LeavesTheFrameTheConsumerNeedsNextUnprepared) {
+  // Shared preparation: the first frame has no frame queued ahead of it, so it is handed over
+  // unprepared; with the consumer not yet reading, the next three queue up behind it and are
+  // prepared on the reader, until the 4-frame bound stops it. After that the split depends on
+  // the threads' timing, but every frame is prepared once on the reader or not at all, and the
+  // counts add up.
+  std::atomic<long> produced{0}, prepared{0};
+  const std::thread::id consumer = std::this_thread::get_id();
+  std::atomic<bool> on_consumer{false};
+  PrefetchOptions opt;
+  opt.max_frames = 4;
+  PrefetchSource src(std::make_unique<CountingSource>(400, &produced), opt, [&](RgbdFrame& f) {
+    if (std::this_thread::get_id() == consumer) on_consumer = true;
+    f.source = "prepared " + std::to_string(f.t);
+    ++prepared;
+    std::this_thread::sleep_for(std::chrono::microseconds(300));
+    return std::size_t{1000};
+  });
+  for (int i = 0; i < 500 && prepared.load() < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(prepared.load(), 3);  // the bound holds the reader: frames 2-4 prepared, frame 1 not
+  long frames = 0, untouched = 0;
+  while (auto e = src.next())
+    if (const auto* f = std::get_if<RgbdFrame>(&*e)) {
+      if (frames == 0) {
+        EXPECT_TRUE(f->source.empty()) << "the first frame is the consumer's";
+      }
+      if (frames >= 1 && frames <= 3) {
+        EXPECT_EQ(f->source, "prepared " + std::to_string(f->t));
+      }
+      if (f->source.empty()) {
+        ++untouched;
+      } else {
+        EXPECT_EQ(f->source, "prepared " + std::to_string(f->t));
+      }
+      ++frames;
+    }
+  EXPECT_EQ(frames, 100);
+  EXPECT_FALSE(on_consumer.load());
+  EXPECT_EQ(src.profile().prepare.count, prepared.load());
+  EXPECT_EQ(src.profile().frames_unprepared, untouched);
+  EXPECT_EQ(prepared.load() + untouched, 100);
+  EXPECT_LE(src.profile().queue_max_frames, 4);
+}
+
+TEST(PrefetchSource, AnErrorOfThePreparationArrivesInItsPlace) {
+  std::atomic<long> produced{0};
+  PrefetchOptions opt;
+  opt.share_preparation = false;
+  PrefetchSource src(std::make_unique<CountingSource>(400, &produced), opt, [](RgbdFrame& f) -> std::size_t {
+    if (f.t == 43) throw InputError("rgb.txt", 7, "cannot prepare");
+    return 0;
+  });
+  long n = 0;
+  try {
+    while (src.next()) ++n;
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "rgb.txt:7: cannot prepare");
+  }
+  EXPECT_EQ(n, 43);  // events 0-42
 }
 
 TEST(PrefetchSource, ErrorArrivesAfterTheEventsBeforeIt) {

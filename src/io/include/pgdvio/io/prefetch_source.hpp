@@ -27,12 +27,20 @@ struct PrefetchOptions {
   int max_frames = 8;        ///< decoded frames held ahead at most, frames
   double max_mb = 48.0;      ///< decoded image data held ahead at most, MB (one 640x480 frame: 2.1 MB)
   int max_events = 4096;     ///< events (IMU samples and frames) held ahead at most
+  /// With a preparation hook: a frame decoded when no other frame is queued ahead of it, or the
+  /// consumer waits for input (it needs this frame next), is handed over unprepared, and the consumer does that work itself
+  /// (the estimator computes what the hook would have attached: the same output). Neither thread
+  /// then idles while the other works, whichever is the slower. Off: the reader prepares every
+  /// frame.
+  bool share_preparation = true;
 
   template <class V>
   void visit(V& v) {
     v("max_frames", max_frames, "decoded frames held ahead at most, frames");
     v("max_mb", max_mb, "decoded image data held ahead at most, MB (one 640x480 frame: 2.1 MB)");
     v("max_events", max_events, "events (IMU samples and frames) held ahead at most");
+    v("share_preparation", share_preparation,
+      "hand a frame over unprepared when no frame is queued ahead of it (the consumer then does the work itself)");
   }
 };
 
@@ -43,7 +51,10 @@ using FramePrepareFn = std::function<std::size_t(RgbdFrame&)>;
 class PrefetchSource final : public DatasetSource {
  public:
   /// Starts the reader thread. The inner source is used only by that thread from now on, and
-  /// so is `prepare` (optional), called on every frame before it is queued.
+  /// so is `prepare` (optional), called on every frame after it is queued and before the
+  /// consumer gets it, except on the frames handed over unprepared (share_preparation). The MB
+  /// bound counts a frame's prepared bytes as those of the frame prepared before it until its
+  /// own are known.
   PrefetchSource(std::unique_ptr<DatasetSource> inner, const PrefetchOptions& opt, FramePrepareFn prepare = {});
   /// Stops the reader (after the event it is producing) and joins it.
   ~PrefetchSource() override;
@@ -64,6 +75,7 @@ class PrefetchSource final : public DatasetSource {
     std::optional<SensorEvent> event;  ///< nullopt with no error: the end of the stream
     std::exception_ptr error;
     std::size_t bytes = 0;
+    bool preparing = false;  ///< the reader is preparing this frame: the consumer waits for it
   };
   void read_loop();
   bool has_room(std::size_t bytes, bool frame) const;
@@ -81,6 +93,8 @@ class PrefetchSource final : public DatasetSource {
   int queued_frames_ = 0;
   bool stop_ = false;
   bool ended_ = false;  ///< consumer side: the end (or an error) was returned
+  bool consumer_waiting_ = false;  ///< the consumer is in next(), on an empty queue or a frame being prepared
+  std::size_t prepared_bytes_estimate_ = 0;  ///< the bytes the last preparation attached
   SourceProfile profile_;  ///< reader fields written by the reader, wait by the consumer; under mutex_
   std::thread reader_;
 };

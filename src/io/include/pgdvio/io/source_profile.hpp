@@ -26,6 +26,7 @@ struct SourceProfile {
   StageTime imu;     ///< next() calls of the dataset reader that gave an IMU sample
   StageTime frames;  ///< next() calls of the dataset reader that gave a frame (read + decode)
   StageTime prepare; ///< work on the decoded frames ahead of the estimator (reader thread only)
+  long frames_unprepared = 0;  ///< frames handed over without that work (PrefetchOptions::share_preparation)
   /// Time the consumer spent in next(): with a reader thread the time it waited for the queue,
   /// without one the reading and decoding itself.
   StageTime wait;
