@@ -19,3 +19,6 @@ add_library(pgdvio::planes ALIAS pgdvio_planes)
 # additions changes, deterministically for a given build).
 set_source_files_properties(plane_extractor.cpp plane_extractor_blocks.cpp plane_extractor_refine.cpp PROPERTIES COMPILE_OPTIONS
   "-fno-math-errno;-fno-trapping-math;-fassociative-math;-fno-signed-zeros")
+# The block sweep's AVX2 copy passes 8-float vectors between its own inlined helpers (internal
+# linkage): the ABI note GCC gives for that concerns calls between objects, of which there are none.
+set_property(SOURCE plane_extractor_blocks.cpp APPEND PROPERTY COMPILE_OPTIONS "-Wno-psabi")

@@ -13,9 +13,12 @@ namespace {
 /// and Σz³, Σz⁴ of the depth itself (for the area and the tolerance, no cancellation there).
 enum Sum { kN, kQx, kQy, kQz, kQxx, kQxy, kQxz, kQyy, kQyz, kQzz, kZ3, kZ4, kSums };
 
-/// 4 floats / 4 lane masks (GCC/Clang vector extensions: SSE2 on baseline x86-64, NEON on ARM).
+/// 4 and 8 floats / lane masks (GCC/Clang vector extensions: SSE2 on baseline x86-64, two of
+/// them for 8 lanes, or one AVX2 register in the AVX2 clone of sweep_columns(); NEON on ARM).
 using F4 = float __attribute__((vector_size(16)));
 using I4 = std::int32_t __attribute__((vector_size(16)));
+using F8 = float __attribute__((vector_size(32)));
+using I8 = std::int32_t __attribute__((vector_size(32)));
 
 template <class F>
 F load(const float* p) {
@@ -27,25 +30,34 @@ template <class F>
 void store(float* p, F v) { std::memcpy(p, &v, sizeof v); }
 inline float masked(int ok, float a) { return ok ? a : 0.0f; }
 inline F4 masked(I4 ok, F4 a) { return reinterpret_cast<F4>(reinterpret_cast<I4>(a) & ok); }
+inline F8 masked(I8 ok, F8 a) { return reinterpret_cast<F8>(reinterpret_cast<I8>(a) & ok); }
+/// The lane mask type of a float vector type.
+template <class F> struct MaskOf;
+template <> struct MaskOf<F4> { using type = I4; };
+template <> struct MaskOf<F8> { using type = I8; };
 inline int lane_mask(int m) { return m; }  // scalar inner flag: all ones or 0
-inline I4 lane_mask(const int* m) { I4 v; std::memcpy(&v, m, sizeof v); return v; }
-inline int any_lane(int m) { return m != 0; }
-inline int any_lane(I4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+template <class I>
+I lane_mask(const int* m) { I v; std::memcpy(&v, m, sizeof v); return v; }
+/// z shifted right by one lane, lane 0 repeated: the left neighbours of a row's first columns.
+inline F4 shift_in_first(F4 z) { return __builtin_shuffle(z, I4{0, 0, 1, 2}); }
+inline F8 shift_in_first(F8 z) { return __builtin_shuffle(z, I8{0, 0, 1, 2, 3, 4, 5, 6}); }
 
 /// The column sums of one block row over `sizeof(F)/4` adjacent columns from `x`: each of the
 /// block row's s pixels of a column back-projected along its ray, q = p − o, and the products,
 /// accumulated in registers (a missing pixel enters with weight 0, branch-free); and whether a
 /// depth step to the left neighbour (inside the block) or the upper one (inside the block row)
-/// lies in the column. F is F4 for 4 columns at once, float for the remainder of the row.
+/// lies in the column. F is F8 or F4 for 8 or 4 columns at once, float for the remainder of the
+/// row; each column's sums are the same whatever the width (a lane is one column, the same
+/// operations in the same order).
 template <class F, bool kSeparable>
-void sum_columns(const cv::Mat& depth, const RayTable& rays, const BlockSweepParams& p, int x, int y0,
+[[gnu::always_inline]] inline void sum_columns(const cv::Mat& depth, const RayTable& rays, const BlockSweepParams& p, int x, int y0,
                  const float* origin, int w, const int* inner, float* col, int* step) {
   constexpr int kLanes = sizeof(F) / sizeof(float);
   const float lo = p.min_depth, hi = p.max_depth;
   const F l = F{} + lo, u = F{} + hi, one = F{} + 1.0f;
   const F ox = load<F>(origin + x), oy = load<F>(origin + w + x), oz = load<F>(origin + 2 * w + x);
   const auto in = [&] {
-    if constexpr (kLanes == 1) return lane_mask(inner[x]); else return lane_mask(inner + x);
+    if constexpr (kLanes == 1) return lane_mask(inner[x]); else return lane_mask<typename MaskOf<F>::type>(inner + x);
   }();
   F acc[kSums] = {};
   decltype(depth_step(F{}, F{}, lo, hi, 0.0f)) st{};
@@ -57,7 +69,7 @@ void sum_columns(const cv::Mat& depth, const RayTable& rays, const BlockSweepPar
     if constexpr (kLanes == 1)
       zl = x > 0 ? row[x - 1] : z;
     else
-      zl = x > 0 ? load<F>(row + x - 1) : __builtin_shuffle(z, I4{0, 0, 1, 2});
+      zl = x > 0 ? load<F>(row + x - 1) : shift_in_first(z);
     st |= (in & depth_step(z, zl, lo, hi, p.jump_ratio)) | depth_step(z, zu, lo, hi, p.jump_ratio);
     zu = z;
     const auto ok = (z >= l) & (z <= u);  // false for NaN
@@ -77,6 +89,48 @@ void sum_columns(const cv::Mat& depth, const RayTable& rays, const BlockSweepPar
     step[x] = st != 0;
   else
     for (int i = 0; i < kLanes; ++i) step[x + i] = st[i] != 0;
+}
+
+/// sum_columns() over the columns [0, w) of one block row, 8 at a time, then 4, then 1. Compiled
+/// twice: for baseline x86-64 (8 lanes in two SSE registers) and for AVX2 (one register), the
+/// latter chosen at run time where the CPU has it. AVX2 brings no fused multiply-add (that is
+/// FMA, not enabled), so both compute every column's sums to the same bits (a test compares).
+template <bool kSeparable>
+[[gnu::always_inline]] inline void sweep_columns_any(const cv::Mat& depth, const RayTable& rays,
+                                                     const BlockSweepParams& p, int y0, const float* origin, int w,
+                                                     const int* inner, float* col, int* step, int max_lanes) {
+  int x = 0;
+  if (max_lanes >= 8)
+    for (; x + 8 <= w; x += 8) sum_columns<F8, kSeparable>(depth, rays, p, x, y0, origin, w, inner, col, step);
+  if (max_lanes >= 4)
+    for (; x + 4 <= w; x += 4) sum_columns<F4, kSeparable>(depth, rays, p, x, y0, origin, w, inner, col, step);
+  for (; x < w; ++x) sum_columns<float, kSeparable>(depth, rays, p, x, y0, origin, w, inner, col, step);
+}
+
+template <bool kSeparable>
+[[gnu::noinline]] void sweep_columns_baseline(const cv::Mat& depth, const RayTable& rays, const BlockSweepParams& p,
+                                              int y0, const float* origin, int w, const int* inner, float* col,
+                                              int* step, int max_lanes) {
+  sweep_columns_any<kSeparable>(depth, rays, p, y0, origin, w, inner, col, step, max_lanes);
+}
+
+#if defined(__x86_64__)
+template <bool kSeparable>
+[[gnu::noinline, gnu::target("avx2")]] void sweep_columns_avx2(const cv::Mat& depth, const RayTable& rays,
+                                                               const BlockSweepParams& p, int y0,
+                                                               const float* origin, int w, const int* inner,
+                                                               float* col, int* step, int max_lanes) {
+  sweep_columns_any<kSeparable>(depth, rays, p, y0, origin, w, inner, col, step, max_lanes);
+}
+#endif
+
+bool cpu_has_avx2() {
+#if defined(__x86_64__)
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes;
+#else
+  return false;
+#endif
 }
 
 }  // namespace
@@ -173,19 +227,22 @@ void BlockSweep::block_row(const cv::Mat& depth, const RayTable& rays, const Blo
     std::fill_n(oy + bx * s, s, rc.y() * zo);
     std::fill_n(oz + bx * s, s, zo);
   }
-  int x = 0;
   const int* inner = inner_.data();
-  for (; x + 4 <= w; x += 4) {
+  float* col = col_.data();
+  int* step_col = step_.data();
+#if defined(__x86_64__)
+  if (avx2_ && cpu_has_avx2()) {
     if (rays.separable())
-      sum_columns<F4, true>(depth, rays, p, x, y0, ox, w, inner, col_.data(), step_.data());
+      sweep_columns_avx2<true>(depth, rays, p, y0, ox, w, inner, col, step_col, lanes_);
     else
-      sum_columns<F4, false>(depth, rays, p, x, y0, ox, w, inner, col_.data(), step_.data());
-  }
-  for (; x < w; ++x) {  // a width that is no multiple of 4
+      sweep_columns_avx2<false>(depth, rays, p, y0, ox, w, inner, col, step_col, lanes_);
+  } else
+#endif
+  {
     if (rays.separable())
-      sum_columns<float, true>(depth, rays, p, x, y0, ox, w, inner, col_.data(), step_.data());
+      sweep_columns_baseline<true>(depth, rays, p, y0, ox, w, inner, col, step_col, lanes_);
     else
-      sum_columns<float, false>(depth, rays, p, x, y0, ox, w, inner, col_.data(), step_.data());
+      sweep_columns_baseline<false>(depth, rays, p, y0, ox, w, inner, col, step_col, lanes_);
   }
   float* c[kSums];
   for (int k = 0; k < kSums; ++k) c[k] = col_.data() + static_cast<std::size_t>(k) * w;

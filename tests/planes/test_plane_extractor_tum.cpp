@@ -8,12 +8,14 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 
 #include "pgdvio/planes/plane_extractor.hpp"
+#include "pgdvio/planes/plane_extractor_blocks.hpp"
 
 namespace pgdvio {
 namespace {
@@ -155,6 +157,55 @@ TEST_F(PlaneExtractorTum, ConsecutiveKeyFramesAgreeThroughTheTruePose) {
   EXPECT_LT(quantile(angles, 0.9), 2.0);
   EXPECT_LT(quantile(dists, 0.5), 0.01);
   EXPECT_LT(quantile(dists, 0.9), 0.03);
+}
+
+TEST_F(PlaneExtractorTum, BlockSweepGivesTheSameBitsAtEveryVectorWidth) {
+  // The sweep sums a block row 8 columns at a time (one AVX2 register where the CPU has it, two
+  // SSE registers in the baseline copy), then 4, then 1; a lane is one column, so neither the
+  // width nor the instruction set may change a bit of any block's sums or step flag. Real depth (holes, steps, NaN-free zeros), the pinhole camera's separable rays and
+  // a distorted camera's per-pixel rays, at the full width and cropped to 637 columns so that
+  // every width has a remainder to finish (block 7: 91 whole blocks of 637).
+  CameraModel distorted = tum3_camera();
+  distorted.k1 = 0.26, distorted.k2 = -0.83, distorted.p1 = -0.004, distorted.k3 = 1.16;
+  for (int frame : {0, 17, 40}) {
+    const cv::Mat full = load_depth(frame);
+    ASSERT_FALSE(full.empty());
+    for (const bool crop : {false, true})
+      for (const bool distort : {false, true}) {
+        const cv::Mat depth = crop ? full.colRange(0, 637).clone() : full;
+        CameraModel cam = distort ? distorted : tum3_camera();
+        cam.width = depth.cols, cam.height = depth.rows;
+        const RayTable rays(cam);
+        ASSERT_EQ(rays.separable(), !distort);
+        BlockSweepParams p;
+        p.block = crop ? 7 : 10;
+        p.slope_scale = 1.5f;
+        constexpr int kRuns = 4;
+        std::vector<BlockSums> by_width[kRuns];
+        const int widths[kRuns] = {8, 8, 4, 1};
+        const bool avx2[kRuns] = {true, false, false, false};
+        for (int i = 0; i < kRuns; ++i) {
+          BlockSweep sweep;
+          sweep.set_vectors(widths[i], avx2[i]);
+          sweep.run(depth, rays, p, by_width[i]);
+        }
+        long with_points = 0, with_step = 0;
+        for (int i = 1; i < kRuns; ++i) {
+          ASSERT_EQ(by_width[i].size(), by_width[0].size());
+          for (std::size_t b = 0; b < by_width[0].size(); ++b) {
+            const BlockSums &a = by_width[0][b], &c = by_width[i][b];
+            ASSERT_EQ(std::memcmp(&a.sums, &c.sums, sizeof a.sums), 0)
+                << "frame " << frame << ", block " << b << ", " << widths[i] << " lanes (AVX2 " << avx2[i]
+                << ") against 8 (AVX2 where the CPU has it), crop " << crop
+                << ", distorted " << distort;
+            ASSERT_EQ(a.step, c.step) << "frame " << frame << ", block " << b;
+            with_points += a.sums.n > 0, with_step += a.step;
+          }
+        }
+        EXPECT_GT(with_points, static_cast<long>(by_width[0].size()));  // most blocks, three times
+        EXPECT_GT(with_step, 10);
+      }
+  }
 }
 
 }  // namespace

@@ -103,6 +103,11 @@ class BlockSweep {
   /// has none), which keeps the second moments precise, then returned in double about {C}.
   void run(const cv::Mat& depth, const RayTable& rays, const BlockSweepParams& p, std::vector<BlockSums>& out);
 
+  /// How the sweep runs: its widest vectors, in columns (8, the default; 4 or 1), and whether it
+  /// may use AVX2 where the CPU has it (default) or keeps to baseline x86-64. Every choice gives
+  /// the same sums to the bit; tests compare them.
+  void set_vectors(int max_lanes, bool avx2) { lanes_ = max_lanes, avx2_ = avx2; }
+
  private:
   void block_row(const cv::Mat& depth, const RayTable& rays, const BlockSweepParams& p, int by, BlockSums* out);
   std::vector<float> col_;     ///< column sums of one block row: kSums arrays of the used width
@@ -110,6 +115,8 @@ class BlockSweep {
   std::vector<int> step_;      ///< per column: a depth step in this column of the block row
   std::vector<int> inner_;     ///< per column: all ones unless the column is its block's first (no left test)
   std::vector<float> slope_;   ///< depth_step_on_slope()'s scratch
+  int lanes_ = 8;
+  bool avx2_ = true;
 };
 
 }  // namespace pgdvio
