@@ -111,6 +111,23 @@ void parse_pose_columns(const Tokens& tok, const std::filesystem::path& file, lo
   }
 }
 
+/// Every pose line of a trajectory file (not blank, not a comment), in order, to
+/// `add_line(line, line_no, out)`, which parses it and adds its pose; then the poses.
+template <class AddLine>
+Trajectory read_pose_lines(const std::filesystem::path& file, const TrajectoryReadOptions& options,
+                           TrajectoryReadReport* report, AddLine&& add_line) {
+  std::ifstream in = open_or_throw(file);
+  Appender out{file, options, report, {}};
+  std::string line;
+  long line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!is_skippable(line)) add_line(line, line_no, out);
+  }
+  throw_if_empty(out.traj, file);
+  return std::move(out.traj);
+}
+
 }  // namespace
 
 bool parse_seconds_ns(const char* begin, const char* end, Timestamp& out) {
@@ -150,13 +167,7 @@ bool parse_seconds_ns(const char* begin, const char* end, Timestamp& out) {
 
 Trajectory read_tum_trajectory(const std::filesystem::path& file, const TrajectoryReadOptions& options,
                                TrajectoryReadReport* report) {
-  std::ifstream in = open_or_throw(file);
-  Appender out{file, options, report, {}};
-  std::string line;
-  long line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (is_skippable(line)) continue;
+  return read_pose_lines(file, options, report, [&](const std::string& line, long line_no, Appender& out) {
     const auto tok = split_whitespace(line);
     if (tok.size() != 8) {
       throw InputError(file.string(), line_no,
@@ -170,20 +181,12 @@ Trajectory read_tum_trajectory(const std::filesystem::path& file, const Trajecto
     parse_pose_columns(tok, file, line_no, v);
     // TUM stores the quaternion x y z w; Eigen's constructor takes w first.
     out.add(line_no, t, {v[0], v[1], v[2]}, Eigen::Quaterniond(v[6], v[3], v[4], v[5]));
-  }
-  throw_if_empty(out.traj, file);
-  return std::move(out.traj);
+  });
 }
 
 Trajectory read_euroc_trajectory(const std::filesystem::path& file, const TrajectoryReadOptions& options,
                                  TrajectoryReadReport* report) {
-  std::ifstream in = open_or_throw(file);
-  Appender out{file, options, report, {}};
-  std::string line;
-  long line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (is_skippable(line)) continue;
+  return read_pose_lines(file, options, report, [&](const std::string& line, long line_no, Appender& out) {
     const auto tok = split_commas(line);
     if (tok.size() < 8) {
       throw InputError(file.string(), line_no,
@@ -197,9 +200,7 @@ Trajectory read_euroc_trajectory(const std::filesystem::path& file, const Trajec
     parse_pose_columns(tok, file, line_no, v);
     // EuRoC stores the quaternion w first.
     out.add(line_no, t, {v[0], v[1], v[2]}, Eigen::Quaterniond(v[3], v[4], v[5], v[6]));
-  }
-  throw_if_empty(out.traj, file);
-  return std::move(out.traj);
+  });
 }
 
 Trajectory read_trajectory(const std::filesystem::path& file, const TrajectoryReadOptions& options,
