@@ -432,6 +432,17 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
   if (!clone || slam_.empty()) return;
   const std::vector<const Variable*> calib = camera_vars(state);
   UpdateBatch batch;
+  // A SLAM point that the estimate (or the Jacobians' linearization point) places out of the
+  // image, or nearer the camera than a triangulation may (triangulation.min_distance), is not what
+  // its track sees: the track has slid onto another surface, as at the end of a near wall in front
+  // of a far one, or the point is leaving the view. Near the camera plane the projection is close
+  // to its singularity: its Jacobian grows as 1/z², the gate's H P Hᵀ with it, so a residual of
+  // thousands of pixels passes the gate, and an update with such a Jacobian leaves the covariance
+  // numerically singular (twin-rooms at 320x240, docs/robustness.md). Such a point is
+  // marginalized and its track starts over. The image is widened by the gate's reach for the
+  // pixel noise alone: a prediction that far beyond the border may still be a feature at the border.
+  std::vector<FeatureId> out_of_view;
+  const double reach = -std::sqrt(chi2_threshold(2)) * pixel_sigma();
   for (const PointObservation& o : frame.points) {
     if (!slam_.count(o.id)) continue;
     const SlamPoint* p = state.point(static_cast<long>(o.id));
@@ -444,11 +455,11 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
     for (const Variable* v : sys.vars) cols += v->size;
     PointProjectionJacobians J;
     const auto z = project_point(clone->R_GtoI, clone->p_IinG, state.R_ItoC(), state.p_IinC(),
-                                 state.camera(), p->p_FinG);
+                                 state.camera(), p->p_FinG, nullptr, tri_.min_distance);
     const auto z_lin = project_point(clone->R_GtoI_lin, clone->p_IinG_lin, state.R_ItoC(),
-                                     state.p_IinC(), state.camera(), p->p_FinG_lin, &J);
-    if (!z || !z_lin) {
-      ++s.slam_rejected;
+                                     state.p_IinC(), state.camera(), p->p_FinG_lin, &J, tri_.min_distance);
+    if (!z || !z_lin || !state.camera().in_image(*z, reach) || !state.camera().in_image(*z_lin, reach)) {
+      out_of_view.push_back(o.id);
       continue;
     }
     const bool depth_row = use_depth_rows() && o.has_depth();
@@ -470,6 +481,12 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
   }
   s.slam_updated = batch.size();
   s.rows += batch.apply(state, pixel_sigma() * pixel_sigma());
+  for (FeatureId id : out_of_view) {
+    state.marginalize_point(static_cast<long>(id));
+    db_.erase(id);
+    slam_.erase(id);
+    ++s.slam_out_of_view;
+  }
 }
 
 void PointUpdater::refresh_noise() {

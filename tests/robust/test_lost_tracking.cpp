@@ -48,3 +48,37 @@ TEST(LostTracking, RunWritesEveryOutputThroughALossAndEndsWhileLost) {
 
 }  // namespace
 }  // namespace pgdvio::robust
+
+namespace pgdvio::robust {
+namespace {
+
+// Not a loss: the twin-rooms drive at 320x240 (the scene's seed) used to lose its covariance's
+// positive definiteness at 26.5 s in `planes` and `full` mode and re-initialize. At the end of
+// the corridor, where its near walls end in front of the far room, SLAM point tracks slid from
+// the wall ends onto the room behind; the estimate put those points 0.1 m in front of the camera
+// and far out of the image, where the projection's Jacobian is near its singularity (10^10 px/m),
+// and the gate let residuals of 2000 px through. SLAM points the estimate places out of the image
+// are now marginalized (src/points/point_updater.cpp, slam_update). 27.6 s reach the old loss.
+TEST(LostTracking, TwinRoomsCorridorEndKeepsTheCovariancePositiveDefinite) {
+  TempDir tmp;
+  const std::string seq = tmp.path() + "/seq", out = tmp.path() + "/out";
+  const CliResult sim = run_cli("simulate --scene " + std::string(PGDVIO_SOURCE_DIR) +
+                                    "/scenes/twin-rooms.yaml --duration 27.6 --width 320 --height 240 --out " + seq,
+                                tmp.path());
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const CliResult r = run_cli("run --quiet --mode planes --config " + std::string(PGDVIO_SOURCE_DIR) +
+                                  "/config/sim.yaml --dataset " + seq + " --out " + out,
+                              tmp.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("tracking lost"), std::string::npos) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(read_text(out + "/summary.json"));
+  EXPECT_TRUE(s["health"]["lost_intervals"].empty()) << s["health"].dump();
+  EXPECT_EQ(s["health"]["reinitializations"].get<long>(), 0);
+  for (const nlohmann::json& d : s["health"]["degradations"])
+    EXPECT_EQ(d["kind"].get<std::string>().rfind("covariance", 0), std::string::npos) << d.dump();
+  // The SLAM points that left the view were dropped rather than updated.
+  EXPECT_GT(s["landmarks"]["slam_out_of_view"].get<long>(), 0) << s["landmarks"].dump();
+}
+
+}  // namespace
+}  // namespace pgdvio::robust

@@ -96,6 +96,7 @@ struct PointUpdateStats {
   int slam_add_failed = 0;        ///< promotions refused (triangulation or gate)
   int slam_not_constrained = 0;   ///< candidates left to the MSCKF: too little parallax, no depth
   int slam_lost = 0;              ///< SLAM points marginalized because their track ended
+  int slam_out_of_view = 0;       ///< SLAM points marginalized because the estimate puts them out of the image
   int depth_outliers = 0;         ///< depths dropped as inconsistent with their track
   int rows = 0;                   ///< measurement rows in the EKF updates after compression
   /// χ² / dof of every gated MSCKF feature and SLAM observation, accepted and rejected.
