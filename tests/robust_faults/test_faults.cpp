@@ -122,7 +122,8 @@ trajectory:
 // docs/robustness.md). `planes` mode does not hold it either: the wall's plane updates the
 // filter throughout, but one plane fixes only the distance to it and two tilt angles, not the
 // motion along it (0.0512 m against 0.0131 m clean in planes mode, 3.9x). Disabled until the
-// estimator bridges it; run it with --gtest_also_run_disabled_tests.
+// estimator bridges it; run it with --gtest_also_run_disabled_tests. What the error is made of
+// (seed 1: the approach, the IMU-only stretch, a bias jump on the return): docs/robustness.md.
 TEST(Faults, DISABLED_FacingAPlainWall) {
   testing::FaultRunSetup setup;
   setup.duration = 20.0;
