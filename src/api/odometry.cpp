@@ -43,10 +43,11 @@ EstimatorOptions make_estimator_options(const OdometryOptions& options) {
   return opts;
 }
 
-PoseRow pose_row(const PoseEstimate& p, PoseFrame frame) {
+PoseRow pose_row(const PoseEstimate& p, PoseFrame frame, PoseClock clock) {
   const bool imu = frame == PoseFrame::kImu;
   const Mat3 R_BtoW = imu ? p.R_GtoI.transpose() : p.R_GtoC.transpose();
-  return {p.t, imu ? p.p_IinG : p.p_CinG, Eigen::Quaterniond(R_BtoW).normalized()};
+  return {clock == PoseClock::kImu ? p.t_imu : p.t, imu ? p.p_IinG : p.p_CinG,
+          Eigen::Quaterniond(R_BtoW).normalized()};
 }
 
 Odometry::Odometry(const SensorCalibration& calibration, const OdometryOptions& options, Logger* logger)

@@ -120,6 +120,7 @@ nlohmann::json run_summary(const Odometry& odometry, const RunSummaryInfo& info)
       {"dataset_kind", info.dataset_kind},
       {"mode", odometry.options().mode},
       {"output_frame", info.imu_frame ? "imu" : "camera"},
+      {"output_clock", info.imu_clock ? "imu" : "camera"},
       {"frames", s.frames},
       {"frames_processed", s.frames_processed},
       {"frames_before_init", s.frames_before_init},

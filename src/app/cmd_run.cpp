@@ -45,6 +45,7 @@ struct RunArgs {
   std::string mode;
   std::string out;
   std::string output_frame = "auto";
+  std::string output_clock = "camera";
   bool quiet = false;
   bool state_log = false;
   bool report = false;
@@ -222,6 +223,8 @@ void validate(const RunArgs& args, const Config& config, EstimatorOptions& opts)
   check_estimator_options(opts, config);
   if (args.output_frame != "auto" && args.output_frame != "imu" && args.output_frame != "camera")
     throw InputError("--output-frame " + args.output_frame + ": expected imu or camera");
+  if (args.output_clock != "imu" && args.output_clock != "camera")
+    throw InputError("--output-clock " + args.output_clock + ": expected imu or camera");
 }
 
 int run(const RunArgs& args) {
@@ -232,6 +235,7 @@ int run(const RunArgs& args) {
   const DatasetKind kind = detect_dataset(args.dataset, config.dataset.format);
   // The ground truth's frame: VCU-RVI bags give the IMU (body) pose, the folders the camera's.
   const bool imu_frame = args.output_frame == "auto" ? kind == DatasetKind::kBag : args.output_frame == "imu";
+  const PoseClock clock = args.output_clock == "imu" ? PoseClock::kImu : PoseClock::kCamera;
   std::error_code ec;
   if (fs::exists(args.out, ec) && !fs::is_directory(args.out, ec))
     throw InputError(args.out, 0, "--out names a file, not a folder");
@@ -285,7 +289,7 @@ int run(const RunArgs& args) {
     if (profiler) profiler->end_event(est, std::holds_alternative<RgbdFrame>(*ev));
     if (profiler) profiler->begin_output();
     for (const PoseEstimate& p : poses) {
-      const PoseRow row = pose_row(p, imu_frame ? PoseFrame::kImu : PoseFrame::kCamera);
+      const PoseRow row = pose_row(p, imu_frame ? PoseFrame::kImu : PoseFrame::kCamera, clock);
       traj.write(row.t, row.p_BinW, row.q_BtoW);
       if (state_log && est.state()) state_log->write(*est.state());
     }
@@ -314,8 +318,9 @@ int run(const RunArgs& args) {
   frame_log.finish();
   write_effective_config(out / "config.yaml", config, opts);
   const InputReport input_report = checks.report();
-  nlohmann::json summary = run_summary(odo, {args.dataset, dataset_kind_name(kind), imu_frame,
-                                             static_cast<long>(traj.rows()), data, wall, &input_report});
+  nlohmann::json summary =
+      run_summary(odo, {args.dataset, dataset_kind_name(kind), imu_frame, static_cast<long>(traj.rows()), data,
+                        wall, &input_report, clock == PoseClock::kImu});
   log_input_report(input_report, logger);
   if (profiler) {
     summary["profile"] = profiler->json(input, wall);
@@ -355,6 +360,11 @@ Command make_run_command(CLI::App& parent) {
   c.app->add_option("--out", args->out, "output folder")->required();
   c.app->add_option("--output-frame", args->output_frame,
                     "frame of trajectory.tum: imu or camera (default: the ground truth's)");
+  c.app->add_option("--output-clock", args->output_clock,
+                    "clock of trajectory.tum's stamps: camera (default; the frame's stamp) or imu (the "
+                    "frame's stamp + the estimated time offset: the time the pose belongs to on the IMU "
+                    "clock, for ground truth on that clock, e.g. an IMU made by simulate-imu)")
+      ->capture_default_str();
   c.app->add_flag("--quiet", args->quiet, "no progress bar");
   c.app->add_option("--threads", args->threads,
                     "1: read and decode the dataset on the estimator's thread; 2 (default) or more: "

@@ -275,6 +275,7 @@ std::optional<PoseEstimate> Estimator::dead_reckoned_pose(Timestamp t_cam) {
   ++health_.frames_dead_reckoned;
   PoseEstimate p;
   p.t = t_cam;
+  p.t_imu = t_imu;
   p.R_GtoI = last_good_->R_GtoI;
   p.p_IinG = last_good_->p_IinG;
   p.v_IinG = last_good_->v_IinG;
@@ -445,6 +446,7 @@ PoseEstimate Estimator::pose_at(Timestamp t_cam) const {
   PGDVIO_ASSERT(c != nullptr);
   PoseEstimate p;
   p.t = t_cam;
+  p.t_imu = t_cam + seconds_to_ns(state_->time_offset());  // the clone follows t_d (propagate_and_clone)
   p.R_GtoI = c->R_GtoI;
   p.p_IinG = c->p_IinG;
   p.v_IinG = state_->imu().v_IinG;

@@ -5,11 +5,13 @@
 // the mean true position scores 0.040 m, so every figure is read against that.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "test_util.hpp"
 
@@ -40,13 +42,15 @@ class RealFixture : public ::testing::Test {
   }
 
   /// Runs a mode with the preset and defaults; returns eval's JSON, `summary` gets summary.json.
-  nlohmann::json run_mode(const std::string& mode, nlohmann::json& summary) {
-    const std::string out = tmp_.path() + "/" + mode;
+  /// `output` adds run's output options (the trajectory's frame and clock) under the name `tag`.
+  nlohmann::json run_mode(const std::string& mode, nlohmann::json& summary, const std::string& output = "",
+                          const std::string& tag = "") {
+    const std::string out = tmp_.path() + "/" + mode + tag;
     EXPECT_EQ(run_pgdvio("run --quiet --dataset " + seq_ + " --config " + std::string(PGDVIO_SOURCE_DIR) +
-                         "/config/tum_fr1.yaml --mode " + mode + " --out " + out),
+                         "/config/tum_fr1.yaml --mode " + mode + " --out " + out + " " + output),
               0);
     summary = read_json(out + "/summary.json");
-    const std::string ev = tmp_.path() + "/" + mode + "_eval.json";
+    const std::string ev = tmp_.path() + "/" + mode + tag + "_eval.json";
     EXPECT_EQ(run_pgdvio("eval --json --gt " + fixture_ + "/groundtruth.txt --est " + out + "/trajectory.tum", ev), 0);
     return read_json(ev);
   }
@@ -77,6 +81,41 @@ TEST_F(RealFixture, PointsAndPlanesOnTumFr1Rpy) {
   // The 1 deg target is not met (1.59 deg measured, README); this bound holds what is reached.
   EXPECT_LE(rot_points, 2.0);
   EXPECT_EQ(sp["poses"].get<long>(), sp["frames_processed"].get<long>());
+}
+
+// The IMU here is made from the ground truth, so the ground truth is the IMU's pose on the IMU's
+// clock: written so (`--output-frame imu --output-clock imu`), the estimate is compared with what
+// the motion capture measured, without the camera-to-mocap rotation the filter estimates online
+// (1.5 deg on this recording) and with each pose at its own time t + t_d (docs/real-data.md).
+TEST_F(RealFixture, ImuPoseOnTheImuClock) {
+  nlohmann::json sc, si;
+  const nlohmann::json cam = run_mode("points", sc);
+  const nlohmann::json imu = run_mode("points", si, "--output-frame imu --output-clock imu", "_imu");
+  const double rot_cam = cam["rotation_orientation_aligned_deg"]["rmse"].get<double>();
+  const double rot_imu = imu["rotation_orientation_aligned_deg"]["rmse"].get<double>();
+  std::printf("fr1/rpy last 5 s, points: camera pose, camera clock: ATE %.4f m, rotation %.2f deg; IMU pose, IMU "
+              "clock: ATE %.4f m, rotation %.2f deg\n",
+              cam["rmse"].get<double>(), rot_cam, imu["rmse"].get<double>(), rot_imu);
+  EXPECT_EQ(si["output_frame"], "imu");
+  EXPECT_EQ(si["output_clock"], "imu");
+  EXPECT_LE(imu["rmse"].get<double>(), cam["rmse"].get<double>());
+  EXPECT_LT(rot_imu, rot_cam - 0.3);  // 1.03 against 1.59 deg measured
+  // The 1 deg target is not met here either (1.03 deg measured, README); this holds what is reached.
+  EXPECT_LE(rot_imu, 1.1);
+  // The stamps: the frame's, moved by the time offset the filter held; the last by the final one.
+  const auto stamps = [](const std::string& file) {
+    std::vector<double> t;
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty() && line[0] != '#') t.push_back(std::stod(line.substr(0, line.find(' '))));
+    return t;
+  };
+  const std::vector<double> tc = stamps(tmp_.path() + "/points/trajectory.tum");
+  const std::vector<double> ti = stamps(tmp_.path() + "/points_imu/trajectory.tum");
+  ASSERT_EQ(tc.size(), ti.size());
+  ASSERT_FALSE(tc.empty());
+  for (std::size_t k = 0; k < tc.size(); ++k) EXPECT_LE(std::abs(ti[k] - tc[k]), 0.02) << k;
+  EXPECT_NEAR(ti.back() - tc.back(), si["calibration_estimate"]["time_offset_s"].get<double>(), 1e-5);
 }
 
 }  // namespace

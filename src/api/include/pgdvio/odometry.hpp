@@ -45,13 +45,19 @@ void validate_estimator_options(const EstimatorOptions& options);
 /// Which body a pose is given for: the camera {C} (TUM / CID-SIMS ground truth) or the IMU {I}.
 enum class PoseFrame { kCamera, kImu };
 
-/// A pose as a trajectory file row: t (camera clock, ns), p_BinW (m), q_BtoW (Hamilton, unit).
+/// Which clock a pose is stamped on: the frame's (camera) stamp t, or the IMU clock's t + t_d,
+/// the time the filter's pose belongs to (PoseEstimate::t_imu). Ground truth on the camera's
+/// clock (TUM folders, the simulator's groundtruth.txt) wants kCamera; ground truth on the IMU's
+/// clock (an IMU made from the ground truth by `pgdvio simulate-imu`) wants kImu.
+enum class PoseClock { kCamera, kImu };
+
+/// A pose as a trajectory file row: t (ns, on the chosen clock), p_BinW (m), q_BtoW (Hamilton, unit).
 struct PoseRow {
   Timestamp t = 0;
   Eigen::Vector3d p_BinW = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_BtoW = Eigen::Quaterniond::Identity();
 };
-PoseRow pose_row(const PoseEstimate& pose, PoseFrame frame);
+PoseRow pose_row(const PoseEstimate& pose, PoseFrame frame, PoseClock clock = PoseClock::kCamera);
 
 class Odometry {
  public:

@@ -20,6 +20,7 @@ struct RunSummaryInfo {
   double data_duration_s = 0.0;    ///< first to last frame stamp, s
   double wall_time_s = 0.0;        ///< the run's wall time, s
   const InputReport* input = nullptr;  ///< the stream's checks (CheckedSource); null = not checked
+  bool imu_clock = false;          ///< poses stamped on the IMU clock (else the camera's)
 };
 
 /// The summary of `odometry`'s run so far: counts, stage timings, landmarks, observations,

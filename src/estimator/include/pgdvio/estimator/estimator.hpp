@@ -32,6 +32,9 @@ class PointUpdater;
 /// The pose estimated for one frame (after its update).
 struct PoseEstimate {
   Timestamp t = 0;  ///< frame time, camera clock, ns
+  /// The same instant on the IMU clock, t + the time offset the filter held when it gave the pose
+  /// (t_imu = t_cam + t_d): the pose is the IMU's at this time, ns. docs/real-data.md.
+  Timestamp t_imu = 0;
   Mat3 R_GtoI = Mat3::Identity();
   Vec3 p_IinG = Vec3::Zero();
   Vec3 v_IinG = Vec3::Zero();

@@ -13,7 +13,7 @@ namespace pgdvio {
 
 /// One processed frame. Times are wall-clock ms of the stages of Estimator::process_frame.
 struct FrameLogRecord {
-  Timestamp t = 0;               ///< frame time, camera clock (the stamp in trajectory.tum), ns
+  Timestamp t = 0;               ///< frame time, camera clock (trajectory.tum's stamp with --output-clock camera), ns
   double total_ms = 0.0;         ///< the whole frame
   double cpu_total_ms = 0.0;     ///< thread CPU time of the whole frame
   double tracking_ms = 0.0;      ///< point front end (pyramid, KLT, RANSAC, detection, depth)
