@@ -340,6 +340,11 @@ void State::marginalize_clone(Timestamp t_cam) {
   remove_block(v.offset, v.size);
 }
 
+void State::add_noise(const Variable& var, const MatX& Q) {
+  PGDVIO_ASSERT(var.active() && Q.rows() == var.size && Q.cols() == var.size);
+  P_.block(var.offset, var.offset, var.size, var.size) += Q;
+}
+
 void State::marginalize_point(long id) {
   auto it = points_.find(id);
   PGDVIO_ASSERT(it != points_.end());

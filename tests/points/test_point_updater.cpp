@@ -114,9 +114,11 @@ struct RunResult {
   double rms_theta = 0.0;     // over frames, rad
   double mean_nees = 0.0;     // 6-dof pose NEES averaged over frames
   int slam_added = 0, msckf_used = 0;
+  double final_pose_trace = 0.0;  // trace of the last frame's 6-dof pose covariance
 };
 
-void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, RunResult& out) {
+void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, RunResult& out,
+         double slam_drift_px = 0.0) {
   std::mt19937 rng(seed);
   const Scene s = make_scene(rng);
   StateOptions so;
@@ -135,6 +137,7 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
   state.set_imu_covariance(sd.array().square().matrix().asDiagonal());
   PointUpdaterOptions po;
   po.triangulation.use_depth = with_depth;
+  po.slam_drift_px = slam_drift_px;
   PointUpdater updater(po);
   Propagator prop(s.calib.imu, s.calib.gravity);
   for (const ImuSample& m : synthesize_imu(s.calib, rng)) prop.feed(m);
@@ -163,6 +166,7 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
     out.rms_pos += e.tail<3>().squaredNorm();
     out.rms_cross += e.tail<2>().squaredNorm();
     if (k > 0) out.mean_nees += e.dot(P.ldlt().solve(e));
+    out.final_pose_trace = P.trace();
   }
   out.rms_theta = std::sqrt(out.rms_theta / kFrames);
   out.rms_pos = std::sqrt(out.rms_pos / kFrames);
@@ -197,6 +201,21 @@ TEST(PointUpdater, UpdatesShrinkTheDriftWithDepth) {
   // Consistency: the 6-dof pose NEES averages near 6 (measured 5.9 over these seeds).
   EXPECT_GT(nees / kSeeds, 3.0);
   EXPECT_LT(nees / kSeeds, 10.0);
+}
+
+TEST(PointUpdater, DriftingSlamPointsCarryLessInformation) {
+  // slam_drift_px: a SLAM point's covariance grows each frame it is observed, so the same
+  // observations pin the pose down less: a larger pose covariance, still far better than dead
+  // reckoning.
+  for (int seed = 0; seed < 3; ++seed) {
+    RunResult fixed, drifting, none;
+    run(seed, true, true, false, fixed);
+    run(seed, true, true, false, drifting, 0.5);
+    run(seed, false, true, false, none);
+    EXPECT_GT(drifting.slam_added, 20);
+    EXPECT_GT(drifting.final_pose_trace, fixed.final_pose_trace) << "seed " << seed;
+    EXPECT_LT(drifting.rms_pos, 0.5 * none.rms_pos) << "seed " << seed;
+  }
 }
 
 TEST(PointUpdater, DepthFusionBeatsMonoAndBothBeatDeadReckoning) {

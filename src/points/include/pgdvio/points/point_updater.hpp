@@ -62,6 +62,13 @@ struct PointUpdaterOptions {
   /// corridor that help (points-mode corridor-loop ATE 0.29 m at 0.05, 0.51 m at 0.01).
   /// Unitless; 0 = off.
   double mono_slam_max_relative_sigma = 0.01;
+  /// A SLAM point is where its track's pixel is, and a frame-to-frame KLT track drifts from the
+  /// surface point it started on like a random walk (bench_nees_rendered --depth-check: 1.49 px
+  /// RMS at 10-14 frames, 2.58 px at 25-29). Each frame a SLAM point is observed, its covariance
+  /// grows by (this · depth / fx)² per axis: the point moves by this many pixels per frame, 1σ.
+  /// 0 = a fixed point (default: 0.5 brings the rendered-image NEES from 61.7 / 14.7 to 22.3 /
+  /// 8.1 but costs TUM fr1/rpy 0.0159 -> 0.0188 m; README, NEES).
+  double slam_drift_px = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -80,6 +87,7 @@ struct PointUpdaterOptions {
       "largest std over range of a track without depth to be promoted (0 = off), unitless");
     v("mono_slam_max_relative_sigma", mono_slam_max_relative_sigma,
       "the same without depth in triangulation (mono) (0 = off), unitless");
+    v("slam_drift_px", slam_drift_px, "random-walk drift of a SLAM point's track per frame, pixels (0 = fixed)");
   }
 };
 
