@@ -46,12 +46,6 @@ TEST(LostTracking, RunWritesEveryOutputThroughALossAndEndsWhileLost) {
   EXPECT_LT(states, poses);
 }
 
-}  // namespace
-}  // namespace pgdvio::robust
-
-namespace pgdvio::robust {
-namespace {
-
 // Not a loss: the twin-rooms drive at 320x240 (the scene's seed) used to lose its covariance's
 // positive definiteness at 26.5 s in `planes` and `full` mode and re-initialize. At the end of
 // the corridor, where its near walls end in front of the far room, SLAM point tracks slid from
