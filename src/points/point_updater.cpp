@@ -465,7 +465,7 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
     if (options_.slam_drift_px > 0.0) {
       const Vec3 p_C = state.R_ItoC() * (clone->R_GtoI * (p->p_FinG - clone->p_IinG)) + state.p_IinC();
       const double s = options_.slam_drift_px * std::max(p_C.z(), 0.0) / state.camera().fx;
-      state.add_noise(p->var, MatX::Identity(3, 3) * (s * s));
+      state.add_noise(p->var, s * s);
     }
     const bool depth_row = use_depth_rows() && o.has_depth();
     sys.H_x = MatX::Zero(depth_row ? 3 : 2, cols);

@@ -340,9 +340,9 @@ void State::marginalize_clone(Timestamp t_cam) {
   remove_block(v.offset, v.size);
 }
 
-void State::add_noise(const Variable& var, const MatX& Q) {
-  PGDVIO_ASSERT(var.active() && Q.rows() == var.size && Q.cols() == var.size);
-  P_.block(var.offset, var.offset, var.size, var.size) += Q;
+void State::add_noise(const Variable& var, double variance) {
+  PGDVIO_ASSERT(var.active() && variance >= 0.0);
+  P_.block(var.offset, var.offset, var.size, var.size).diagonal().array() += variance;
 }
 
 void State::marginalize_point(long id) {

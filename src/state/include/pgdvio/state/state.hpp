@@ -224,9 +224,9 @@ class State {
                          const MatX& H_x, const MatX& H_f, const VecX& r, double sigma2,
                          double multiplier = 1.0, const std::optional<Vec3>& Pi_G_lin = std::nullopt);
 
-  /// Adds Q (symmetric, positive semi-definite, var.size²) to the covariance of one variable:
-  /// process noise on a landmark that is not fixed (a SLAM point whose track drifts).
-  void add_noise(const Variable& var, const MatX& Q);
+  /// Adds `variance` (≥ 0) to each diagonal entry of one variable's covariance: isotropic process
+  /// noise on a landmark that is not fixed (a SLAM point whose track drifts).
+  void add_noise(const Variable& var, double variance);
 
   /// Removes a clone / point / plane with its covariance rows and columns.
   void marginalize_clone(Timestamp t_cam);
