@@ -4,6 +4,7 @@
 // turns away.
 #include "pgdvio/drift/drift_detector.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "pgdvio/core/assert.hpp"
 #include "pgdvio/drift/affinity.hpp"
 #include "pgdvio/drift/constraint_check.hpp"
+#include "pgdvio/drift/de_drift_update.hpp"  // RigidMotion
 #include "pgdvio/drift/fgm_matcher.hpp"
 #include "pgdvio/drift/ground_overlap.hpp"
 #include "pgdvio/drift/patch_geometry.hpp"
@@ -100,6 +102,66 @@ std::vector<Match> binary_check(const PatchGraph& A, const PatchGraph& M, const 
   return kept;
 }
 
+// The yaw about `a` (unit, up) and the translation that best move the matched local planes onto
+// their map partners: the yaw from the horizontal parts of the normals (the angle of Σ h_i × h_j
+// against Σ h_i · h_j), then the translation t from the offsets, (R n_i)ᵀ t = d_j − d_i, in least
+// squares. Directions the planes do not fix (information below 0.05, as in the de-drift
+// alignment: along the walls of a corridor) are left at 0. In (n, d) rather than the closest point
+// Π = n d that align_planes (de_drift_update.hpp) works on, since a patch's plane may pass through
+// the origin of {G}, where Π is 0 whatever the normal.
+RigidMotion align_matches(const PatchGraph& A, const PatchGraph& M, const std::vector<Match>& matches, const Vec3& a) {
+  double s = 0.0, c = 0.0;
+  for (const Match& x : matches) {
+    const Vec3 hi = A.patch(x.a).n - a * a.dot(A.patch(x.a).n);
+    Vec3 hj = M.patch(x.ja).n - a * a.dot(M.patch(x.ja).n);
+    if (A.patch(x.a).n.dot(M.patch(x.ja).n) < 0.0) hj = -hj;
+    s += a.dot(hi.cross(hj));
+    c += hi.dot(hj);
+  }
+  RigidMotion T;
+  if (s != 0.0 || c != 0.0) T.R = Eigen::AngleAxisd(std::atan2(s, c), a).toRotationMatrix();
+  Mat3 N = Mat3::Zero();
+  Vec3 b = Vec3::Zero();
+  for (const Match& x : matches) {
+    const PlanePatch &pi = A.patch(x.a), &pj = M.patch(x.ja);
+    const Vec3 m = T.R * pi.n;
+    const double dj = m.dot(pj.n) < 0.0 ? -pj.d : pj.d;
+    N += m * m.transpose();
+    b += m * (dj - pi.d);
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(N);
+  for (int k = 0; k < 3; ++k) {
+    const double l = es.eigenvalues()(k);
+    if (l < 0.05) continue;
+    const Vec3 v = es.eigenvectors().col(k);
+    T.t += v * (v.dot(b) / l);
+  }
+  return T;
+}
+
+// The map planes of the matches where the current view sees them. The matched local planes are
+// moved onto their partners by align_matches(), and each map plane is clipped to its partner's
+// projection onto it (part_seen). A map plane is the outline accumulated over every frame that saw it, a local plane
+// the plane as seen in its latest frame; between whole outlines the gap of a wall to a plane
+// beside it, or the overlap of two facing walls, depends on how much of each has been seen, not
+// on whether the two configurations are one (docs/drift.md, step 7). The relations are rigid, so
+// those of the clipped parts are the local ones where the map covers the view and the planes
+// agree. `kept` gets the matches, their `ja` the vertex in the returned graph; a match whose map
+// plane has nothing where its partner is seen is left out.
+PatchGraph seen_parts(const PatchGraph& A, const PatchGraph& M, const std::vector<Match>& matches, const Vec3& up_G,
+                      const DriftDetectorOptions& o, std::vector<Match>& kept) {
+  const RigidMotion T = align_matches(A, M, matches, up_G);
+  std::vector<PlanePatch> parts;
+  kept.clear();
+  for (const Match& x : matches) {
+    PlanePatch part = part_seen(M.patch(x.ja), moved_patch(A.patch(x.a), T.R, T.t));
+    if (part.hull.size() < 3) continue;
+    parts.push_back(std::move(part));
+    kept.push_back({x.a, static_cast<int>(parts.size()) - 1});
+  }
+  return PatchGraph(std::move(parts), o.relations, /*with_overlap=*/false);
+}
+
 std::vector<PlanePatch> usable(const std::vector<PlanePatch>& v, long& degenerate) {
   std::vector<PlanePatch> out;
   for (const PlanePatch& p : v) {
@@ -145,13 +207,18 @@ std::optional<DriftDetection> DriftDetector::detect(const std::vector<PlanePatch
     if (m.row_to_col[a] >= 0) matches.push_back({a, m.row_to_col[a]});
   if (static_cast<int>(matches.size()) < o.min_matches) return ++n.matcher_empty, std::nullopt;
 
-  // Overlap check on the ground.
-  std::vector<const PlanePatch*> set_A, set_M;
+  // Overlap check on the ground, the map's footprint inside the view's (ground_overlap.hpp).
+  std::vector<const PlanePatch*> set_A, set_M, view;
   for (const Match& x : matches) set_A.push_back(&A.patch(x.a)), set_M.push_back(&M.patch(x.ja));
-  const double ratio = ground_overlap(set_A, set_M, up_G).ratio();
+  for (const PlanePatch& p : local) view.push_back(&p);
+  const double ratio = ground_overlap(set_A, set_M, view, up_G).ratio();
   if (ratio < o.min_overlap_ratio) return ++n.overlap, std::nullopt;
 
-  const std::vector<Match> kept = binary_check(A, M, matches, o);
+  // The binary check compares the local relations with those of the map planes where the current
+  // view sees them (seen_parts()); matches the view sees nothing of on the map are rejected.
+  std::vector<Match> seen_matches;
+  const PatchGraph S = seen_parts(A, M, matches, up_G, o, seen_matches);
+  const std::vector<Match> kept = binary_check(A, S, seen_matches, o);
   if (static_cast<int>(kept.size()) < o.min_matches) return ++n.binary, std::nullopt;
 
   // Constraint check: the survivors must fix two of the yaw and the two translations across gravity
@@ -163,7 +230,7 @@ std::optional<DriftDetection> DriftDetector::detect(const std::vector<PlanePatch
   if (information < o.min_correction_information) return ++n.unconstrained, std::nullopt;
 
   DriftDetection det;
-  for (const Match& x : kept) det.pairs.emplace_back(A.patch(x.a).id, M.patch(x.ja).id);
+  for (const Match& x : kept) det.pairs.emplace_back(A.patch(x.a).id, S.patch(x.ja).id);
   det.overlap_ratio = ratio;
   det.score = m.objective;
   det.information = information;

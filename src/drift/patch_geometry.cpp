@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "pgdvio/core/assert.hpp"
+#include "pgdvio/drift/polygon_2d.hpp"
 
 namespace pgdvio {
 
@@ -139,6 +140,31 @@ double patch_distance(const PlanePatch& i, const PlanePatch& j) {
   for (std::size_t b = 0; b < nj && best > 0.0; ++b)
     if (pierces(j.hull[b], j.hull[(b + 1) % nj], i)) return 0.0;
   return best;
+}
+
+PlanePatch moved_patch(const PlanePatch& p, const Mat3& R, const Vec3& t) {
+  PlanePatch q = p;
+  q.n = R * p.n;
+  for (Vec3& x : q.hull) x = R * x + t;
+  q.d = p.d + q.n.dot(t);
+  if (q.d < 0.0) {
+    q.n = -q.n;
+    q.d = -q.d;
+    std::reverse(q.hull.begin(), q.hull.end());
+  }
+  return q;
+}
+
+PlanePatch part_seen(const PlanePatch& j, const PlanePatch& view) {
+  const PlaneBasis b = plane_basis(j.n);
+  const std::vector<Vec2> part = convex_intersection_2d(project_to_plane(j.hull, b), project_to_plane(view.hull, b));
+  PlanePatch out = j;
+  out.hull.clear();
+  // (u·p, v·p) are the 2D coordinates; the corner on the plane n·p = d is u x + v y + n d.
+  // Counter-clockwise in (u, v) is counter-clockwise about n = u × v.
+  for (const Vec2& q : part) out.hull.push_back(b.u * q.x() + b.v * q.y() + b.n * j.d);
+  out.area = convex_area_2d(part);
+  return out;
 }
 
 }  // namespace pgdvio

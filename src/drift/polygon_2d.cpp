@@ -83,14 +83,32 @@ double convex_area_2d(const std::vector<Vec2>& points) {
   return std::abs(bg::area(hull_polygon(points)));
 }
 
-double convex_intersection_area_2d(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
-  if (a.size() < 3 || b.size() < 3) return 0.0;
-  const BPolygon pa = convex_polygon(a), pb = convex_polygon(b);
-  if (std::abs(bg::area(pa)) < kDegenerateArea || std::abs(bg::area(pb)) < kDegenerateArea) return 0.0;
-  if (bg::disjoint(bg::return_envelope<BBox>(pa), bg::return_envelope<BBox>(pb))) return 0.0;
+namespace {
+// The overlay of two convex polygons: empty when either is degenerate or their boxes are apart.
+BMultiPolygon convex_overlay(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
   BMultiPolygon out;
+  if (a.size() < 3 || b.size() < 3) return out;
+  const BPolygon pa = convex_polygon(a), pb = convex_polygon(b);
+  if (std::abs(bg::area(pa)) < kDegenerateArea || std::abs(bg::area(pb)) < kDegenerateArea) return out;
+  if (bg::disjoint(bg::return_envelope<BBox>(pa), bg::return_envelope<BBox>(pb))) return out;
   bg::intersection(pa, pb, out);
-  return std::abs(bg::area(out));
+  return out;
+}
+}  // namespace
+
+double convex_intersection_area_2d(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  return std::abs(bg::area(convex_overlay(a, b)));
+}
+
+std::vector<Vec2> convex_intersection_2d(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  const BMultiPolygon m = convex_overlay(a, b);
+  std::vector<Vec2> out;
+  // Two convex polygons meet in one convex polygon (or in nothing with an area).
+  if (m.empty() || std::abs(bg::area(m.front())) < kDegenerateArea) return out;
+  for (const BPoint& p : m.front().outer()) out.emplace_back(p.x(), p.y());
+  while (out.size() > 1 && (out.back() - out.front()).norm() == 0.0) out.pop_back();
+  if (signed_area(out) < 0.0) std::reverse(out.begin(), out.end());
+  return out;
 }
 
 double convex_distance_2d(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {

@@ -7,7 +7,9 @@
 #include <random>
 
 #include "pgdvio/core/options.hpp"
+#include "pgdvio/drift/constraint_check.hpp"
 #include "pgdvio/drift/drift_detector.hpp"
+#include "pgdvio/drift/ground_overlap.hpp"
 #include "pgdvio/drift/unary_check.hpp"
 #include "plane_scenes.hpp"
 #include "twin_rooms_run.hpp"
@@ -146,21 +148,28 @@ std::vector<PlanePatch> run_patches(const std::vector<test::RunPatch>& in) {
 // The false detections of `pgdvio run --mode full` on scenes/twin-rooms.yaml (640×480, no drift),
 // the patches as the detector got them. At 100.0 s: a table's side and two landmarks of a
 // cabinet's front, all facing ±y (normals within 1°), paired with older landmarks of the same
-// faces. Algorithm 1 accepts exactly the run's pairs. They fix the yaw and the translation along
-// y and nothing along x, as the walls of a corridor do, so the constraint check lets them through
-// and the update would leave x alone; the drift stage keeps these planes from the detector (the
-// references were seen a moment before: DriftStage.APlaneSeenAMomentAgoIsNoReference).
+// faces. With the map planes' whole outlines in the binary check, Algorithm 1 accepted exactly
+// these pairs. Compared where the current view sees them, the table's side and the cabinet's
+// front are 3.49 m apart in the view and 3.67 m on the map (the older landmark of the front
+// covers 1.96 of the 2.33 m² seen now), beyond δd', and the binary check turns the set away.
+// The three fix the yaw and the translation along y and nothing along x, as the walls of a
+// corridor do, so the constraint check would have let them through (the update leaves x alone);
+// the drift stage keeps these planes from the detector anyway (the references were seen a moment
+// before: DriftStage.APlaneSeenAMomentAgoIsNoReference).
 TEST(DriftDetector, TwinRoomsRunMatchOfParallelFacesFixesTheYawAndTheTranslationAcrossThem) {
   const std::vector<PlanePatch> local = run_patches(test::kTwinRooms100sLocal), map = run_patches(test::kTwinRooms100sMap);
   DriftCheckCounts n;
-  const auto det = DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n);
-  ASSERT_TRUE(det.has_value());
-  const std::vector<std::pair<long, long>> run_pairs = {{835, 97}, {891, 144}, {898, 158}};
-  EXPECT_EQ(det->pairs, run_pairs);
-  std::printf("twin-rooms run, 100.0 s: %zu pairs, overlap ratio %.3f, information %.2f (weakest %.2e)\n",
-              det->pairs.size(), det->overlap_ratio, det->information, det->weakest_information);
-  EXPECT_LT(det->weakest_information, 1e-3);
-  EXPECT_GE(det->information, DriftDetectorOptions{}.min_correction_information);
+  EXPECT_FALSE(DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n));
+  EXPECT_EQ(n.binary, 1) << "overlap " << n.overlap << " matcher " << n.matcher_empty;
+  std::vector<const PlanePatch*> run_local;
+  for (long id : {835L, 891L, 898L})
+    for (const PlanePatch& p : local)
+      if (p.id == id) run_local.push_back(&p);
+  ASSERT_EQ(run_local.size(), 3u);
+  const Vec3 eig = correction_information(run_local, kUp);
+  std::printf("twin-rooms run, 100.0 s: the run's 3 local planes: information %.2f (weakest %.2e)\n", eig(1), eig(0));
+  EXPECT_LT(eig(0), 1e-3);
+  EXPECT_GE(eig(1), DriftDetectorOptions{}.min_correction_information);
 }
 
 // Planes that all face up (a floor, a table top, a shelf) fix none of the yaw and the horizontal
@@ -241,18 +250,81 @@ TEST(DriftDetector, SameIdentityNeverMatchesItself) {
 }
 
 TEST(DriftDetector, OverlapCheckRejectsAGhostThatCoversLittleOfTheSameGround) {
-  // A table (1.5 × 0.8 m) and its ghost 0.7 m along its length: ground IoU 0.64 / 1.76 = 0.36.
+  // A table (1.5 × 0.8 m) and its ghost 0.9 m along its length. The view is the ghost table, so
+  // the map's footprint counts inside the ghost's: IoU 0.48 / 1.2 = 0.4 (0.48 / 1.92 = 0.25 with
+  // the map's whole footprint, the paper's).
   std::vector<PlanePatch> map;
   long id = 1;
   test::add_box(map, id, Vec3(1.0, 0.5, 0.0), Vec3(2.5, 1.3, 0.75));
   const DriftDetector detector{DriftDetectorOptions{}};
   DriftCheckCounts n;
-  EXPECT_FALSE(detector.detect(ghost(map, Mat3::Identity(), Vec3(0.7, 0.0, 0.0)), map, kUp, &n));
+  EXPECT_FALSE(detector.detect(ghost(map, Mat3::Identity(), Vec3(0.9, 0.0, 0.0)), map, kUp, &n));
   EXPECT_EQ(n.overlap, 1);
-  // 0.2 m: IoU 1.04 / 1.36 = 0.76.
+  // 0.2 m: IoU 1.04 / 1.2.
   const auto det = detector.detect(ghost(map, Mat3::Identity(), Vec3(0.2, 0.0, 0.0)), map, kUp, &n);
   ASSERT_TRUE(det.has_value());
-  EXPECT_NEAR(det->overlap_ratio, 1.04 / 1.36, 1e-9);
+  EXPECT_NEAR(det->overlap_ratio, 1.04 / 1.2, 1e-9);
+}
+
+// The false match of the perturbed twin-rooms maps that a looser overlap check let through (how
+// much of the smaller footprint lies on the larger): a room seen now, its own planes (their ids
+// are in the map) but for the ceiling and the two walls of the corner by the cabinet, which it
+// does not see. The cabinet's top and two sides have the ceiling and those walls as candidates
+// (0.9, 0.1 and 0.5 m away) and nothing else, and their relations are those of the corner: the
+// top touches both sides as the ceiling touches both walls. Only the ground tells them apart:
+// the view covers the room, the cabinet 0.6 m² of it, and the ceiling and walls the whole room.
+TEST(DriftDetector, OverlapCheckRejectsACabinetMatchedToTheCornerOfTheRoomAroundIt) {
+  long id = 1;
+  const std::vector<PlanePatch> map = test::room(id, 0.0);
+  // room(): walls y = 0, y = 5, x = 0, the two pieces of x = 6, floor, ceiling, the table's five
+  // faces, the cabinet's (top, y = 4.3, x = 5.5, y = 4.9, x = 4.5).
+  std::vector<PlanePatch> local;
+  for (std::size_t k = 0; k < map.size(); ++k)
+    if (k != 1 && k != 4 && k != 6) local.push_back(map[k]);
+  DriftCheckCounts n;
+  EXPECT_FALSE(DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n));
+  EXPECT_EQ(n.overlap, 1) << "candidates " << n.no_candidates << " matcher " << n.matcher_empty << " binary " << n.binary;
+  // The cabinet's faces against the corner, with the ground left out: they would be accepted.
+  DriftDetectorOptions no_ground;
+  no_ground.min_overlap_ratio = 0.0;
+  const auto det = DriftDetector(no_ground).detect(local, map, kUp);
+  ASSERT_TRUE(det.has_value());
+  for (const auto& [l, g] : det->pairs) EXPECT_TRUE(g == map[1].id || g == map[4].id || g == map[6].id) << l << " " << g;
+}
+
+// A view of a corridor (the pieces of its walls, floor and ceiling a camera sees ahead of it)
+// against the map of the corridor, whose planes are the outlines of every frame that saw them,
+// 30 m long; the view is 0.3 m / 0.4 m off and turned by 3°. The paper's ground IoU (the map's
+// whole footprint) is a view's area over the corridor's, and the map's walls overlap each other
+// over 30 m where the view's do over 4; inside the view the map is the view, and the ghost is found.
+TEST(DriftDetector, AcceptsAViewOfACorridorAgainstItsAccumulatedOutline) {
+  long id = 1;
+  std::vector<PlanePatch> map = {test::wall(id++, 0, 0, 30, 0, 0, test::kCeiling),
+                                 test::wall(id++, 30, 2.4, 0, 2.4, 0, test::kCeiling),
+                                 test::slab(id++, 0, 0, 30, 2.4, 0.0), test::slab(id++, 0, 0, 30, 2.4, test::kCeiling)};
+  // A door frame's side (0.2 m deep, facing +x) on the wall y = 0 at x = 14.
+  map.push_back(test::wall(id++, 14, 0, 14, 0.2, 0, 2.1));
+  const std::vector<PlanePatch> view_now = {test::wall(1, 11, 0, 15, 0, 0.2, test::kCeiling),
+                                            test::wall(2, 16, 2.4, 11.5, 2.4, 0, test::kCeiling),
+                                            test::slab(3, 11.8, 0, 16, 2.4, 0.0), test::slab(4, 12.5, 0, 16, 2.4, test::kCeiling),
+                                            test::wall(5, 14, 0, 14, 0.2, 0.3, 2.1)};
+  const std::vector<PlanePatch> local = ghost(view_now, test::yaw(3.0), Vec3(0.3, 0.4, 0.0), Vec3(13.0, 1.2, 0.0));
+  DriftCheckCounts n;
+  const auto det = DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n);
+  ASSERT_TRUE(det.has_value()) << "candidates " << n.no_candidates << " matcher " << n.matcher_empty << " overlap "
+                               << n.overlap << " binary " << n.binary << " unconstrained " << n.unconstrained;
+  EXPECT_EQ(det->pairs.size(), local.size());
+  for (const auto& [l, g] : det->pairs) EXPECT_EQ(l, g + 1000);
+  std::vector<const PlanePatch*> A, M;
+  for (const PlanePatch& p : local) A.push_back(&p);
+  for (const PlanePatch& p : map) M.push_back(&p);
+  std::vector<const PlanePatch*> both = A;
+  both.insert(both.end(), M.begin(), M.end());
+  const double paper = ground_overlap(A, M, both, kUp).ratio();  // M inside A ∪ M: M whole
+  std::printf("corridor view: %zu pairs, ground IoU %.3f inside the view, %.3f with the map's whole footprint\n",
+              det->pairs.size(), det->overlap_ratio, paper);
+  EXPECT_GT(det->overlap_ratio, 0.8);
+  EXPECT_LT(paper, DriftDetectorOptions{}.min_overlap_ratio);
 }
 
 TEST(DriftDetector, BinaryCheckRejectsBothMatchesOfAnInconsistentPair) {

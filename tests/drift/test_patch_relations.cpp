@@ -96,5 +96,40 @@ TEST(PatchGeometry, DistancesOfPointsAndSegments) {
   EXPECT_NEAR(segment_segment_distance(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0), Vec3(3, 0, 0)), 1.0, 1e-12);
 }
 
+// A wall 10 × 2.7 m and a view of it (x 2..5, z 0.5..3, 2 cm in front of it): the part of
+// the wall the view covers is x 2..5, z 0.5..2.7 (the view's projection cut at the wall's top),
+// on the wall's plane; a view beside the wall covers nothing.
+TEST(PatchGeometry, PartSeenIsTheWallClippedToTheViewsProjection) {
+  const PlanePatch w = wall(1, 0, 0, 10, 0, 0, 2.7);
+  const PlanePatch view = wall(2, 2, 0.02, 5, 0.02, 0.5, 3.0);
+  const PlanePatch part = part_seen(w, view);
+  EXPECT_EQ(part.id, 1);
+  EXPECT_NEAR(part.area, 3.0 * 2.2, 1e-9);
+  for (const Vec3& x : part.hull) {
+    EXPECT_NEAR(plane_height(w, x), 0.0, 1e-12);
+    EXPECT_GE(x.x(), 2.0 - 1e-9);
+    EXPECT_LE(x.x(), 5.0 + 1e-9);
+    EXPECT_GE(x.z(), 0.5 - 1e-9);
+    EXPECT_LE(x.z(), 2.7 + 1e-9);
+  }
+  // Counter-clockwise about the normal, as every hull.
+  double twice_area = 0.0;
+  for (std::size_t i = 0; i < part.hull.size(); ++i) twice_area += w.n.dot(part.hull[i].cross(part.hull[(i + 1) % part.hull.size()]));
+  EXPECT_NEAR(0.5 * twice_area, part.area, 1e-9);
+  EXPECT_TRUE(part_seen(w, wall(3, 11, 0, 12, 0, 0, 2.7)).hull.empty());
+}
+
+// moved_patch turns and shifts corners, normal and distance together, and keeps d ≥ 0.
+TEST(PatchGeometry, MovedPatchKeepsThePlaneThroughItsCorners) {
+  const PlanePatch w = wall(1, 0, 1, 4, 1, 0, 2.7);  // the plane y = 1 (n = −y or +y, d = 1)
+  const PlanePatch m = moved_patch(w, test::yaw(90.0), Vec3(0.5, 0.0, 0.2));
+  EXPECT_NEAR(m.d, 0.5, 1e-12);  // x ↦ (−y, x): y = 1 becomes x = −1, then shifted to x = −0.5
+  EXPECT_GE(m.d, 0.0);
+  for (const Vec3& x : m.hull) EXPECT_NEAR(plane_height(m, x), 0.0, 1e-12);
+  const PlanePatch far = moved_patch(w, Mat3::Identity(), Vec3(0.0, -3.0, 0.0));  // y = −2: n flips
+  EXPECT_NEAR(far.d, 2.0, 1e-12);
+  for (const Vec3& x : far.hull) EXPECT_NEAR(plane_height(far, x), 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace pgdvio

@@ -29,8 +29,9 @@ struct DriftDetectorOptions {
   /// patch i onto global patch j overlaps it (o_ij ≥ 0) or misses it by less than this (−o_ij < δo).
   double unary_gap = 1.0;
   /// δo'': the matched sets' hulls on the ground must overlap by at least this IoU,
-  /// o_AM / (a_A + a_M − o_AM), unitless. A 6 × 5 m room moved by 0.5 m and turned 5° keeps 0.7;
-  /// half of it is 0.5 off.
+  /// o_AM / (a_A + a_M − o_AM), unitless, the map's hull counted inside the footprint of the local
+  /// view (ground_overlap.hpp). A 6 × 5 m room moved by 0.5 m and turned 5° keeps 0.81; half of
+  /// it is 0.5 off.
   double min_overlap_ratio = 0.5;
   /// δθ' of the binary check, degrees. With 1° of noise per plane the angle of a parallel pair
   /// (near 0) is Rayleigh with σ = √2°, tail exp(−δ²/4): 10 % of true parallel pairs beyond 3°,

@@ -38,4 +38,13 @@ double segment_patch_distance(const Vec3& a, const Vec3& b, const PlanePatch& pa
 /// edges of each against the other polygon suffice.
 double patch_distance(const PlanePatch& i, const PlanePatch& j);
 
+/// The patch moved by x ↦ R x + t (corners, normal and distance; n flipped, with the corner order,
+/// when that keeps d ≥ 0).
+PlanePatch moved_patch(const PlanePatch& p, const Mat3& R, const Vec3& t);
+
+/// The part of patch `j` that `view` covers: j's hull clipped, in j's plane, to the orthogonal
+/// projection of view's hull onto it (the same id, n and d; area that of the part). The hull is
+/// empty when they do not overlap.
+PlanePatch part_seen(const PlanePatch& j, const PlanePatch& view);
+
 }  // namespace pgdvio

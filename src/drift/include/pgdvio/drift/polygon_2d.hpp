@@ -20,6 +20,10 @@ double convex_area_2d(const std::vector<Vec2>& points);
 /// orientation), m²; 0 when either is degenerate.
 double convex_intersection_area_2d(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
 
+/// The intersection of the convex polygons `a` and `b` (corners in order, either orientation),
+/// counter-clockwise, not closed; empty when they do not overlap or either is degenerate.
+std::vector<Vec2> convex_intersection_2d(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
+
 /// Minimum distance between the convex polygons `a` and `b` (corners in order, either
 /// orientation; degenerate ones as their segment or point), 0 when they touch or overlap, m.
 double convex_distance_2d(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
