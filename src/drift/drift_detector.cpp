@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "pgdvio/core/assert.hpp"
@@ -102,24 +103,39 @@ std::vector<Match> binary_check(const PatchGraph& A, const PatchGraph& M, const 
   return kept;
 }
 
-// The yaw about `a` (unit, up) and the translation that best move the matched local planes onto
-// their map partners: the yaw from the horizontal parts of the normals (the angle of Σ h_i × h_j
-// against Σ h_i · h_j), then the translation t from the offsets, (R n_i)ᵀ t = d_j − d_i, in least
-// squares. Directions the planes do not fix (information below 0.05, as in the de-drift
-// alignment: along the walls of a corridor) are left at 0. In (n, d) rather than the closest point
-// Π = n d that align_planes (de_drift_update.hpp) works on, since a patch's plane may pass through
-// the origin of {G}, where Π is 0 whatever the normal.
+// The yaw of a match about `a` (unit, up): the signed angle from the local plane's horizontal
+// normal to its partner's, radians; NaN for planes within 30° of horizontal, whose normals say
+// little about a yaw.
+double match_yaw(const PlanePatch& l, const PlanePatch& g, const Vec3& a) {
+  const Vec3 hi = l.n - a * a.dot(l.n);
+  Vec3 hj = g.n - a * a.dot(g.n);
+  if (l.n.dot(g.n) < 0.0) hj = -hj;
+  constexpr double kMinHorizontal = 0.5;  // sin 30°
+  if (hi.norm() < kMinHorizontal || hj.norm() < kMinHorizontal) return std::numeric_limits<double>::quiet_NaN();
+  return std::atan2(a.dot(hi.cross(hj)), hi.dot(hj));
+}
+
+// The yaw about `a` (unit, up) and the translation that move the matched local planes onto their
+// map partners. A drift turns every plane of the view by one yaw, so the yaw is the median of the
+// matches' yaws (match_yaw; 0 without a steep plane), robust to a pair that is off. Then the
+// translation t from the offsets, (R n_i)ᵀ t = d_j − d_i, in least squares; directions the planes
+// do not fix (information below 0.05, as in the de-drift alignment: along the walls of a
+// corridor) are left at 0. In (n, d) rather than the closest point Π = n d that align_planes
+// (de_drift_update.hpp) works on, since a patch's plane may pass through the origin of {G}, where
+// Π is 0 whatever the normal.
 RigidMotion align_matches(const PatchGraph& A, const PatchGraph& M, const std::vector<Match>& matches, const Vec3& a) {
-  double s = 0.0, c = 0.0;
+  std::vector<double> finite;
   for (const Match& x : matches) {
-    const Vec3 hi = A.patch(x.a).n - a * a.dot(A.patch(x.a).n);
-    Vec3 hj = M.patch(x.ja).n - a * a.dot(M.patch(x.ja).n);
-    if (A.patch(x.a).n.dot(M.patch(x.ja).n) < 0.0) hj = -hj;
-    s += a.dot(hi.cross(hj));
-    c += hi.dot(hj);
+    const double y = match_yaw(A.patch(x.a), M.patch(x.ja), a);
+    if (std::isfinite(y)) finite.push_back(y);
   }
   RigidMotion T;
-  if (s != 0.0 || c != 0.0) T.R = Eigen::AngleAxisd(std::atan2(s, c), a).toRotationMatrix();
+  if (!finite.empty()) {
+    std::sort(finite.begin(), finite.end());
+    const std::size_t h = finite.size() / 2;
+    const double psi = finite.size() % 2 ? finite[h] : 0.5 * (finite[h - 1] + finite[h]);
+    T.R = Eigen::AngleAxisd(psi, a).toRotationMatrix();
+  }
   Mat3 N = Mat3::Zero();
   Vec3 b = Vec3::Zero();
   for (const Match& x : matches) {
@@ -140,7 +156,7 @@ RigidMotion align_matches(const PatchGraph& A, const PatchGraph& M, const std::v
 }
 
 // The map planes of the matches where the current view sees them. The matched local planes are
-// moved onto their partners by align_matches(), and each map plane is clipped to its partner's
+// moved onto their partners by T (align_matches()), and each map plane is clipped to its partner's
 // projection onto it (part_seen). A map plane is the outline accumulated over every frame that saw it, a local plane
 // the plane as seen in its latest frame; between whole outlines the gap of a wall to a plane
 // beside it, or the overlap of two facing walls, depends on how much of each has been seen, not
@@ -148,9 +164,8 @@ RigidMotion align_matches(const PatchGraph& A, const PatchGraph& M, const std::v
 // those of the clipped parts are the local ones where the map covers the view and the planes
 // agree. `kept` gets the matches, their `ja` the vertex in the returned graph; a match whose map
 // plane has nothing where its partner is seen is left out.
-PatchGraph seen_parts(const PatchGraph& A, const PatchGraph& M, const std::vector<Match>& matches, const Vec3& up_G,
+PatchGraph seen_parts(const PatchGraph& A, const PatchGraph& M, const std::vector<Match>& matches, const RigidMotion& T,
                       const DriftDetectorOptions& o, std::vector<Match>& kept) {
-  const RigidMotion T = align_matches(A, M, matches, up_G);
   std::vector<PlanePatch> parts;
   kept.clear();
   for (const Match& x : matches) {
@@ -160,6 +175,25 @@ PatchGraph seen_parts(const PatchGraph& A, const PatchGraph& M, const std::vecto
     kept.push_back({x.a, static_cast<int>(parts.size()) - 1});
   }
   return PatchGraph(std::move(parts), o.relations, /*with_overlap=*/false);
+}
+
+// The yaw agreement (not in the paper): a drift turns every plane of the view by one yaw, so a
+// match whose own yaw (match_yaw) is more than δψ' (`binary_yaw_deg`) from the yaw of the
+// alignment `R` is rejected. The binary check compares angles between planes, which a single
+// pair's normal a few degrees off passes; with the yaw fixed by a single wall such a pair would
+// turn the whole correction (the office scene: docs/drift.md, step 7).
+std::vector<Match> yaw_agreement(const PatchGraph& A, const PatchGraph& S, const std::vector<Match>& matches,
+                                 const Mat3& R, const Vec3& a, const DriftDetectorOptions& o) {
+  const Vec3 u = std::abs(a.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 h = (u - a * a.dot(u)).normalized(), Rh = R * h;
+  const double psi = std::atan2(a.dot(h.cross(Rh)), h.dot(Rh));
+  std::vector<Match> kept;
+  for (const Match& x : matches) {
+    const double y = match_yaw(A.patch(x.a), S.patch(x.ja), a);
+    // A wrapped difference; NaN (a plane within 30° of horizontal) is kept.
+    if (!(std::abs(std::remainder(y - psi, 2.0 * M_PI)) > o.binary_yaw_deg * kDegToRad)) kept.push_back(x);
+  }
+  return kept;
 }
 
 std::vector<PlanePatch> usable(const std::vector<PlanePatch>& v, long& degenerate) {
@@ -214,11 +248,12 @@ std::optional<DriftDetection> DriftDetector::detect(const std::vector<PlanePatch
   const double ratio = ground_overlap(set_A, set_M, view, up_G).ratio();
   if (ratio < o.min_overlap_ratio) return ++n.overlap, std::nullopt;
 
-  // The binary check compares the local relations with those of the map planes where the current
-  // view sees them (seen_parts()); matches the view sees nothing of on the map are rejected.
+  // The binary check: the local relations must be those of the map planes where the current view
+  // sees them (seen_parts()), and the survivors must agree on one yaw.
+  const RigidMotion T = align_matches(A, M, matches, up_G);
   std::vector<Match> seen_matches;
-  const PatchGraph S = seen_parts(A, M, matches, up_G, o, seen_matches);
-  const std::vector<Match> kept = binary_check(A, S, seen_matches, o);
+  const PatchGraph S = seen_parts(A, M, matches, T, o, seen_matches);
+  const std::vector<Match> kept = yaw_agreement(A, S, binary_check(A, S, seen_matches, o), T.R, up_G, o);
   if (static_cast<int>(kept.size()) < o.min_matches) return ++n.binary, std::nullopt;
 
   // Constraint check: the survivors must fix two of the yaw and the two translations across gravity

@@ -194,20 +194,20 @@ TEST(DriftDetector, ConstraintCheckRejectsAMatchOfHorizontalPlanesOnly) {
 }
 
 // At 135.8 s: two plane fits to the facets of a cylinder (r = 0.25 m) and the table's side, all
-// vertical, against older fits of the same faces (one of them 0.7 s old). This one is NOT yet
-// turned away: the set fixes the yaw and the horizontal translation, the relations agree within
-// δθ', δd', δo', and what is wrong is the cylinder itself (fits whose normals turn with the
-// viewpoint: the pairs differ by 4.7°, 0.1° and 2.0° of yaw). The detector accepts it; the drift
-// stage no longer hands these planes over (a reference seen 0.7 s before, `revisit_frames`, and
-// fits whose normals spread, `max_normal_spread_deg`: docs/drift.md, "What the stage leaves out").
-TEST(DriftDetector, TwinRoomsRunMatchOfCylinderFacetsIsStillAccepted) {
+// vertical, against older fits of the same faces (one of them 0.7 s old). The set fixes the yaw
+// and the horizontal translation, and with the map planes' whole outlines the relations agreed
+// within δθ', δd', δo': Algorithm 1 accepted exactly the run's pairs. What is wrong is the
+// cylinder itself (fits whose normals turn with the viewpoint: the pairs' yaws differ by 4.7°,
+// 0.1° and 2.0°). The binary check now turns it away: it compares the relations of the map
+// planes where the view sees them, moved by the matches' median yaw, and asks the survivors to
+// agree on that yaw. The drift stage does not hand these planes over either (a reference seen
+// 0.7 s before, `revisit_frames`, and fits whose normals spread, `max_normal_spread_deg`:
+// docs/drift.md, "What the stage leaves out").
+TEST(DriftDetector, TwinRoomsRunMatchOfCylinderFacetsIsTurnedAway) {
   const std::vector<PlanePatch> local = run_patches(test::kTwinRooms135sLocal), map = run_patches(test::kTwinRooms135sMap);
-  const auto det = DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp);
-  ASSERT_TRUE(det.has_value());
-  const std::vector<std::pair<long, long>> run_pairs = {{1328, 1318}, {1331, 590}, {1335, 591}};
-  EXPECT_EQ(det->pairs, run_pairs);
-  std::printf("twin-rooms run, 135.8 s: %zu pairs, overlap ratio %.3f, information %.3f\n", det->pairs.size(),
-              det->overlap_ratio, det->information);
+  DriftCheckCounts n;
+  EXPECT_FALSE(DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n));
+  EXPECT_EQ(n.binary, 1) << "overlap " << n.overlap << " matcher " << n.matcher_empty;
 }
 
 TEST(DriftDetector, UnaryCheckRejectsAGhostBeyondItsThresholds) {
@@ -351,6 +351,35 @@ TEST(DriftDetector, BinaryCheckRejectsBothMatchesOfAnInconsistentPair) {
   }
 }
 
+// The yaw agreement: two walls, the floor, the table's top and two faces of the cabinet, seen
+// 0.2° and 0.1 m off; on the map the cabinet's side x = 5.5 is turned by 3° about its middle (a
+// badly fitted landmark). Every angle between planes differs by at most 3° (< δθ' = 5°) and its
+// edges move by 1.6 cm, so the binary check's edges pass it, but its yaw is 3° from the others'
+// (> δψ' = 2.5°): that match is rejected and the other five are accepted. The office scene had
+// such a wall, which turned a correction by 2.5° where the estimate was 0.14° off.
+TEST(DriftDetector, YawAgreementRejectsAMatchWhoseMapPlaneIsTurned) {
+  long id = 1;
+  const std::vector<PlanePatch> room = test::room(id, 0.0);
+  std::vector<PlanePatch> map;
+  for (int k : {0, 2, 5, 7, 13, 14}) map.push_back(room[k]);
+  const std::vector<PlanePatch> local = ghost(map, test::yaw(0.2), Vec3(0.1, 0.05, 0.0));
+  map[5] = test::moved(map[5], test::yaw(3.0), Vec3::Zero(), Vec3(5.5, 4.6, 0.0));
+  DriftCheckCounts n;
+  const auto det = DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n);
+  ASSERT_TRUE(det.has_value()) << "overlap " << n.overlap << " binary " << n.binary << " matcher " << n.matcher_empty;
+  EXPECT_EQ(det->pairs.size(), map.size() - 1);
+  for (const auto& [l, g] : det->pairs) {
+    EXPECT_EQ(l, g + 1000);
+    EXPECT_NE(g, map[5].id);
+  }
+  // Without it the turned wall is paired as well.
+  DriftDetectorOptions no_yaw;
+  no_yaw.binary_yaw_deg = 180.0;
+  const auto all = DriftDetector(no_yaw).detect(local, map, kUp);
+  ASSERT_TRUE(all.has_value());
+  EXPECT_EQ(all->pairs.size(), map.size());
+}
+
 TEST(DriftDetector, TooFewLocalPlanes) {
   long id = 1;
   const std::vector<PlanePatch> map = test::room(id, 0.0);
@@ -364,13 +393,14 @@ TEST(DriftDetector, TooFewLocalPlanes) {
 
 TEST(DriftDetectorOptions, EveryFieldIsListedWithItsDoc) {
   const std::vector<OptionField> fields = list_options(DriftDetectorOptions{});
-  EXPECT_EQ(fields.size(), 11u + 2u + 5u + 3u + 2u);  // detector, relations, affinity, fgm, spectral
+  EXPECT_EQ(fields.size(), 12u + 2u + 5u + 3u + 2u);  // detector, relations, affinity, fgm, spectral
   for (const OptionField& f : fields) EXPECT_FALSE(f.doc.empty()) << f.path;
   const auto has = [&](const std::string& path) {
     return std::any_of(fields.begin(), fields.end(), [&](const OptionField& f) { return f.path == path; });
   };
   EXPECT_TRUE(has("unary_distance"));
   EXPECT_TRUE(has("min_correction_information"));
+  EXPECT_TRUE(has("binary_yaw_deg"));
   EXPECT_TRUE(has("relations.parallel_angle_deg"));
   EXPECT_TRUE(has("affinity.edge_sigma_distance"));
   EXPECT_TRUE(has("fgm.alpha_steps"));

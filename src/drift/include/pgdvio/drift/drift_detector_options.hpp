@@ -42,6 +42,13 @@ struct DriftDetectorOptions {
   /// gap −o otherwise (drift_detector.cpp says why); 1° of normal noise moves √o of the walls and
   /// floors of a 6 × 5 m room by up to 0.1–0.3 m.
   double binary_overlap = 0.3;
+  /// δψ' of the binary check, degrees (not in the paper): a match whose yaw (the angle about
+  /// gravity from the local normal to the map's, planes steeper than 30°) is more than this from
+  /// the matches' median yaw is rejected. A drift turns every plane by one yaw; with 1° of noise on
+  /// each plane the yaw of a match has σ ≈ 1° (0.7° when one of the two is exact). On the office
+  /// scene one wall of four paired with a landmark 3.3° off (the others within 0.2°) turned a
+  /// correction by 2.5° where the estimate was 0.14° off.
+  double binary_yaw_deg = 2.5;
   /// The constraint check (not in the paper): the surviving matches must fix two of the three
   /// directions a ghost shows a drift in, the yaw and the translation across gravity (the tracked
   /// floor holds the height; a corridor's walls fix the yaw and the translation across them): the
@@ -68,6 +75,7 @@ struct DriftDetectorOptions {
     v("binary_angle_deg", binary_angle_deg, "binary check: difference of matched edges' angles, degrees");
     v("binary_distance", binary_distance, "binary check: difference of matched edges' distances, m");
     v("binary_overlap", binary_overlap, "binary check: difference of matched edges' overlaps as lengths (sqrt of areas, gaps), m");
+    v("binary_yaw_deg", binary_yaw_deg, "binary check: a match's yaw about gravity against the matches' median, degrees");
     v("min_correction_information", min_correction_information, "constraint check: middle eigenvalue of the matched planes' information on the yaw + horizontal translation correction (sum of squared direction cosines): two of three directions fixed");
     v("matcher", matcher, "graph matcher: fgm or spectral");
     v.section("relations", relations);
