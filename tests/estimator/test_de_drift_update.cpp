@@ -123,6 +123,7 @@ Errors run_update(bool prealign, bool fej, unsigned seed, DeDriftResult* out = n
   DeDriftOptions o;
   o.prealign = prealign;
   o.sigma = 0.02;
+  o.gate_confidence = 0.999;  // the gate on (off by default): the ghost must pass it
   const DeDriftResult r = de_drift_update(g.state, pairs, local, Vec3::UnitZ(), o);
   EXPECT_TRUE(r.applied);
   EXPECT_EQ(r.pairs, 4);
@@ -184,7 +185,9 @@ TEST(DeDriftUpdate, AnOffsetTheCovarianceRulesOutIsNotApplied) {
   const State before = g.state;
   std::vector<DeDriftPair> pairs;
   for (int i : kMatched) pairs.push_back({static_cast<long>(i), g.Pi_true[i]});
-  const DeDriftResult r = de_drift_update(g.state, pairs, {0, 1, 2, 3, 4, 5}, Vec3::UnitZ(), DeDriftOptions{});
+  DeDriftOptions gate;
+  gate.gate_confidence = 0.999;  // off by default (de_drift_update.hpp says why)
+  const DeDriftResult r = de_drift_update(g.state, pairs, {0, 1, 2, 3, 4, 5}, Vec3::UnitZ(), gate);
   std::printf("gated: chi2 %.0f against %.1f\n", r.innovation_chi2, r.gate);
   EXPECT_TRUE(r.gated);
   EXPECT_FALSE(r.applied);

@@ -32,12 +32,15 @@ struct DeDriftOptions {
   /// The pairs' offsets Π_d − Π_r, before anything moves, against what the filter's covariance
   /// of that difference allows (χ² with 3 per pair; both planes' covariance and, for a reference
   /// still in the state, their cross-covariance): above this quantile the detection is not
-  /// applied. On the twin-rooms scene (two identical rooms, no drift) it refused one of three
-  /// false detections (before the detector's constraint check, which now rejects one more); a
-  /// ghost of 0.5 m / 5° within a prior that holds it has χ² 4.9-13.5 on 12 dof
-  /// (test_de_drift_update).
+  /// applied. Off (1) by default: the filter underestimates its own drift, and the gate refused
+  /// every true revisit the detector found. On figure-eight-handheld seed 2 (320×240) it refused
+  /// all 45 acceptances at the corridor revisit (χ² 57-80 against 27.9-37.7 at 99.9 %, where the
+  /// estimate was 3° off in yaw); with it off, two were applied and the RMSE ATE went from 0.62 to
+  /// 0.18 m. On twin-rooms it once refused one of three false detections (before the detector's
+  /// constraint check and the drift stage's exclusions, which now leave none); a ghost of
+  /// 0.5 m / 5° within a prior that holds it has χ² 4.9-13.5 on 12 dof (test_de_drift_update).
   /// probability; 1 turns the gate off
-  double gate_confidence = 0.999;
+  double gate_confidence = 1.0;
 
   template <class V>
   void visit(V& v) {
