@@ -2,6 +2,7 @@
 // `faults:` section (or a moving box, or the calibration perturbation) into the office drive's
 // first 12 s at 320x240, compared with the clean run on seeds 1-3.
 #include "fault_runs.hpp"
+#include "plain_wall_scene.hpp"
 
 #include "pgdvio/sim/scene.hpp"
 
@@ -85,38 +86,6 @@ TEST(Faults, MovingPersonSizedBox) {
   }));
 }
 
-}  // namespace
-}  // namespace pgdvio
-
-namespace pgdvio {
-namespace {
-
-/// A room whose east wall (x = 10) the camera drives up to and turns away from at 1.1 m, with
-/// the camera at 1.4 m: within about 2 m of that wall it fills the whole view (no floor, no
-/// ceiling, no other wall). `texture` is that wall's texture.
-sim::Scene wall_room(const std::string& texture) {
-  const std::string yaml = R"(
-name: plain-wall
-seed: 1
-ceiling_z: 2.8
-walls:
-  - {from: [0, 0], to: [10, 0], texture: brick}
-  - {from: [10, 0], to: [10, 8], texture: )" + texture + R"(}
-  - {from: [10, 8], to: [0, 8], texture: noise}
-  - {from: [0, 8], to: [0, 0], texture: poster}
-boxes:
-  - {min: [3.0, 6.5, 0.0], max: [4.0, 7.5, 0.8], texture: wood}
-  - {min: [6.0, 0.5, 0.0], max: [7.0, 1.5, 1.2], texture: noise}
-trajectory:
-  kind: wheeled
-  waypoints: [[5, 4], [8.9, 4], [8.9, 2.2], [3, 2.2]]
-  speed: 0.4
-  camera_height: 1.4
-  start_still: 3.0
-)";
-  return sim::parse_scene(yaml, "plain-wall (test)");
-}
-
 // NOT YET SURVIVED within 2x: the filter keeps running through the 2.6 s without features, but
 // the IMU-only stretch costs too much (median ATE 0.058 m against 0.014 m clean, 4.2x; see
 // docs/robustness.md). `planes` mode does not hold it either: the wall's plane updates the
@@ -127,7 +96,7 @@ trajectory:
 TEST(Faults, DISABLED_FacingAPlainWall) {
   testing::FaultRunSetup setup;
   setup.duration = 20.0;
-  const auto runs = expect_survives("3 s facing a plain wall", wall_room("noise"), wall_room("plain"), {1, 2, 3}, setup);
+  const auto runs = expect_survives("3 s facing a plain wall", testing::wall_room("noise"), testing::wall_room("plain"), {1, 2, 3}, setup);
   // The wall took the features away for at least 2.5 s.
   for (const auto& r : runs) EXPECT_GE(r.health.imu_only_longest_s, 2.5);
 }
