@@ -87,12 +87,16 @@ TEST(Faults, MovingPersonSizedBox) {
 }
 
 // NOT YET SURVIVED within 2x: the filter keeps running through the 2.6 s without features, but
-// the IMU-only stretch costs too much (median ATE 0.058 m against 0.014 m clean, 4.2x; see
-// docs/robustness.md). `planes` mode does not hold it either: the wall's plane updates the
-// filter throughout, but one plane fixes only the distance to it and two tilt angles, not the
-// motion along it (0.0512 m against 0.0131 m clean in planes mode, 3.9x). Disabled until the
-// estimator bridges it; run it with --gtest_also_run_disabled_tests. What the error is made of
-// (seed 1: the approach, the IMU-only stretch, a bias jump on the return): docs/robustness.md.
+// ends at a median ATE of 0.057 m against 0.0135 m clean (4.2x; docs/robustness.md). The filter
+// itself bridges the blank consistently on exact tracks (test_plain_wall_filter.cpp); on rendered
+// images the tracks drift off their surface points while the wall closes in and as the turn
+// ends, and after 2.6 s of IMU alone the filter's wide covariance takes that drift into the
+// velocity and the accelerometer bias. tracker.reference_align removes the jump on the return
+// but helps the clean run as much (0.031 m against 0.008 m, 3.9x). `planes` mode does not hold it
+// either: one plane fixes only the distance to it and two tilt angles, not the motion along it
+// (0.0512 m against 0.0131 m clean, 3.9x). Disabled until the estimator bridges it; run it with
+// --gtest_also_run_disabled_tests. What the error is made of: docs/robustness.md and
+// plain_wall_diag.cpp.
 TEST(Faults, DISABLED_FacingAPlainWall) {
   testing::FaultRunSetup setup;
   setup.duration = 20.0;

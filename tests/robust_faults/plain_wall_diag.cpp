@@ -1,0 +1,182 @@
+// The measurements behind docs/robustness.md, "What the plain wall's error is made of": the
+// plain-wall drive of test_faults (plain_wall_scene.hpp, 20 s, 320x240) rendered and run in
+// process, one line per frame.
+//
+//   plain_wall_diag state  plain|noise SEED [OPTION...]   the estimator's IMU state against the truth
+//   plain_wall_diag tracks plain|noise SEED               the tracker's tracks against the geometry
+//
+// state: errors (estimate − truth) of position, velocity, tilt and accelerometer bias in the
+// scene's axes (x towards the plain wall, y along it), after fixing position and yaw at 3.5 s
+// (in the still start); times are IMU-clock stamps, as in `pgdvio run --state-log`'s state.txt; the filter's 3σ of each; the NEES of orientation, position, velocity
+// and accelerometer bias (3 dof each, from the covariance's blocks); the last line the RMSE ATE
+// (se3, camera positions, as test_faults). OPTIONs change one estimator default each:
+// reference_align, no_fej, no_slam, gate_0.99, fixed_calibration, max_reprojection_2.5,
+// no_depth_rows, slam_drift_0.5.
+//
+// tracks: the same tracker the estimator runs (default options, the true motion for its
+// gyroscope prediction). Each track's first pixel is cast into the scene from the true camera;
+// every later observation is compared with that point's projection (how far the track drifted
+// from the surface point it started on), and each depth with the true depth along its ray.
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "pgdvio/estimator/estimator.hpp"
+#include "pgdvio/eval/alignment.hpp"
+#include "pgdvio/sim/simulation.hpp"
+#include "pgdvio/sim/source.hpp"
+#include "plain_wall_scene.hpp"
+
+namespace pgdvio {
+namespace {
+
+Vec3 log_so3(const Mat3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+double nees(const Vec3& e, const Mat3& P) { return e.dot(P.ldlt().solve(e)); }
+
+bool set_option(EstimatorOptions& o, const std::string& name) {
+  if (name == "reference_align") o.tracker.reference_align = true;
+  else if (name == "no_fej") o.state.first_estimate_jacobians = false;
+  else if (name == "no_slam") o.points.max_slam_points = 0;
+  else if (name == "gate_0.99") o.points.chi2_confidence = 0.99;
+  else if (name == "fixed_calibration") o.state.estimate_extrinsics = o.state.estimate_time_offset = false;
+  else if (name == "max_reprojection_2.5") o.points.triangulation.max_reprojection = 2.5;
+  else if (name == "no_depth_rows") o.points.depth_measurements = false;
+  else if (name == "slam_drift_0.5") o.points.slam_drift_px = 0.5;
+  else return false;
+  return true;
+}
+
+int run_state(const sim::Simulation& simulation, const EstimatorOptions& options) {
+  sim::SimulatedSource source(simulation);
+  Estimator est(options, source.calibration());
+  std::map<Timestamp, Vec3> truth;
+  for (std::size_t k = 0; k < simulation.frame_count(); ++k)
+    truth[simulation.frame_stamp(k)] = simulation.camera_at_frame(k).p_CinG;
+  std::vector<Vec3> e_cam, g_cam;
+  bool aligned = false;
+  Mat3 R_a = Mat3::Identity();  // estimate {G} = R_a · true {G} + t_a
+  Vec3 t_a = Vec3::Zero();
+  std::printf("# t slam_points | err_p x y z (3sigma x y) | err_v x y z (3sigma x y) | err_tilt x y (3sigma) | "
+              "err_ba x y z (3sigma x y) | NEES theta p v ba\n");
+  while (auto ev = source.next()) {
+    for (const PoseEstimate& pose : est.process(*ev)) {
+      e_cam.push_back(pose.p_CinG);
+      g_cam.push_back(truth.at(pose.t));
+      const State* st = est.state();
+      if (!st) continue;
+      const ImuState& x = st->imu();
+      const sim::ImuStateGt gt = simulation.imu_state_at(x.t);
+      if (!aligned) {
+        if (ns_to_seconds(x.t) < 3.5) continue;
+        const Mat3 R_d = x.R_ItoG() * gt.R_ItoG.transpose();
+        R_a = Eigen::AngleAxisd(std::atan2(R_d(1, 0), R_d(0, 0)), Vec3::UnitZ()).toRotationMatrix();
+        t_a = x.p_IinG - R_a * gt.p_IinG;
+        aligned = true;
+      }
+      // Errors and covariance blocks in the scene's axes: R_s takes estimate-{G} vectors there,
+      // R_i {I} vectors (orientation and bias errors live in {I}).
+      const Mat3 R_s = R_a.transpose(), R_i = R_s * x.R_ItoG();
+      const MatX& P = st->covariance();
+      auto block = [&](int offset, const Mat3& R) { return Mat3(R * P.block<3, 3>(offset, offset) * R.transpose()); };
+      const int o_pose = st->imu_pose_var().offset;
+      const Mat3 P_th = block(o_pose, R_i), P_p = block(o_pose + 3, R_s);
+      const Mat3 P_v = block(st->imu_vel_var().offset, R_s), P_ba = block(st->imu_ba_var().offset, R_i);
+      const Vec3 e_th = -R_i * log_so3(x.R_ItoG().transpose() * R_a * gt.R_ItoG);
+      const Vec3 e_p = R_s * (x.p_IinG - R_a * gt.p_IinG - t_a);
+      const Vec3 e_v = R_s * (x.v_IinG - R_a * gt.v_IinG);
+      const Vec3 e_ba = R_i * (x.ba - gt.ba);
+      auto s3 = [](const Mat3& C, int i) { return 3.0 * std::sqrt(C(i, i)); };
+      std::printf("%.3f %zu | %+.3f %+.3f %+.3f (%.3f %.3f) | %+.4f %+.4f %+.4f (%.4f %.4f) | %+.4f %+.4f (%.4f %.4f) | "
+                  "%+.4f %+.4f %+.4f (%.4f %.4f) | %.1f %.1f %.1f %.1f\n",
+                  ns_to_seconds(x.t), st->points().size(), e_p.x(), e_p.y(), e_p.z(), s3(P_p, 0),
+                  s3(P_p, 1), e_v.x(), e_v.y(), e_v.z(), s3(P_v, 0), s3(P_v, 1), e_th.x(), e_th.y(), s3(P_th, 0),
+                  s3(P_th, 1), e_ba.x(), e_ba.y(), e_ba.z(), s3(P_ba, 0), s3(P_ba, 1), nees(e_th, P_th), nees(e_p, P_p),
+                  nees(e_v, P_v), nees(e_ba, P_ba));
+    }
+  }
+  const auto a = umeyama_alignment(e_cam, g_cam, false);
+  if (!a) return 1;
+  double s = 0.0;
+  for (std::size_t i = 0; i < e_cam.size(); ++i) s += (a->apply(e_cam[i]) - g_cam[i]).squaredNorm();
+  std::printf("# ATE %.4f m over %zu poses\n", std::sqrt(s / static_cast<double>(e_cam.size())), e_cam.size());
+  return 0;
+}
+
+int run_tracks(const sim::Simulation& simulation) {
+  sim::SimulatedSource source(simulation);
+  const SensorCalibration& calib = source.calibration();
+  PointTracker tracker(calib.camera, EstimatorOptions{}.tracker);
+  const sim::SceneGeometry& geometry = simulation.geometry();
+  std::map<FeatureId, Vec3> first_point;  // the surface point each track started on
+  std::size_t k = 0;
+  std::printf("# t observations continued | drift median px, tracks > 3 px, largest px | depth error / depth mean, rms\n");
+  while (auto ev = source.next()) {
+    if (!std::holds_alternative<RgbdFrame>(*ev)) continue;
+    const sim::CameraMotion cam = simulation.camera_at_frame(k);
+    const double t = ns_to_seconds(simulation.frame_capture_time(k));
+    ++k;
+    FrameMotion motion;
+    motion.omega_C = cam.w_C;
+    motion.v_C = cam.R_CtoG.transpose() * cam.v_CinG;
+    const FrameObservations obs = tracker.track(std::get<RgbdFrame>(*ev), &motion);
+    std::vector<double> drift;
+    double dz_sum = 0.0, dz_sq = 0.0;
+    int dz_n = 0;
+    for (const PointObservation& ob : obs.points) {
+      const Vec3 ray = (cam.R_CtoG * Vec3(ob.uv_norm.x(), ob.uv_norm.y(), 1.0)).normalized();
+      const auto hit = geometry.cast(cam.p_CinG, ray);
+      if (!hit) continue;
+      if (ob.has_depth()) {
+        const double z = (cam.R_CtoG.transpose() * (hit->p - cam.p_CinG)).z(), r = (ob.depth - z) / z;
+        dz_sum += r;
+        dz_sq += r * r;
+        ++dz_n;
+      }
+      const auto [it, fresh] = first_point.emplace(ob.id, hit->p);
+      if (fresh) continue;
+      const Vec3 p_C = cam.R_CtoG.transpose() * (it->second - cam.p_CinG);
+      if (p_C.z() < 0.05) continue;
+      drift.push_back(calib.camera.fx * (p_C.head<2>() / p_C.z() - ob.uv_norm).norm());
+    }
+    std::sort(drift.begin(), drift.end());
+    const long over3 = std::count_if(drift.begin(), drift.end(), [](double d) { return d > 3.0; });
+    std::printf("%.3f %zu %zu | %.2f %ld %.1f | %+.4f %.4f\n", t, obs.points.size(), drift.size(),
+                drift.empty() ? 0.0 : drift[drift.size() / 2], over3, drift.empty() ? 0.0 : drift.back(),
+                dz_n ? dz_sum / dz_n : 0.0, dz_n ? std::sqrt(dz_sq / dz_n) : 0.0);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace pgdvio
+
+int main(int argc, char** argv) {
+  using namespace pgdvio;
+  const std::string mode = argc > 1 ? argv[1] : "", wall = argc > 2 ? argv[2] : "";
+  if (argc < 4 || (mode != "state" && mode != "tracks") || (wall != "plain" && wall != "noise")) {
+    std::fprintf(stderr, "usage: %s state|tracks plain|noise SEED [OPTION...]\n", argv[0]);
+    return 2;
+  }
+  sim::SimulationOverrides o;
+  o.seed = std::atol(argv[3]);
+  o.duration = 20.0;
+  o.width = 320;
+  o.height = 240;
+  const sim::Simulation simulation(testing::wall_room(wall), o);
+  EstimatorOptions options;
+  for (int i = 4; i < argc; ++i)
+    if (!set_option(options, argv[i])) {
+      std::fprintf(stderr, "unknown option '%s'\n", argv[i]);
+      return 2;
+    }
+  return mode == "state" ? run_state(simulation, options) : run_tracks(simulation);
+}
