@@ -288,12 +288,14 @@ int run(const RunArgs& args) {
     const std::vector<PoseEstimate> poses = odo.add(*ev);
     if (profiler) profiler->end_event(est, std::holds_alternative<RgbdFrame>(*ev));
     if (profiler) profiler->begin_output();
+    Timestamp newest = 0;  // timings.txt's stamp: on the trajectory's clock
     for (const PoseEstimate& p : poses) {
       const PoseRow row = pose_row(p, imu_frame ? PoseFrame::kImu : PoseFrame::kCamera, clock);
       traj.write(row.t, row.p_BinW, row.q_BtoW);
+      newest = row.t;
       if (state_log && est.state()) state_log->write(*est.state());
     }
-    if (!poses.empty()) frame_log.write(frame_record(est, poses.back().t, &observations_logged));
+    if (!poses.empty()) frame_log.write(frame_record(est, newest, &observations_logged));
     if (profiler) profiler->end_output();
     if (!args.quiet) print_new_detections(est, &detections_shown, logger);
     const auto now = Clock::now();

@@ -116,6 +116,15 @@ TEST_F(RealFixture, ImuPoseOnTheImuClock) {
   ASSERT_FALSE(tc.empty());
   for (std::size_t k = 0; k < tc.size(); ++k) EXPECT_LE(std::abs(ti[k] - tc[k]), 0.02) << k;
   EXPECT_NEAR(ti.back() - tc.back(), si["calibration_estimate"]["time_offset_s"].get<double>(), 1e-5);
+  // timings.txt is stamped on the trajectory's clock: each row is the newest pose of its event.
+  const std::vector<double> frames = stamps(tmp_.path() + "/points_imu/timings.txt");
+  ASSERT_FALSE(frames.empty());
+  std::size_t k = 0;
+  for (double t : frames) {
+    while (k < ti.size() && ti[k] < t - 1e-6) ++k;
+    ASSERT_LT(k, ti.size()) << t;
+    EXPECT_NEAR(ti[k], t, 1e-6);
+  }
 }
 
 }  // namespace
