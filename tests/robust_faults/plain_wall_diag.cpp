@@ -11,7 +11,7 @@
 // and accelerometer bias (3 dof each, from the covariance's blocks); the last line the RMSE ATE
 // (se3, camera positions, as test_faults). OPTIONs change one estimator default each:
 // reference_align, no_fej, no_slam, gate_0.99, fixed_calibration, max_reprojection_2.5,
-// no_depth_rows, slam_drift_0.5.
+// no_depth_rows, slam_drift_0.5, planes (estimator.mode).
 //
 // tracks: the same tracker the estimator runs (default options, the true motion for its
 // gyroscope prediction). Each track's first pixel is cast into the scene from the true camera;
@@ -51,6 +51,7 @@ bool set_option(EstimatorOptions& o, const std::string& name) {
   else if (name == "max_reprojection_2.5") o.points.triangulation.max_reprojection = 2.5;
   else if (name == "no_depth_rows") o.points.depth_measurements = false;
   else if (name == "slam_drift_0.5") o.points.slam_drift_px = 0.5;
+  else if (name == "planes") o.mode = "planes";
   else return false;
   return true;
 }

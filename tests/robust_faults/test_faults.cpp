@@ -94,7 +94,7 @@ TEST(Faults, MovingPersonSizedBox) {
 // velocity and the accelerometer bias. tracker.reference_align removes the jump on the return
 // but helps the clean run as much (0.031 m against 0.008 m, 3.9x). `planes` mode does not hold it
 // either: one plane fixes only the distance to it and two tilt angles, not the motion along it
-// (0.0512 m against 0.0131 m clean, 3.9x). Disabled until the estimator bridges it; run it with
+// (0.050 m against 0.013 m clean, 3.9x). Disabled until the estimator bridges it; run it with
 // --gtest_also_run_disabled_tests. What the error is made of: docs/robustness.md and
 // plain_wall_diag.cpp.
 TEST(Faults, DISABLED_FacingAPlainWall) {
