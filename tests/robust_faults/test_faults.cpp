@@ -2,6 +2,7 @@
 // `faults:` section (or a moving box, or the calibration perturbation) into the office drive's
 // first 12 s at 320x240, compared with the clean run on seeds 1-3.
 #include "fault_runs.hpp"
+#include "plain_wall_scene.hpp"
 
 #include "pgdvio/sim/scene.hpp"
 
@@ -85,49 +86,21 @@ TEST(Faults, MovingPersonSizedBox) {
   }));
 }
 
-}  // namespace
-}  // namespace pgdvio
-
-namespace pgdvio {
-namespace {
-
-/// A room whose east wall (x = 10) the camera drives up to and turns away from at 1.1 m, with
-/// the camera at 1.4 m: within about 2 m of that wall it fills the whole view (no floor, no
-/// ceiling, no other wall). `texture` is that wall's texture.
-sim::Scene wall_room(const std::string& texture) {
-  const std::string yaml = R"(
-name: plain-wall
-seed: 1
-ceiling_z: 2.8
-walls:
-  - {from: [0, 0], to: [10, 0], texture: brick}
-  - {from: [10, 0], to: [10, 8], texture: )" + texture + R"(}
-  - {from: [10, 8], to: [0, 8], texture: noise}
-  - {from: [0, 8], to: [0, 0], texture: poster}
-boxes:
-  - {min: [3.0, 6.5, 0.0], max: [4.0, 7.5, 0.8], texture: wood}
-  - {min: [6.0, 0.5, 0.0], max: [7.0, 1.5, 1.2], texture: noise}
-trajectory:
-  kind: wheeled
-  waypoints: [[5, 4], [8.9, 4], [8.9, 2.2], [3, 2.2]]
-  speed: 0.4
-  camera_height: 1.4
-  start_still: 3.0
-)";
-  return sim::parse_scene(yaml, "plain-wall (test)");
-}
-
 // NOT YET SURVIVED within 2x: the filter keeps running through the 2.6 s without features, but
-// the IMU-only stretch costs too much (median ATE 0.058 m against 0.014 m clean, 4.2x; see
-// docs/robustness.md). `planes` mode does not hold it either: the wall's plane updates the
-// filter throughout, but one plane fixes only the distance to it and two tilt angles, not the
-// motion along it (0.0512 m against 0.0131 m clean in planes mode, 3.9x). Disabled until the
-// estimator bridges it; run it with --gtest_also_run_disabled_tests. What the error is made of
-// (seed 1: the approach, the IMU-only stretch, a bias jump on the return): docs/robustness.md.
+// ends at a median ATE of 0.057 m against 0.0135 m clean (4.2x; docs/robustness.md). The filter
+// itself bridges the blank consistently on exact tracks (test_plain_wall_filter.cpp); on rendered
+// images the tracks drift off their surface points while the wall closes in and as the turn
+// ends, and after 2.6 s of IMU alone the filter's wide covariance takes that drift into the
+// velocity and the accelerometer bias. tracker.reference_align removes the jump on the return
+// but helps the clean run as much (0.031 m against 0.008 m, 3.9x). `planes` mode does not hold it
+// either: one plane fixes only the distance to it and two tilt angles, not the motion along it
+// (0.050 m against 0.013 m clean, 3.9x). Disabled until the estimator bridges it; run it with
+// --gtest_also_run_disabled_tests. What the error is made of: docs/robustness.md and
+// plain_wall_diag.cpp.
 TEST(Faults, DISABLED_FacingAPlainWall) {
   testing::FaultRunSetup setup;
   setup.duration = 20.0;
-  const auto runs = expect_survives("3 s facing a plain wall", wall_room("noise"), wall_room("plain"), {1, 2, 3}, setup);
+  const auto runs = expect_survives("3 s facing a plain wall", testing::wall_room("noise"), testing::wall_room("plain"), {1, 2, 3}, setup);
   // The wall took the features away for at least 2.5 s.
   for (const auto& r : runs) EXPECT_GE(r.health.imu_only_longest_s, 2.5);
 }
