@@ -35,6 +35,7 @@
 #include "pgdvio/sim/features.hpp"
 #include "pgdvio/sim/simulation.hpp"
 #include "pgdvio/state/state.hpp"
+#include "sim_observations.hpp"
 #include "sim_truth.hpp"
 
 namespace pgdvio {
@@ -109,11 +110,7 @@ Nees run_seed(const Run& run, std::int64_t seed) {
     if (!p) return out;
     state.propagate(p->x, p->Phi, p->Q);
     state.clone(f.t);
-    FrameObservations obs;
-    obs.t = f.t;
-    for (const sim::PointMeasurement& m : f.points)
-      obs.points.push_back({static_cast<FeatureId>(m.id), m.pixel, calib.camera.undistort(m.pixel),
-                            run.mono ? 0.0 : m.depth});
+    const FrameObservations obs = testing::observations_of(f, calib.camera, !run.mono);
     std::optional<Timestamp> leaving;
     if (static_cast<int>(state.clones().size()) > max_clones) leaving = state.oldest_clone();
     updater.update(state, obs, leaving);

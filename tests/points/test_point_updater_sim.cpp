@@ -11,6 +11,7 @@
 #include "pgdvio/points/point_updater.hpp"
 #include "pgdvio/sim/features.hpp"
 #include "pgdvio/sim/simulation.hpp"
+#include "sim_observations.hpp"
 #include "sim_truth.hpp"
 #include "test_scenes.hpp"
 
@@ -61,11 +62,7 @@ Result run(const sim::Simulation& sim, const sim::FeatureSimulator& feats, bool 
     Vec6 d_pose_d_td;
     d_pose_d_td << (pr ? pr->omega : Vec3::Zero()), state.imu().v_IinG;
     state.clone(f.t, d_pose_d_td);
-    FrameObservations obs;
-    obs.t = f.t;
-    for (const sim::PointMeasurement& m : f.points)
-      obs.points.push_back({static_cast<FeatureId>(m.id), m.pixel, calib.camera.undistort(m.pixel),
-                            m.depth});
+    const FrameObservations obs = testing::observations_of(f, calib.camera);
     std::optional<Timestamp> leaving;
     if (state.clones().size() > 11) leaving = state.oldest_clone();
     if (update) {
@@ -182,10 +179,7 @@ TEST(PointUpdaterSim, FirstEstimateUpdateAddsNoInformationOnYawOrPosition) {
         state.propagate(pr->x, pr->Phi, pr->Q);
       }
       state.clone(f.t);
-      FrameObservations obs;
-      obs.t = f.t;
-      for (const sim::PointMeasurement& m : f.points)
-        obs.points.push_back({static_cast<FeatureId>(m.id), m.pixel, calib.camera.undistort(m.pixel), m.depth});
+      const FrameObservations obs = testing::observations_of(f, calib.camera);
       std::optional<Timestamp> leaving;
       if (state.clones().size() > 11) leaving = state.oldest_clone();
       updater.update(state, obs, leaving);
