@@ -57,6 +57,7 @@ void write_planes_json(const std::map<std::size_t, std::vector<pgdvio::PlaneObse
   const char* file = std::getenv("PGDVIO_BENCH_PLANES_JSON");
   if (!file) return;
   std::ofstream f(file);
+  f.precision(17);  // every bit, so that two builds' planes compare exactly
   f << "{\"frames\": [\n";
   for (auto it = per_frame.begin(); it != per_frame.end(); ++it) {
     f << "  {\"frame\": " << it->first << ", \"planes\": [";
