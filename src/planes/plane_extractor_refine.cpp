@@ -4,7 +4,6 @@
 // re-decided block is done once, while its pixels are in cache: the planes that may claim it
 // label its pixels, then its labelled pixels are summed per plane.
 #include <algorithm>
-#include <bit>
 #include <cstdint>
 #include <limits>
 
@@ -13,54 +12,61 @@
 namespace pgdvio {
 namespace {
 
-/// What a plane needs to claim pixels: its fit, and the distance limit refine_dist_scale·√T_MSE(z).
-struct ClaimParams {
-  float nx, ny, nz, d;  ///< the plane n·p = d, in {C}
-  float scale, sig, eps, lo, hi;
-  int k;  ///< the plane's index
-};
+/// A re-decided block's pixels are gathered once into contiguous arrays, row after row, padded
+/// with pixels without depth to a multiple of kPad, so that each pass over them is one loop.
+constexpr int kPad = 8;
 
-/// One row of a block: a pixel whose point is within the limit of the plane and nearer to it
-/// than to the plane that labelled it so far takes its label. Branch-free, so that it vectorizes.
-template <bool kSeparable>
-void claim_row(int s, const float* __restrict z, const float* __restrict rx, const float* __restrict ry,
-               const ClaimParams& c, int* __restrict l, float* __restrict best) {
-  const float cy = kSeparable ? c.ny * ry[0] + c.nz : 0.0f;
-  for (int x = 0; x < s; ++x) {
-    const float zi = z[x], b0 = best[x];
-    const int l0 = l[x];
-    const float nr = kSeparable ? c.nx * rx[x] + cy : c.nx * rx[x] + c.ny * ry[x] + c.nz;  // n·ray
-    const float e = std::abs(zi * nr - c.d);
-    const float lim = std::min(c.scale * (c.sig * zi * zi + c.eps), b0);
-    const bool take = (zi >= c.lo) & (zi <= c.hi) & (e < lim);
-    l[x] = take ? c.k : l0;
-    best[x] = take ? e : b0;
+/// The gathered rays (x, y) and depths become points p = ray·z, 0 for a pixel without depth in
+/// [lo, hi] (NaN included).
+void to_points(int n, float lo, float hi, float* __restrict px, float* __restrict py, float* __restrict pz) {
+  for (int i = 0; i < n; ++i) {
+    const float z = pz[i];
+    const float zv = (z >= lo) & (z <= hi) ? z : 0.0f;
+    px[i] *= zv, py[i] *= zv, pz[i] = zv;
   }
 }
 
-/// Float sums q = p − o over the pixels of one block row labelled `k`, about a point o of the
-/// block; another pixel enters with weight 0 (masked by bits, which vectorizes; its depth may be
-/// NaN). acc: count, Σq (3), Σqqᵀ (6), Σz³, Σz⁴.
-template <bool kSeparable>
-void labelled_row_sums(int s, const float* __restrict z, const int* __restrict l, const float* __restrict rx,
-                       const float* __restrict ry, int k, const Eigen::Vector3f& o, float* acc) {
-  float n = 0, qx = 0, qy = 0, qz = 0, qxx = 0, qxy = 0, qxz = 0, qyy = 0, qyz = 0, qzz = 0, z3 = 0, z4 = 0;
+/// What a plane needs to claim pixels: its fit, and the distance limit refine_dist_scale·√T_MSE(z).
+struct ClaimParams {
+  float nx, ny, nz, d;  ///< the plane n·p = d, in {C}
+  float scale, sig, eps;
+  int k;  ///< the plane's index
+};
+
+/// A pixel with depth, within the limit of the plane and nearer to it than to the plane that
+/// labelled it so far takes its label. Branch-free, so that it vectorizes.
+void claim(int n, const float* __restrict px, const float* __restrict py, const float* __restrict pz,
+           const ClaimParams& c, std::int32_t* __restrict l, float* __restrict best) {
+  for (int i = 0; i < n; ++i) {
+    const float z = pz[i], b0 = best[i];
+    const std::int32_t l0 = l[i];
+    const float e = std::abs(c.nx * px[i] + c.ny * py[i] + c.nz * z - c.d);
+    const float lim = std::min(c.scale * (c.sig * z * z + c.eps), b0);
+    const bool take = (z > 0.0f) & (e < lim);
+    l[i] = take ? c.k : l0;
+    best[i] = take ? e : b0;
+  }
+}
+
+/// Float sums of q = p − o over the block's pixels labelled `k`, about a point o of the block;
+/// another pixel enters with weight 0 (its point is 0, never NaN). One loop over the whole
+/// block, so that its SIMD lanes are reduced once. acc: count, Σq (3), Σqqᵀ (6), Σz³, Σz⁴.
+void labelled_sums(int n, const float* __restrict px, const float* __restrict py, const float* __restrict pz,
+                   const std::int32_t* __restrict l, std::int32_t k, const Eigen::Vector3f& o, float* acc) {
+  float c = 0, qx = 0, qy = 0, qz = 0, qxx = 0, qxy = 0, qxz = 0, qyy = 0, qyz = 0, qzz = 0, z3 = 0, z4 = 0;
   const float ox = o.x(), oy = o.y(), oz = o.z();
-  for (int x = 0; x < s; ++x) {
-    const std::int32_t mask = -static_cast<std::int32_t>(l[x] == k);
-    const float m = std::bit_cast<float>(std::bit_cast<std::int32_t>(1.0f) & mask);
-    const float zm = std::bit_cast<float>(std::bit_cast<std::int32_t>(z[x]) & mask);
-    const float ryx = kSeparable ? ry[0] : ry[x];
-    const float dx = rx[x] * zm - m * ox, dy = ryx * zm - m * oy, dz = zm - m * oz;
-    n += m;
+  for (int i = 0; i < n; ++i) {
+    const float m = l[i] == k ? 1.0f : 0.0f;
+    const float dx = m * (px[i] - ox), dy = m * (py[i] - oy), dz = m * (pz[i] - oz), zm = m * pz[i];
+    c += m;
     qx += dx, qy += dy, qz += dz;
     qxx += dx * dx, qxy += dx * dy, qxz += dx * dz;
     qyy += dy * dy, qyz += dy * dz, qzz += dz * dz;
     const float zz = zm * zm;
     z3 += zz * zm, z4 += zz * zz;
   }
-  const float v[12] = {n, qx, qy, qz, qxx, qxy, qxz, qyy, qyz, qzz, z3, z4};
-  for (int i = 0; i < 12; ++i) acc[i] += v[i];
+  const float v[12] = {c, qx, qy, qz, qxx, qxy, qxz, qyy, qyz, qzz, z3, z4};
+  for (int i = 0; i < 12; ++i) acc[i] = v[i];
 }
 
 /// The double sums of p = o + q from the float sums of q (Σp = Σq + N·o,
@@ -121,36 +127,51 @@ void PlaneExtractor::block_candidates(int b, std::vector<int>& out) const {
 
 void PlaneExtractor::redecide_block(const cv::Mat& depth, int b, const std::vector<int>& cand,
                                     const std::vector<PlaneFit>& fits, std::vector<PlaneSums>& sums) {
-  const int s = opt_.block_size, h = cam_.height;
+  const int s = opt_.block_size, h = cam_.height, n = s * s;
+  const int np = (n + kPad - 1) / kPad * kPad;
   const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
-  block_dist_.assign(static_cast<std::size_t>(s) * s, std::numeric_limits<float>::infinity());
-  for (int y = y0; y < y0 + s; ++y) std::fill_n(labels_.ptr<int>(y) + x0, s, -1);
+  if (block_sums_[b].sums.n == 0) {  // no pixel with depth: none to claim
+    for (int y = y0; y < y0 + s; ++y) std::fill_n(labels_.ptr<int>(y) + x0, s, -1);
+    return;
+  }
+  ref_px_.resize(np), ref_py_.resize(np), ref_pz_.resize(np), ref_label_.resize(np), block_dist_.resize(np);
+  float* __restrict px = ref_px_.data();
+  float* __restrict py = ref_py_.data();
+  float* __restrict pz = ref_pz_.data();
+  std::int32_t* __restrict lab = ref_label_.data();
+  // The block's points, once for all candidates.
+  const bool sep = rays_.separable();
+  for (int y = y0; y < y0 + s; ++y) {
+    const int i0 = (y - y0) * s;
+    const float* z = depth.ptr<float>(y) + x0;
+    const float* rx = rays_.row_x(y) + x0;
+    const float* ry = rays_.row_y(y) + (sep ? 0 : x0);
+    std::copy_n(z, s, pz + i0);
+    std::copy_n(rx, s, px + i0);
+    if (sep)
+      std::fill_n(py + i0, s, ry[0]);
+    else
+      std::copy_n(ry, s, py + i0);
+  }
+  std::fill(pz + n, pz + np, 0.0f);
+  to_points(np, static_cast<float>(opt_.min_depth), static_cast<float>(opt_.max_depth), px, py, pz);
+  std::fill_n(lab, np, -1);
+  std::fill_n(block_dist_.data(), np, std::numeric_limits<float>::infinity());
   // Each candidate claims the pixels near it; a pixel near two goes to the nearer one.
   for (int k : cand) {
     const PlaneFit& f = fits[k];
     const ClaimParams c{static_cast<float>(f.normal.x()), static_cast<float>(f.normal.y()),
                         static_cast<float>(f.normal.z()), static_cast<float>(f.d),
                         static_cast<float>(opt_.refine_dist_scale), static_cast<float>(opt_.mse_sigma),
-                        static_cast<float>(opt_.mse_eps), static_cast<float>(opt_.min_depth),
-                        static_cast<float>(opt_.max_depth), k};
-    for (int y = y0; y < y0 + s; ++y) {
-      const float* z = depth.ptr<float>(y) + x0;
-      int* l = labels_.ptr<int>(y) + x0;
-      float* bd = block_dist_.data() + static_cast<std::size_t>(y - y0) * s;
-      if (rays_.separable())
-        claim_row<true>(s, z, rays_.row_x(y) + x0, rays_.row_y(y), c, l, bd);
-      else
-        claim_row<false>(s, z, rays_.row_x(y) + x0, rays_.row_y(y) + x0, c, l, bd);
-    }
+                        static_cast<float>(opt_.mse_eps), k};
+    claim(np, px, py, pz, c, lab, block_dist_.data());
   }
-  // Per candidate: its first and last pixel in each row (hull candidates, see fill_hulls()) and
-  // the sums of its pixels, about the block's own mean point.
-  const Eigen::Vector3f o = (block_sums_[b].sums.n > 0 ? block_sums_[b].sums.mean() : Eigen::Vector3d::Zero()).cast<float>();
-  for (int k : cand) {
-    float acc[12] = {};
-    bool any = false;
-    for (int y = y0; y < y0 + s; ++y) {
-      const int* l = labels_.ptr<int>(y) + x0;
+  // The labels into the image; per candidate its first and last pixel in each row (hull
+  // candidates, see fill_hulls()).
+  for (int y = y0; y < y0 + s; ++y) {
+    const std::int32_t* l = lab + (y - y0) * s;
+    std::copy_n(l, s, labels_.ptr<int>(y) + x0);
+    for (int k : cand) {
       int first = 0, last = s - 1;
       while (first < s && l[first] != k) ++first;
       if (first == s) continue;
@@ -158,14 +179,14 @@ void PlaneExtractor::redecide_block(const cv::Mat& depth, int b, const std::vect
       const std::size_t i = static_cast<std::size_t>(k) * h + y;
       row_min_[i] = std::min(row_min_[i], x0 + first);
       row_max_[i] = std::max(row_max_[i], x0 + last);
-      any = true;
-      const float* z = depth.ptr<float>(y) + x0;
-      if (rays_.separable())
-        labelled_row_sums<true>(s, z, l, rays_.row_x(y) + x0, rays_.row_y(y), k, o, acc);
-      else
-        labelled_row_sums<false>(s, z, l, rays_.row_x(y) + x0, rays_.row_y(y) + x0, k, o, acc);
     }
-    if (any) sums[k] += uncentred(acc, o);
+  }
+  // The sums of each candidate's pixels, about the block's own mean point.
+  const Eigen::Vector3f o = (block_sums_[b].sums.n > 0 ? block_sums_[b].sums.mean() : Eigen::Vector3d::Zero()).cast<float>();
+  for (int k : cand) {
+    float acc[12];
+    labelled_sums(np, px, py, pz, lab, k, o, acc);
+    if (acc[0] > 0.0f) sums[k] += uncentred(acc, o);
   }
 }
 

@@ -17,6 +17,7 @@
 // Cost on 640x480 (bench_planes, TUM fr3/cabinet, one core): see bench/planes_extract.cpp.
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
+#include <cstdint>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -182,6 +183,10 @@ class PlaneExtractor {
   std::vector<std::pair<double, int>> absorb_scratch_;  ///< (distance², node) candidates
   std::vector<int> row_min_, row_max_;  ///< per cluster and image row: member column range (hulls)
   std::vector<float> block_dist_;       ///< distance to the labelled plane in one block (refinement)
+  /// One re-decided block's points (x, y, z; 0 without depth) and their plane (−1 = none), row
+  /// after row (refinement).
+  std::vector<float> ref_px_, ref_py_, ref_pz_;
+  std::vector<std::int32_t> ref_label_;
 };
 
 /// One-shot extraction (builds the ray table each call; keep a PlaneExtractor for a stream).
