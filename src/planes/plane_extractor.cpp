@@ -55,10 +55,16 @@ constexpr double kBoundBlocks = 4.0;
 /// Planes whose blocks come this close (in blocks) may be joined after the clustering.
 constexpr int kTouchBlocks = 2;
 
-/// Σ (n·p − d)² over a point set, from its sums.
+/// Σ (n·p − d)² over a point set, from its sums: nᵀ(Σppᵀ)n − 2d n·Σp + N d², written out (the
+/// clustering's innermost test, on every neighbour of every node it pops).
 double squared_distance_sum(const PlaneSums& s, const Eigen::Vector3d& n, double d) {
-  const double nSn = n.dot(s.sum_outer() * n);
-  return std::max(nSn - 2.0 * d * n.dot(s.sum()) + s.n * d * d, 0.0);
+  const double nx = n.x(), ny = n.y(), nz = n.z();
+  const double tx = s.sxx * nx + s.sxy * ny + s.sxz * nz;
+  const double ty = s.sxy * nx + s.syy * ny + s.syz * nz;
+  const double tz = s.sxz * nx + s.syz * ny + s.szz * nz;
+  const double nSn = nx * tx + ny * ty + nz * tz;
+  const double ns = nx * s.sx + ny * s.sy + nz * s.sz;
+  return std::max(nSn - 2.0 * d * ns + s.n * d * d, 0.0);
 }
 
 }  // namespace
