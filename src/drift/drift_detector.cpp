@@ -115,27 +115,31 @@ double match_yaw(const PlanePatch& l, const PlanePatch& g, const Vec3& a) {
   return std::atan2(a.dot(hi.cross(hj)), hi.dot(hj));
 }
 
-// The yaw about `a` (unit, up) and the translation that move the matched local planes onto their
-// map partners. A drift turns every plane of the view by one yaw, so the yaw is the median of the
-// matches' yaws (match_yaw; 0 without a steep plane), robust to a pair that is off. Then the
-// translation t from the offsets, (R n_i)ᵀ t = d_j − d_i, in least squares; directions the planes
-// do not fix (information below 0.05, as in the de-drift alignment: along the walls of a
-// corridor) are left at 0. In (n, d) rather than the closest point Π = n d that align_planes
-// (de_drift_update.hpp) works on, since a patch's plane may pass through the origin of {G}, where
-// Π is 0 whatever the normal.
-RigidMotion align_matches(const PatchGraph& A, const PatchGraph& M, const std::vector<Match>& matches, const Vec3& a) {
+// The yaw about `a` (unit, up) that turns the matched local planes onto their map partners. A
+// drift turns every plane of the view by one yaw, so it is the median of the matches' yaws
+// (match_yaw; 0 without a steep plane), robust to a pair that is off.
+double median_match_yaw(const PatchGraph& A, const PatchGraph& M, const std::vector<Match>& matches, const Vec3& a) {
   std::vector<double> finite;
   for (const Match& x : matches) {
     const double y = match_yaw(A.patch(x.a), M.patch(x.ja), a);
     if (std::isfinite(y)) finite.push_back(y);
   }
+  if (finite.empty()) return 0.0;
+  std::sort(finite.begin(), finite.end());
+  const std::size_t h = finite.size() / 2;
+  return finite.size() % 2 ? finite[h] : 0.5 * (finite[h - 1] + finite[h]);
+}
+
+// The yaw `psi` about `a` (median_match_yaw()) and the translation that move the matched local
+// planes onto their map partners: t from the offsets, (R n_i)ᵀ t = d_j − d_i, in least squares;
+// directions the planes do not fix (information below 0.05, as in the de-drift alignment: along
+// the walls of a corridor) are left at 0. In (n, d) rather than the closest point Π = n d that
+// align_planes (de_drift_update.hpp) works on, since a patch's plane may pass through the origin
+// of {G}, where Π is 0 whatever the normal.
+RigidMotion align_matches(const PatchGraph& A, const PatchGraph& M, const std::vector<Match>& matches, const Vec3& a,
+                          double psi) {
   RigidMotion T;
-  if (!finite.empty()) {
-    std::sort(finite.begin(), finite.end());
-    const std::size_t h = finite.size() / 2;
-    const double psi = finite.size() % 2 ? finite[h] : 0.5 * (finite[h - 1] + finite[h]);
-    T.R = Eigen::AngleAxisd(psi, a).toRotationMatrix();
-  }
+  T.R = Eigen::AngleAxisd(psi, a).toRotationMatrix();
   Mat3 N = Mat3::Zero();
   Vec3 b = Vec3::Zero();
   for (const Match& x : matches) {
@@ -179,14 +183,11 @@ PatchGraph seen_parts(const PatchGraph& A, const PatchGraph& M, const std::vecto
 
 // The yaw agreement (not in the paper): a drift turns every plane of the view by one yaw, so a
 // match whose own yaw (match_yaw) is more than δψ' (`binary_yaw_deg`) from the yaw of the
-// alignment `R` is rejected. The binary check compares angles between planes, which a single
+// alignment `psi` is rejected. The binary check compares angles between planes, which a single
 // pair's normal a few degrees off passes; with the yaw fixed by a single wall such a pair would
 // turn the whole correction (the office scene: docs/drift.md, step 7).
 std::vector<Match> yaw_agreement(const PatchGraph& A, const PatchGraph& S, const std::vector<Match>& matches,
-                                 const Mat3& R, const Vec3& a, const DriftDetectorOptions& o) {
-  const Vec3 u = std::abs(a.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-  const Vec3 h = (u - a * a.dot(u)).normalized(), Rh = R * h;
-  const double psi = std::atan2(a.dot(h.cross(Rh)), h.dot(Rh));
+                                 double psi, const Vec3& a, const DriftDetectorOptions& o) {
   std::vector<Match> kept;
   for (const Match& x : matches) {
     const double y = match_yaw(A.patch(x.a), S.patch(x.ja), a);
@@ -250,10 +251,11 @@ std::optional<DriftDetection> DriftDetector::detect(const std::vector<PlanePatch
 
   // The binary check: the local relations must be those of the map planes where the current view
   // sees them (seen_parts()), and the survivors must agree on one yaw.
-  const RigidMotion T = align_matches(A, M, matches, up_G);
+  const double psi = median_match_yaw(A, M, matches, up_G);
+  const RigidMotion T = align_matches(A, M, matches, up_G, psi);
   std::vector<Match> seen_matches;
   const PatchGraph S = seen_parts(A, M, matches, T, o, seen_matches);
-  const std::vector<Match> kept = yaw_agreement(A, S, binary_check(A, S, seen_matches, o), T.R, up_G, o);
+  const std::vector<Match> kept = yaw_agreement(A, S, binary_check(A, S, seen_matches, o), psi, up_G, o);
   if (static_cast<int>(kept.size()) < o.min_matches) return ++n.binary, std::nullopt;
 
   // Constraint check: the survivors must fix two of the yaw and the two translations across gravity
