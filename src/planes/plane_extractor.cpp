@@ -10,7 +10,6 @@
 #include <functional>
 #include <limits>
 #include <numbers>
-#include <queue>
 
 #include "pgdvio/core/assert.hpp"
 
@@ -21,14 +20,6 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
-
-/// A node waiting in the AHC min-heap; stale once the node has merged again (version differs).
-struct HeapItem {
-  double mse;
-  int node;
-  int version;
-  bool operator>(const HeapItem& o) const { return mse > o.mse; }
-};
 
 bool in_range(float z, float lo, float hi) { return z >= lo && z <= hi; }  // false for NaN
 
@@ -90,22 +81,25 @@ double PlaneExtractor::tolerance_mse(const PlaneSums& s) const {
   return (sg * sg * s.szzzz + 2.0 * sg * e * s.szz) / s.n + e * e;
 }
 
-void PlaneExtractor::classify_block(const BlockSums& bs, Block& b, PlaneExtractorStats& st) const {
+bool PlaneExtractor::screen_block(const BlockSums& bs, Block& b, PlaneExtractorStats& st) const {
   // Feng Sec. III-A: a block is a node of the graph unless it misses depth, holds a depth step
-  // or its points do not fit a plane within the depth-dependent tolerance.
+  // or its points do not fit a plane within the depth-dependent tolerance (classify_fitted_block()).
   const int s = opt_.block_size;
   b.sums = bs.sums;
   b.ok = false;
   if (bs.sums.n < (1.0 - opt_.max_missing_ratio) * s * s) {
     ++st.blocks_missing;
-    return;
+    return false;
   }
   if (bs.step) {
     ++st.blocks_discontinuous;
-    return;
+    return false;
   }
-  const PlaneFit f = fit_plane(bs.sums);
-  if (!f.valid || f.mse > tolerance_mse(bs.sums)) {
+  return true;
+}
+
+void PlaneExtractor::classify_fitted_block(const PlaneFit& f, Block& b, PlaneExtractorStats& st) const {
+  if (!f.valid || f.mse > tolerance_mse(b.sums)) {
     ++st.blocks_nonplanar;
     return;
   }
@@ -119,13 +113,24 @@ void PlaneExtractor::fit_blocks(const cv::Mat& depth, PlaneExtractorStats& st) {
                            static_cast<float>(opt_.depth_jump_ratio), static_cast<float>(opt_.depth_jump_slope_scale),
                            static_cast<float>(opt_.depth_sigma_const), static_cast<float>(opt_.depth_sigma_quad)};
   sweep_.run(depth, rays_, p, block_sums_);
-  for (std::size_t i = 0; i < blocks_.size(); ++i) classify_block(block_sums_[i], blocks_[i], st);
+  // The blocks that pass the cheap tests are fitted together (fit_planes(): the same fits, faster).
+  fit_queue_.clear();
+  fit_block_.clear();
+  for (std::size_t i = 0; i < blocks_.size(); ++i)
+    if (screen_block(block_sums_[i], blocks_[i], st)) {
+      fit_queue_.push_back(&blocks_[i].sums);
+      fit_block_.push_back(static_cast<int>(i));
+    }
+  fit_out_.resize(fit_queue_.size());
+  fit_planes(fit_queue_.data(), fit_queue_.size(), fit_out_.data());
+  for (std::size_t k = 0; k < fit_out_.size(); ++k) classify_fitted_block(fit_out_[k], blocks_[fit_block_[k]], st);
 }
 
 std::vector<int> PlaneExtractor::cluster(PlaneExtractorStats& st) {
   const int nb = bw_ * bh_;
   // Graph initialization (Feng Sec. III-B): planar blocks are nodes, 4-neighbours are edges.
-  std::priority_queue<HeapItem, std::vector<HeapItem>, std::greater<>> heap;
+  NodeHeap& heap = heap_;
+  heap.clear();
   for (int i = 0; i < nb; ++i) {
     Node& nd = nodes_[i];
     nd.nbrs.clear();
@@ -153,7 +158,7 @@ std::vector<int> PlaneExtractor::cluster(PlaneExtractorStats& st) {
   const double cos_max = std::cos(opt_.merge_max_angle_deg * std::numbers::pi / 180.0);
   std::vector<int> planes;
   while (!heap.empty()) {
-    const HeapItem top = heap.top();
+    const NodeHeapItem top = heap.top();
     heap.pop();
     Node& v = nodes_[top.node];
     if (!v.alive || v.version != top.version) continue;
@@ -319,15 +324,19 @@ void PlaneExtractor::merge_touching(std::vector<int>& clusters, PlaneExtractorSt
   const int nc = static_cast<int>(clusters.size());
   if (nc < 2) return;
   std::vector<char> touch(static_cast<std::size_t>(nc) * nc, 0);
+  // Each pair of blocks within kTouchBlocks of each other is looked at once, from the first of
+  // the two in row-major order: the rest of its row and the next rows of its window.
   for (int b = 0; b < bw_ * bh_; ++b) {
     const int k = block_label_[b];
     if (k < 0) continue;
     const int bx = b % bw_, by = b / bw_;
-    for (int y = std::max(by - kTouchBlocks, 0); y <= std::min(by + kTouchBlocks, bh_ - 1); ++y)
-      for (int x = std::max(bx - kTouchBlocks, 0); x <= std::min(bx + kTouchBlocks, bw_ - 1); ++x) {
-        const int q = block_label_[y * bw_ + x];
-        if (q > k) touch[k * nc + q] = 1;
-      }
+    const auto pair = [&](int x, int y) {
+      const int q = block_label_[y * bw_ + x];
+      if (q >= 0 && q != k) touch[std::min(k, q) * nc + std::max(k, q)] = 1;
+    };
+    for (int x = bx + 1; x <= std::min(bx + kTouchBlocks, bw_ - 1); ++x) pair(x, by);
+    for (int y = by + 1; y <= std::min(by + kTouchBlocks, bh_ - 1); ++y)
+      for (int x = std::max(bx - kTouchBlocks, 0); x <= std::min(bx + kTouchBlocks, bw_ - 1); ++x) pair(x, y);
   }
   const double cos_max = std::cos(opt_.merge_max_angle_deg * std::numbers::pi / 180.0);
   std::vector<int> alive(clusters);  // root node per plane, −1 once joined to another
@@ -509,7 +518,8 @@ std::vector<PlaneObservation> PlaneExtractor::extract(const cv::Mat& depth, Plan
   assign_block_labels(clusters);
   st.ms_ahc = ms_since(t);
   t = Clock::now();
-  labels_.create(cam_.height, cam_.width, CV_32SC1);  // written in re-decided blocks only
+  keep_labels_ = labels != nullptr;  // the pixel labels are written only when asked for
+  if (keep_labels_) labels_.create(cam_.height, cam_.width, CV_32SC1);  // in re-decided blocks only
   const std::vector<PlaneSums> sums = refine_and_sum(depth, clusters);
   st.ms_refine = ms_since(t);
   t = Clock::now();

@@ -16,13 +16,17 @@ namespace {
 /// with pixels without depth to a multiple of kPad, so that each pass over them is one loop.
 constexpr int kPad = 8;
 
-/// The gathered rays (x, y) and depths become points p = ray·z, 0 for a pixel without depth in
-/// [lo, hi] (NaN included).
-void to_points(int n, float lo, float hi, float* __restrict px, float* __restrict py, float* __restrict pz) {
-  for (int i = 0; i < n; ++i) {
-    const float z = pz[i];
-    const float zv = (z >= lo) & (z <= hi) ? z : 0.0f;
-    px[i] *= zv, py[i] *= zv, pz[i] = zv;
+/// One image row of a re-decided block into the gathered arrays: the point p = ray·z of each of
+/// its `s` pixels, 0 for a pixel without depth in [lo, hi] (NaN included). A plain loop over the
+/// row (not std::copy_n, which calls memmove for a runtime length of a few floats).
+void gather_row(int s, const float* __restrict z, const float* __restrict rx, const float* __restrict ry,
+                bool separable, float lo, float hi, float* __restrict px, float* __restrict py,
+                float* __restrict pz) {
+  const float ry0 = ry[0];
+  for (int i = 0; i < s; ++i) {
+    const float zi = z[i];
+    const float zv = (zi >= lo) & (zi <= hi) ? zi : 0.0f;
+    px[i] = rx[i] * zv, py[i] = (separable ? ry0 : ry[i]) * zv, pz[i] = zv;
   }
 }
 
@@ -131,7 +135,8 @@ void PlaneExtractor::redecide_block(const cv::Mat& depth, int b, const std::vect
   const int np = (n + kPad - 1) / kPad * kPad;
   const int x0 = (b % bw_) * s, y0 = (b / bw_) * s;
   if (block_sums_[b].sums.n == 0) {  // no pixel with depth: none to claim
-    for (int y = y0; y < y0 + s; ++y) std::fill_n(labels_.ptr<int>(y) + x0, s, -1);
+    if (keep_labels_)
+      for (int y = y0; y < y0 + s; ++y) std::fill_n(labels_.ptr<int>(y) + x0, s, -1);
     return;
   }
   ref_px_.resize(np), ref_py_.resize(np), ref_pz_.resize(np), ref_label_.resize(np), block_dist_.resize(np);
@@ -139,22 +144,17 @@ void PlaneExtractor::redecide_block(const cv::Mat& depth, int b, const std::vect
   float* __restrict py = ref_py_.data();
   float* __restrict pz = ref_pz_.data();
   std::int32_t* __restrict lab = ref_label_.data();
-  // The block's points, once for all candidates.
+  // The block's points, once for all candidates; the padding is points without depth.
   const bool sep = rays_.separable();
+  const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
   for (int y = y0; y < y0 + s; ++y) {
     const int i0 = (y - y0) * s;
-    const float* z = depth.ptr<float>(y) + x0;
-    const float* rx = rays_.row_x(y) + x0;
-    const float* ry = rays_.row_y(y) + (sep ? 0 : x0);
-    std::copy_n(z, s, pz + i0);
-    std::copy_n(rx, s, px + i0);
-    if (sep)
-      std::fill_n(py + i0, s, ry[0]);
-    else
-      std::copy_n(ry, s, py + i0);
+    gather_row(s, depth.ptr<float>(y) + x0, rays_.row_x(y) + x0, rays_.row_y(y) + (sep ? 0 : x0), sep, lo, hi,
+               px + i0, py + i0, pz + i0);
   }
+  std::fill(px + n, px + np, 0.0f);
+  std::fill(py + n, py + np, 0.0f);
   std::fill(pz + n, pz + np, 0.0f);
-  to_points(np, static_cast<float>(opt_.min_depth), static_cast<float>(opt_.max_depth), px, py, pz);
   std::fill_n(lab, np, -1);
   std::fill_n(block_dist_.data(), np, std::numeric_limits<float>::infinity());
   // Each candidate claims the pixels near it; a pixel near two goes to the nearer one.
@@ -166,11 +166,11 @@ void PlaneExtractor::redecide_block(const cv::Mat& depth, int b, const std::vect
                         static_cast<float>(opt_.mse_eps), k};
     claim(np, px, py, pz, c, lab, block_dist_.data());
   }
-  // The labels into the image; per candidate its first and last pixel in each row (hull
-  // candidates, see fill_hulls()).
+  // The labels into the image (when asked for); per candidate its first and last pixel in each
+  // row (hull candidates, see fill_hulls()).
   for (int y = y0; y < y0 + s; ++y) {
     const std::int32_t* l = lab + (y - y0) * s;
-    std::copy_n(l, s, labels_.ptr<int>(y) + x0);
+    if (keep_labels_) std::copy_n(l, s, labels_.ptr<int>(y) + x0);
     for (int k : cand) {
       int first = 0, last = s - 1;
       while (first < s && l[first] != k) ++first;

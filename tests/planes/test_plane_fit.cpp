@@ -2,9 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cstring>
+#include <functional>
+#include <queue>
 #include <random>
 
 #include "pgdvio/planes/plane_extractor.hpp"
+#include "pgdvio/planes/plane_extractor_heap.hpp"
 #include "pgdvio/planes/plane_fit.hpp"
 
 namespace pgdvio {
@@ -47,6 +51,93 @@ TEST(PlaneFit, ExactPointsGiveThePlaneAndOrientation) {
   for (int i = 0; i < 10; ++i) line.add_point(0.1 * i, 0.2 * i, 1.0 + 0.1 * i);
   EXPECT_FALSE(fit_plane(line).valid);
   EXPECT_FALSE(fit_plane(PlaneSums{}).valid);
+}
+
+bool same_bits(const PlaneFit& a, const PlaneFit& b) {
+  return a.valid == b.valid && std::memcmp(a.normal.data(), b.normal.data(), sizeof(double) * 3) == 0 &&
+         std::memcmp(&a.d, &b.d, sizeof a.d) == 0 && std::memcmp(&a.mse, &b.mse, sizeof a.mse) == 0;
+}
+
+TEST(PlaneFit, SeveralAtOnceGiveTheSameBitsAsOneByOne) {
+  // fit_planes() steps several Newton iterations side by side; each must end where fit_plane()
+  // ends, to the bit: noisy patches of every thickness, exact ones, lines, too few points, and
+  // counts that leave a partial group of lanes.
+  std::mt19937 rng(23);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<PlaneSums> sums;
+  for (int k = 0; k < 203; ++k) {
+    PlaneSums s;
+    const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Eigen::Vector3d a = n.unitOrthogonal(), b = n.cross(a);
+    const double thick = k % 7 == 0 ? 0.0 : std::pow(10.0, -1.0 - 4.0 * u01(rng));
+    const int pts = k % 11 == 0 ? 2 : 100;
+    for (int i = 0; i < pts; ++i) {
+      const double x = u01(rng) - 0.5, y = k % 13 == 0 ? 0.0 : u01(rng) - 0.5;  // every 13th a line
+      const Eigen::Vector3d p = 2.0 * n + 0.2 * x * a + 0.2 * y * b + thick * g(rng) * n;
+      s.add_point(p.x(), p.y(), p.z());
+    }
+    sums.push_back(s);
+  }
+  for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{4}, std::size_t{5}, sums.size()}) {
+    std::vector<const PlaneSums*> ptr;
+    for (std::size_t i = 0; i < n; ++i) ptr.push_back(&sums[i]);
+    std::vector<PlaneFit> out(n);
+    fit_planes(ptr.data(), n, out.data());
+    int valid = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_TRUE(same_bits(out[i], fit_plane(sums[i]))) << "set " << i << " of " << n;
+      valid += out[i].valid;
+    }
+    if (n == sums.size()) {
+      EXPECT_GT(valid, 150);  // mostly real planes, not only degenerate input
+    }
+  }
+}
+
+TEST(NodeHeap, PopsInTheOrderOfLibstdcxxPriorityQueue) {
+  // The clustering's result depends on which of equal-MSE nodes comes first. The heap must pop
+  // best-first, and (where the order was defined by libstdc++'s std::priority_queue with
+  // std::greater, which the clustering used before) in that same order, ties included.
+  struct Item {
+    double mse;
+    int node, version;
+    bool operator>(const Item& o) const { return mse > o.mse; }
+  };
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::uniform_int_distribution<int> level(0, trial % 2 == 0 ? 3 : 1000);  // many ties, or few
+    std::uniform_int_distribution<int> op(0, 2);
+    NodeHeap heap;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> ref;
+    int next = 0;
+    for (int step = 0; step < 3000; ++step) {
+      if (ref.empty() || op(rng) != 0) {  // pushes twice as often as pops, then drains
+        const double m = step < 2500 ? 1e-4 * level(rng) : 0.0;
+        heap.push({m, next, step});
+        ref.push({m, next, step});
+        ++next;
+        continue;
+      }
+      ASSERT_FALSE(heap.empty());
+      const NodeHeapItem a = heap.top();
+      heap.pop();
+#if defined(__GLIBCXX__)
+      const Item b = ref.top();
+      ASSERT_EQ(a.node, b.node) << "trial " << trial << " step " << step;
+      ASSERT_EQ(a.version, b.version);
+      ASSERT_EQ(a.mse, b.mse);
+#endif
+      ref.pop();
+    }
+    ASSERT_EQ(heap.size(), ref.size());
+    double last = -1.0;
+    while (!heap.empty()) {  // and best first
+      EXPECT_GE(heap.top().mse, last);
+      last = heap.top().mse;
+      heap.pop();
+    }
+  }
 }
 
 TEST(PlaneFit, CovarianceIsConsistentWithTheScatterOfFits) {

@@ -24,6 +24,7 @@
 
 #include "pgdvio/core/camera.hpp"
 #include "pgdvio/planes/plane_extractor_blocks.hpp"
+#include "pgdvio/planes/plane_extractor_heap.hpp"
 #include "pgdvio/planes/plane_fit.hpp"
 
 namespace pgdvio {
@@ -147,7 +148,8 @@ class PlaneExtractor {
 
  private:
   void fit_blocks(const cv::Mat& depth, PlaneExtractorStats& st);
-  void classify_block(const BlockSums& bs, Block& b, PlaneExtractorStats& st) const;
+  bool screen_block(const BlockSums& bs, Block& b, PlaneExtractorStats& st) const;
+  void classify_fitted_block(const PlaneFit& f, Block& b, PlaneExtractorStats& st) const;
   std::vector<int> cluster(PlaneExtractorStats& st);
   int absorb_neighbours(int vi, double cos_max);
   int best_merge(int vi, double cos_max, PlaneSums* sums, PlaneFit* fit) const;
@@ -175,11 +177,16 @@ class PlaneExtractor {
   BlockSweep sweep_;                    ///< the block sums pass and its scratch
   std::vector<BlockSums> block_sums_;   ///< its output
   std::vector<Block> blocks_;
+  std::vector<const PlaneSums*> fit_queue_;  ///< blocks to fit (fit_blocks())
+  std::vector<int> fit_block_;               ///< ... their index
+  std::vector<PlaneFit> fit_out_;            ///< ... and their fits
   std::vector<Node> nodes_;
   std::vector<int> block_next_;         ///< member list of a node: next block, −1 = end
   std::vector<int> block_label_;        ///< plane index per block, −1 = none
   std::vector<char> block_redo_;        ///< border block whose pixels are labelled one by one
   cv::Mat labels_;                      ///< CV_32SC1 cluster per pixel, in re-decided blocks only
+  bool keep_labels_ = false;            ///< labels_ is written (extract() was asked for labels)
+  NodeHeap heap_;                       ///< the clustering's min-heap (its storage kept)
   std::vector<std::pair<double, int>> absorb_scratch_;  ///< (distance², node) candidates
   std::vector<int> row_min_, row_max_;  ///< per cluster and image row: member column range (hulls)
   std::vector<float> block_dist_;       ///< distance to the labelled plane in one block (refinement)

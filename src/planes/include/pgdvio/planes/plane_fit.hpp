@@ -4,6 +4,7 @@
 // (O(1)) and the least-squares plane (minimum of Σ (n·p − d)², Sec. III-E) follows from the
 // smallest eigenpair of the 3x3 scatter matrix.
 #include <Eigen/Core>
+#include <cstddef>
 #include <Eigen/Geometry>
 
 namespace pgdvio {
@@ -54,6 +55,10 @@ struct PlaneFit {
 };
 
 PlaneFit fit_plane(const PlaneSums& s);
+
+/// fit_plane() of n point sets (out[i] = fit_plane(*sums[i]), to the bit), several at a time so
+/// that their iterations overlap: faster than one by one.
+void fit_planes(const PlaneSums* const* sums, std::size_t n, PlaneFit* out);
 
 /// Smallest eigenvalue and its unit eigenvector of a symmetric positive semi-definite 3x3 matrix
 /// (Newton's method on the characteristic cubic from 0, then the widest cross product of the rows
