@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 
@@ -17,6 +18,23 @@
 namespace pgdvio {
 
 namespace {
+
+/// `s` with every run of digits (and the decimal points between them) replaced by one '#'.
+std::string numbers_blanked(const std::string& s) {
+  std::string out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    const bool digit = std::isdigit(static_cast<unsigned char>(s[i])) != 0;
+    const bool inner_point = s[i] == '.' && i > 0 && i + 1 < s.size() &&
+                             std::isdigit(static_cast<unsigned char>(s[i - 1])) != 0 &&
+                             std::isdigit(static_cast<unsigned char>(s[i + 1])) != 0;
+    if (!digit && !inner_point) {
+      out += s[i];
+    } else if (out.empty() || out.back() != '#') {
+      out += '#';
+    }
+  }
+  return out;
+}
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -138,10 +156,11 @@ bool Estimator::try_initialize(const RgbdFrame& frame, const FrameObservations& 
     how = "moving start, depth + IMU";
   }
   if (!a.init) {
-    if (a.reason != last_init_reason_) {
+    // One line per kind of reason: a reason that changes only in its figures (frames collected,
+    // a gravity estimate) is not repeated on every frame.
+    if (numbers_blanked(a.reason) != numbers_blanked(last_init_reason_))
       logger_->log(LogLevel::kInfo, "initialization: cannot start yet: " + a.reason);
-      last_init_reason_ = a.reason;
-    }
+    last_init_reason_ = a.reason;
     return false;
   }
   state_ = std::make_unique<State>(options_.state, calib_);

@@ -43,11 +43,13 @@ class RealFixture : public ::testing::Test {
 
   /// Runs a mode with the preset and defaults; returns eval's JSON, `summary` gets summary.json.
   /// `output` adds run's output options (the trajectory's frame and clock) under the name `tag`.
+  /// run's messages are kept in `<mode><tag>_stderr.txt`.
   nlohmann::json run_mode(const std::string& mode, nlohmann::json& summary, const std::string& output = "",
                           const std::string& tag = "") {
     const std::string out = tmp_.path() + "/" + mode + tag;
     EXPECT_EQ(run_pgdvio("run --quiet --dataset " + seq_ + " --config " + std::string(PGDVIO_SOURCE_DIR) +
-                         "/config/tum_fr1.yaml --mode " + mode + " --out " + out + " " + output),
+                         "/config/tum_fr1.yaml --mode " + mode + " --out " + out + " " + output,
+                         "/dev/null", out + "_stderr.txt"),
               0);
     summary = read_json(out + "/summary.json");
     const std::string ev = tmp_.path() + "/" + mode + tag + "_eval.json";
@@ -81,6 +83,12 @@ TEST_F(RealFixture, PointsAndPlanesOnTumFr1Rpy) {
   // The 1 deg target is not met (1.59 deg measured, README); this bound holds what is reached.
   EXPECT_LE(rot_points, 2.0);
   EXPECT_EQ(sp["poses"].get<long>(), sp["frames_processed"].get<long>());
+  // The moving start collects 20 frames: said once, not once per frame.
+  std::ifstream err(tmp_.path() + "/points_stderr.txt");
+  int collecting = 0;
+  for (std::string line; std::getline(err, line);)
+    collecting += line.find("collecting frames for the depth-based initializer") != std::string::npos;
+  EXPECT_EQ(collecting, 1);
 }
 
 // The IMU here is made from the ground truth, so the ground truth is the IMU's pose on the IMU's

@@ -40,11 +40,12 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-/// Runs the built `pgdvio` with `args` (stderr discarded, stdout to `stdout_file`); its exit code,
-/// or -1 if it did not exit normally.
-inline int run_pgdvio(const std::string& args, const std::string& stdout_file = "/dev/null") {
+/// Runs the built `pgdvio` with `args` (stdout to `stdout_file`, stderr to `stderr_file`); its exit
+/// code, or -1 if it did not exit normally.
+inline int run_pgdvio(const std::string& args, const std::string& stdout_file = "/dev/null",
+                      const std::string& stderr_file = "/dev/null") {
   const std::string cmd =
-      std::string(PGDVIO_BINARY_DIR) + "/src/app/pgdvio " + args + " 2>/dev/null >" + stdout_file;
+      std::string(PGDVIO_BINARY_DIR) + "/src/app/pgdvio " + args + " 2>" + stderr_file + " >" + stdout_file;
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
