@@ -67,28 +67,68 @@ struct Match {
 // two 6 m-apart walls with 1° of noise differ by 0.4 m² of a 5.4 m² overlap (0.09 m in √o).
 double overlap_length(double o) { return o >= 0.0 ? std::sqrt(o) : o; }
 
+// The matched map planes where the current view sees them (seen_parts()). The binary check
+// compares one pair of them at a time, each pair at most once, so their relations are computed
+// only for the pairs it reaches and only as far as it goes: θ from the normals (a part keeps its
+// plane's), then d; never the category, which it does not use. The values are those of a
+// PatchGraph of the parts (the lower index first), without the graph's n(n − 1)/2 distances.
+class SeenParts {
+ public:
+  int add(PlanePatch part) {
+    parts_.push_back(std::move(part));
+    return size() - 1;
+  }
+  void reserve(std::size_t n) { parts_.reserve(n); }
+  int size() const { return static_cast<int>(parts_.size()); }
+  const PlanePatch& patch(int k) const { return parts_[k]; }
+  double theta(int x, int y) const { return normal_angle(parts_[std::min(x, y)].n, parts_[std::max(x, y)].n); }
+  double d(int x, int y) const {
+    PGDVIO_ASSERT(x != y);
+    return patch_distance(parts_[std::min(x, y)], parts_[std::max(x, y)]);
+  }
+
+ private:
+  std::vector<PlanePatch> parts_;
+};
+
 // Whether the edges (a→b) and (ja→jb), in both directions, have similar relations.
-bool edges_agree(const PatchGraph& A, const PatchGraph& M, const Match& x, const Match& y,
+bool edges_agree(const PatchGraph& A, const SeenParts& S, const Match& x, const Match& y,
                  const DriftDetectorOptions& o) {
   const PatchRelation& ra = A.relation(x.a, y.a);
-  const PatchRelation& rm = M.relation(x.ja, y.ja);
-  if (!(std::abs(ra.theta - rm.theta) < o.binary_angle_deg * kDegToRad)) return false;
-  if (!(std::abs(ra.d - rm.d) < o.binary_distance)) return false;
+  const double theta_m = S.theta(x.ja, y.ja);
+  if (!(std::abs(ra.theta - theta_m) < o.binary_angle_deg * kDegToRad)) return false;
+  const double d_m = S.d(x.ja, y.ja);
+  if (!(std::abs(ra.d - d_m) < o.binary_distance)) return false;
   const auto o_diff = [&](int a, int b, int ja, int jb) {
-    const PatchRelation &r1 = A.relation(a, b), &r2 = M.relation(ja, jb);
+    const PatchRelation& r1 = A.relation(a, b);
     return std::abs(overlap_length(projected_overlap(A.patch(a), A.patch(b), r1.theta, r1.d, o.relations)) -
-                    overlap_length(projected_overlap(M.patch(ja), M.patch(jb), r2.theta, r2.d, o.relations)));
+                    overlap_length(projected_overlap(S.patch(ja), S.patch(jb), theta_m, d_m, o.relations)));
   };
-  // Between non-parallel patches o = −gap with 0 ≤ gap ≤ d (patch_relations.hpp): when both d are
-  // below δo', so is Δo, and no clipping is needed.
   const double parallel = o.relations.parallel_angle_deg * kDegToRad;
-  if (ra.theta > parallel && rm.theta > parallel && std::max(ra.d, rm.d) < o.binary_overlap) return true;
-  return o_diff(x.a, y.a, x.ja, y.ja) < o.binary_overlap && o_diff(y.a, x.a, y.ja, x.ja) < o.binary_overlap;
+  if (!(ra.theta > parallel && theta_m > parallel))
+    return o_diff(x.a, y.a, x.ja, y.ja) < o.binary_overlap && o_diff(y.a, x.a, y.ja, x.ja) < o.binary_overlap;
+  // Between non-parallel patches o = −gap with 0 ≤ gap ≤ d (patch_relations.hpp): when both d are
+  // below δo', so is Δo, and no clipping is needed. Else the cheap bounds L ≤ gap ≤ U
+  // (projected_gap_bounds, U ≤ d) may settle a direction: Δo ≤ max(U_A − L_S, U_S − L_A). This
+  // only skips work; the outcome is that of the exact Δo.
+  if (std::max(ra.d, d_m) < o.binary_overlap) return true;
+  const auto settled = [&](int a, int b, int ja, int jb) {
+    // A margin far above rounding (m): the bounds and the exact gaps are computed apart.
+    constexpr double kMargin = 1e-9;
+    const DistanceBounds ba = projected_gap_bounds(A.patch(a), A.patch(b));
+    const DistanceBounds bs = projected_gap_bounds(S.patch(ja), S.patch(jb));
+    const double upper_a = std::min(ba.upper, ra.d), upper_s = std::min(bs.upper, d_m);
+    return std::max(upper_a - bs.lower, upper_s - ba.lower) < o.binary_overlap - kMargin;
+  };
+  const auto agree = [&](int a, int b, int ja, int jb) {
+    return settled(a, b, ja, jb) || o_diff(a, b, ja, jb) < o.binary_overlap;
+  };
+  return agree(x.a, y.a, x.ja, y.ja) && agree(y.a, x.a, y.ja, x.ja);
 }
 
 // The binary check: pairs of matches in order; a failing pair rejects both of its matches
 // (X_i1j1 = X_i2j2 = 0), and a rejected match takes part in no further comparison.
-std::vector<Match> binary_check(const PatchGraph& A, const PatchGraph& M, const std::vector<Match>& matches,
+std::vector<Match> binary_check(const PatchGraph& A, const SeenParts& M, const std::vector<Match>& matches,
                                 const DriftDetectorOptions& o) {
   std::vector<bool> rejected(matches.size(), false);
   for (std::size_t x = 0; x < matches.size(); ++x) {
@@ -166,19 +206,19 @@ RigidMotion align_matches(const PatchGraph& A, const PatchGraph& M, const std::v
 // beside it, or the overlap of two facing walls, depends on how much of each has been seen, not
 // on whether the two configurations are one (docs/drift.md, step 7). The relations are rigid, so
 // those of the clipped parts are the local ones where the map covers the view and the planes
-// agree. `kept` gets the matches, their `ja` the vertex in the returned graph; a match whose map
+// agree. `kept` gets the matches, their `ja` the part in the returned set; a match whose map
 // plane has nothing where its partner is seen is left out.
-PatchGraph seen_parts(const PatchGraph& A, const PatchGraph& M, const std::vector<Match>& matches, const RigidMotion& T,
-                      const DriftDetectorOptions& o, std::vector<Match>& kept) {
-  std::vector<PlanePatch> parts;
+SeenParts seen_parts(const PatchGraph& A, const PatchGraph& M, const std::vector<Match>& matches, const RigidMotion& T,
+                     std::vector<Match>& kept) {
+  SeenParts parts;
+  parts.reserve(matches.size());
   kept.clear();
   for (const Match& x : matches) {
     PlanePatch part = part_seen(M.patch(x.ja), moved_patch(A.patch(x.a), T.R, T.t));
     if (part.hull.size() < 3) continue;
-    parts.push_back(std::move(part));
-    kept.push_back({x.a, static_cast<int>(parts.size()) - 1});
+    kept.push_back({x.a, parts.add(std::move(part))});
   }
-  return PatchGraph(std::move(parts), o.relations, /*with_overlap=*/false);
+  return parts;
 }
 
 // The yaw agreement (not in the paper): a drift turns every plane of the view by one yaw, so a
@@ -186,7 +226,7 @@ PatchGraph seen_parts(const PatchGraph& A, const PatchGraph& M, const std::vecto
 // alignment `psi` is rejected. The binary check compares angles between planes, which a single
 // pair's normal a few degrees off passes; with the yaw fixed by a single wall such a pair would
 // turn the whole correction (the office scene: docs/drift.md, step 7).
-std::vector<Match> yaw_agreement(const PatchGraph& A, const PatchGraph& S, const std::vector<Match>& matches,
+std::vector<Match> yaw_agreement(const PatchGraph& A, const SeenParts& S, const std::vector<Match>& matches,
                                  double psi, const Vec3& a, const DriftDetectorOptions& o) {
   std::vector<Match> kept;
   for (const Match& x : matches) {
@@ -254,7 +294,7 @@ std::optional<DriftDetection> DriftDetector::detect(const std::vector<PlanePatch
   const double psi = median_match_yaw(A, M, matches, up_G);
   const RigidMotion T = align_matches(A, M, matches, up_G, psi);
   std::vector<Match> seen_matches;
-  const PatchGraph S = seen_parts(A, M, matches, T, o, seen_matches);
+  const SeenParts S = seen_parts(A, M, matches, T, seen_matches);
   const std::vector<Match> kept = yaw_agreement(A, S, binary_check(A, S, seen_matches, o), psi, up_G, o);
   if (static_cast<int>(kept.size()) < o.min_matches) return ++n.binary, std::nullopt;
 

@@ -22,9 +22,14 @@ PlaneBasis plane_basis(const Vec3& n) {
 
 std::vector<Vec2> project_to_plane(const std::vector<Vec3>& points, const PlaneBasis& basis) {
   std::vector<Vec2> out;
+  project_to_plane(points, basis, out);
+  return out;
+}
+
+void project_to_plane(const std::vector<Vec3>& points, const PlaneBasis& basis, std::vector<Vec2>& out) {
+  out.clear();
   out.reserve(points.size());
   for (const Vec3& p : points) out.emplace_back(basis.u.dot(p), basis.v.dot(p));
-  return out;
 }
 
 double plane_height(const PlanePatch& patch, const Vec3& p) { return patch.n.dot(p) - patch.d; }
@@ -121,24 +126,67 @@ bool pierces(const Vec3& a, const Vec3& b, const PlanePatch& patch) {
   return inside_patch(a + (ha / (ha - hb)) * (b - a), patch);
 }
 
+// Whether an edge of `i` pierces the polygon of `j`.
+bool any_edge_pierces(const PlanePatch& i, const PlanePatch& j) {
+  const std::size_t n = i.hull.size();
+  for (std::size_t a = 0; a < n; ++a)
+    if (pierces(i.hull[a], i.hull[(a + 1) % n], j)) return true;
+  return false;
+}
+
+// An axis-aligned box; the squared gap between two boxes is a lower bound of the squared distance
+// between anything inside them.
+struct Box3 {
+  Vec3 lo, hi;
+};
+
+Box3 box_of(const std::vector<Vec3>& points) {
+  Box3 b{points.front(), points.front()};
+  for (const Vec3& p : points) b.lo = b.lo.cwiseMin(p), b.hi = b.hi.cwiseMax(p);
+  return b;
+}
+
+double gap2(const Box3& x, const Box3& y) { return (y.lo - x.hi).cwiseMax(x.lo - y.hi).cwiseMax(0.0).squaredNorm(); }
+
 }  // namespace
 
 double patch_distance(const PlanePatch& i, const PlanePatch& j) {
   // The closest pair has a point on an edge of i or of j: it is a corner against the other
   // polygon, two edges against each other, or an edge piercing the other polygon (distance 0).
-  // Each corner and each pair of edges once (segment_patch_distance per edge would repeat them).
-  double best = std::numeric_limits<double>::infinity();
-  for (const Vec3& p : i.hull) best = std::min(best, point_patch_distance(p, j));
-  for (const Vec3& p : j.hull) best = std::min(best, point_patch_distance(p, i));
+  PGDVIO_ASSERT(!i.hull.empty() && !j.hull.empty());
+  if (any_edge_pierces(i, j) || any_edge_pierces(j, i)) return 0.0;
+  // Each corner once against the other polygon and each pair of edges once, skipping those whose
+  // bounding boxes are farther apart than the best distance so far (the gap between the boxes is
+  // a lower bound of their distance, so the minimum is the one over all of them). The corner
+  // whose box gap is smallest goes first, for a tight bound early.
   const std::size_t ni = i.hull.size(), nj = j.hull.size();
+  const Box3 bi = box_of(i.hull), bj = box_of(j.hull);
+  // A margin far above rounding (m²-scale, on squared gaps): a candidate whose bound ties the best
+  // is still measured.
+  constexpr double kMargin = 1e-9;
+  double best = std::numeric_limits<double>::infinity();
+  const auto beats = [&](double g2) { return !(g2 > (best + kMargin) * (best + kMargin)); };
+  std::size_t first = 0;
+  double first_gap = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < ni; ++a) {
+    const double g = gap2(Box3{i.hull[a], i.hull[a]}, bj);
+    if (g < first_gap) first_gap = g, first = a;
+  }
+  best = point_patch_distance(i.hull[first], j);
+  for (std::size_t a = 0; a < ni && best > 0.0; ++a)
+    if (a != first && beats(gap2(Box3{i.hull[a], i.hull[a]}, bj))) best = std::min(best, point_patch_distance(i.hull[a], j));
+  for (std::size_t b = 0; b < nj && best > 0.0; ++b)
+    if (beats(gap2(Box3{j.hull[b], j.hull[b]}, bi))) best = std::min(best, point_patch_distance(j.hull[b], i));
   for (std::size_t a = 0; a < ni && best > 0.0; ++a) {
     const Vec3 &a0 = i.hull[a], &a1 = i.hull[(a + 1) % ni];
-    if (pierces(a0, a1, j)) return 0.0;
-    for (std::size_t b = 0; b < nj; ++b)
-      best = std::min(best, segment_segment_distance(a0, a1, j.hull[b], j.hull[(b + 1) % nj]));
+    const Box3 ea{a0.cwiseMin(a1), a0.cwiseMax(a1)};
+    if (!beats(gap2(ea, bj))) continue;
+    for (std::size_t b = 0; b < nj; ++b) {
+      const Vec3 &b0 = j.hull[b], &b1 = j.hull[(b + 1) % nj];
+      if (beats(gap2(ea, Box3{b0.cwiseMin(b1), b0.cwiseMax(b1)})))
+        best = std::min(best, segment_segment_distance(a0, a1, b0, b1));
+    }
   }
-  for (std::size_t b = 0; b < nj && best > 0.0; ++b)
-    if (pierces(j.hull[b], j.hull[(b + 1) % nj], i)) return 0.0;
   return best;
 }
 

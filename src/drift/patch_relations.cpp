@@ -48,13 +48,24 @@ double projected_overlap(const PlanePatch& i, const PlanePatch& j, double theta,
   const bool parallel = theta <= options.parallel_angle_deg * kDegToRad;
   if (!parallel && d <= kTouchingDistance) return 0.0;
   const PlaneBasis basis = plane_basis(j.n);
-  const std::vector<Vec2> i_on_j = project_to_plane(i.hull, basis);
-  const std::vector<Vec2> j_2d = project_to_plane(j.hull, basis);
+  // Per-thread buffers: the binary check of a detection asks for about a thousand of these.
+  thread_local std::vector<Vec2> i_on_j, j_2d;
+  project_to_plane(i.hull, basis, i_on_j);
+  project_to_plane(j.hull, basis, j_2d);
   if (parallel) {
     const double area = convex_intersection_area_2d(i_on_j, j_2d);
     if (area > kMinOverlapArea) return area;
   }
   return -convex_distance_2d(i_on_j, j_2d);
+}
+
+DistanceBounds projected_gap_bounds(const PlanePatch& i, const PlanePatch& j) {
+  PGDVIO_ASSERT(!i.hull.empty() && !j.hull.empty());
+  const PlaneBasis basis = plane_basis(j.n);
+  thread_local std::vector<Vec2> i_on_j, j_2d;
+  project_to_plane(i.hull, basis, i_on_j);
+  project_to_plane(j.hull, basis, j_2d);
+  return convex_distance_bounds_2d(i_on_j, j_2d);
 }
 
 PatchRelation patch_relation(const PlanePatch& i, const PlanePatch& j, const PatchRelationOptions& options) {

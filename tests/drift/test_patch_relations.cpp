@@ -1,10 +1,14 @@
 // θ, d, c and o of Sec. III-F on exact configurations computed by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include "pgdvio/drift/patch_geometry.hpp"
 #include "pgdvio/drift/patch_relations.hpp"
+#include "pgdvio/drift/polygon_2d.hpp"
 #include "plane_scenes.hpp"
 
 namespace pgdvio {
@@ -129,6 +133,77 @@ TEST(PatchGeometry, MovedPatchKeepsThePlaneThroughItsCorners) {
   const PlanePatch far = moved_patch(w, Mat3::Identity(), Vec3(0.0, -3.0, 0.0));  // y = −2: n flips
   EXPECT_NEAR(far.d, 2.0, 1e-12);
   for (const Vec3& x : far.hull) EXPECT_NEAR(plane_height(far, x), 0.0, 1e-12);
+}
+
+// Random convex patches: a polygon of 3-8 corners in a random plane, sized `r` m around `c`.
+PlanePatch random_patch(std::mt19937& rng, long id, double spread, double r) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Vec3 n = Vec3(u(rng), u(rng), u(rng)).normalized(), c = spread * Vec3(u(rng), u(rng), u(rng));
+  const PlaneBasis b = plane_basis(n);
+  std::vector<Vec2> pts;
+  const int m = 3 + static_cast<int>(rng() % 6);
+  for (int k = 0; k < m; ++k) pts.emplace_back(r * u(rng), r * u(rng));
+  PlanePatch p;
+  p.id = id;
+  p.n = n;
+  p.d = n.dot(c);
+  for (const Vec2& q : convex_hull_2d(pts)) p.hull.push_back(c + b.u * q.x() + b.v * q.y());
+  if (p.d < 0.0) {
+    p.n = -p.n;
+    p.d = -p.d;
+    std::reverse(p.hull.begin(), p.hull.end());
+  }
+  return p;
+}
+
+// patch_distance skips the corners and edge pairs whose bounding boxes are farther apart than
+// its best so far; the minimum must be the one over all of them, as computed here without skipping.
+TEST(PatchGeometry, PatchDistanceIsTheMinimumOverAllCornersAndEdgePairs) {
+  std::mt19937 rng(11);
+  int apart = 0;
+  for (int k = 0; k < 400; ++k) {
+    const PlanePatch i = random_patch(rng, 1, 3.0, 1.0), j = random_patch(rng, 2, 3.0, 1.0);
+    if (i.hull.size() < 3 || j.hull.size() < 3) continue;
+    double all = std::numeric_limits<double>::infinity();
+    for (const Vec3& p : i.hull) all = std::min(all, point_patch_distance(p, j));
+    for (const Vec3& p : j.hull) all = std::min(all, point_patch_distance(p, i));
+    for (std::size_t a = 0; a < i.hull.size(); ++a)
+      all = std::min(all, segment_patch_distance(i.hull[a], i.hull[(a + 1) % i.hull.size()], j));
+    for (std::size_t b = 0; b < j.hull.size(); ++b)
+      all = std::min(all, segment_patch_distance(j.hull[b], j.hull[(b + 1) % j.hull.size()], i));
+    EXPECT_NEAR(patch_distance(i, j), all, 1e-12) << k;
+    EXPECT_NEAR(patch_distance(j, i), all, 1e-12) << k;
+    apart += all > 0.0;
+  }
+  EXPECT_GT(apart, 200);  // most pairs are apart, so the skipping is exercised
+}
+
+// The cheap bounds of the in-plane gap bracket the exact one (Boost's), and meet it when the
+// closest pair is a corner against an edge; they decide the binary check's Δo without clipping.
+TEST(PatchGeometry, GapBoundsBracketTheExactGap) {
+  std::mt19937 rng(12);
+  int met = 0, tight = 0, n = 0;
+  for (int k = 0; k < 400; ++k) {
+    const PlanePatch i = random_patch(rng, 1, 2.0, 1.0), j = random_patch(rng, 2, 2.0, 1.0);
+    if (i.hull.size() < 3 || j.hull.size() < 3) continue;
+    const double gap = -projected_overlap(i, j, M_PI / 2, std::numeric_limits<double>::infinity(), kOpts);
+    const DistanceBounds b = projected_gap_bounds(i, j);
+    EXPECT_LE(b.lower, gap + 1e-12) << k;
+    EXPECT_GE(b.upper, gap - 1e-12) << k;
+    met += b.upper == 0.0;
+    tight += b.upper - b.lower < 1e-9 && b.upper > 0.0;
+    ++n;
+  }
+  EXPECT_GT(met, n / 10);
+  EXPECT_GT(tight, n / 4);
+  // A wall beside a floor: the wall projects onto the floor's plane as its foot, 1 m from the
+  // floor's edge, a corner-against-edge pair: both bounds are the gap.
+  const PlanePatch floor = slab(1, 0, 0, 4, 3, 0), w = wall(2, 5, 0, 5, 3, 0, 2.5);
+  const DistanceBounds b = projected_gap_bounds(w, floor);
+  EXPECT_NEAR(b.lower, 1.0, 1e-12);
+  EXPECT_NEAR(b.upper, 1.0, 1e-12);
+  // The floor projects onto the wall's plane as a segment on its foot: they meet.
+  EXPECT_EQ(projected_gap_bounds(floor, w).upper, 0.0);
 }
 
 }  // namespace

@@ -20,6 +20,8 @@ PlaneBasis plane_basis(const Vec3& n);
 
 /// The points projected orthogonally onto the plane of `basis`, in its 2D coordinates.
 std::vector<Vec2> project_to_plane(const std::vector<Vec3>& points, const PlaneBasis& basis);
+/// The same into `out` (its storage reused).
+void project_to_plane(const std::vector<Vec3>& points, const PlaneBasis& basis, std::vector<Vec2>& out);
 
 /// Signed distance of `p` to the infinite plane of `patch` (n·p − d), m.
 double plane_height(const PlanePatch& patch, const Vec3& p);

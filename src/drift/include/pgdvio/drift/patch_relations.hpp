@@ -18,6 +18,7 @@
 // tilted by 1° projects a_i sin 1° = 0.52 m² onto a wall it stands on, where the exact value is 0),
 // and the binary check rejected true matches on it (docs/drift.md). There only the gap is kept.
 #include "pgdvio/drift/plane_patch.hpp"
+#include "pgdvio/drift/polygon_2d.hpp"
 
 namespace pgdvio {
 
@@ -60,6 +61,10 @@ double projected_overlap(const PlanePatch& i, const PlanePatch& j, const PatchRe
 double projected_overlap(const PlanePatch& i, const PlanePatch& j, double theta, double d,
                          const PatchRelationOptions& options);
 
+/// Bounds of the in-plane gap of (i, j) (−o_ij when o_ij is a gap), cheap: i projected onto the
+/// plane of j against j's hull, as convex_distance_bounds_2d() brackets it; the gap is also at
+/// most d_ij. For deciding when the exact gap is not needed.
+DistanceBounds projected_gap_bounds(const PlanePatch& i, const PlanePatch& j);
 /// All four attributes of (i, j).
 PatchRelation patch_relation(const PlanePatch& i, const PlanePatch& j, const PatchRelationOptions& options);
 
