@@ -123,6 +123,9 @@ void BM_EstimatorPerFrame(benchmark::State& st, const std::string& mode, bool on
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, points, std::string("points"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, mono, std::string("mono"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, planes, std::string("planes"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
+// Full mode (planes + the drift stage, Sec. III-F: a detection attempt every 5 frames and the
+// duplicate fusion). The office start has no revisit: most attempts end before the matcher.
+BENCHMARK_CAPTURE(BM_EstimatorPerFrame, full, std::string("full"), true)->Unit(benchmark::kMillisecond)->Iterations(3);
 // Planes mode with 20 px extraction blocks (the default is 10 px): what the plane stage costs then.
 BENCHMARK_CAPTURE(BM_EstimatorPerFrame, planes_block20, std::string("planes"), true, 20)->Unit(benchmark::kMillisecond)->Iterations(3);
 // As `pgdvio run` does by default: OpenCV's own worker threads (their CPU time is not in the
