@@ -3,7 +3,7 @@
 // process, one line per frame.
 //
 //   plain_wall_diag state  plain|noise SEED [OPTION...]   the estimator's IMU state against the truth
-//   plain_wall_diag tracks plain|noise SEED               the tracker's tracks against the geometry
+//   plain_wall_diag tracks plain|noise SEED [OPTION...]   the tracker's tracks against the geometry
 //
 // state: errors (estimate − truth) of position, velocity, tilt and accelerometer bias in the
 // scene's axes (x towards the plain wall, y along it), after fixing position and yaw at 3.5 s
@@ -11,10 +11,11 @@
 // and accelerometer bias (3 dof each, from the covariance's blocks); the last line the RMSE ATE
 // (se3, camera positions, as test_faults). OPTIONs change one estimator default each:
 // reference_align, no_fej, no_slam, gate_0.99, fixed_calibration, max_reprojection_2.5,
-// no_depth_rows, slam_drift_0.5, planes (estimator.mode).
+// no_depth_rows, slam_drift_0.5, planes (estimator.mode), or KEY=VALUE for any bool, int or
+// double estimator option by its dotted path (e.g. tracker.klt_window=21, tracker.reference_align=true).
 //
-// tracks: the same tracker the estimator runs (default options, the true motion for its
-// gyroscope prediction). Each track's first pixel is cast into the scene from the true camera;
+// tracks: the same tracker the estimator runs (its options as given; the true motion for its
+// rolling-shutter and depth-time compensation, which are off or unused on these images). Each track's first pixel is cast into the scene from the true camera;
 // every later observation is compared with that point's projection (how far the track drifted
 // from the surface point it started on), and each depth with the true depth along its ray.
 #include <Eigen/Cholesky>
@@ -42,7 +43,40 @@ Vec3 log_so3(const Mat3& R) {
 
 double nees(const Vec3& e, const Mat3& P) { return e.dot(P.ldlt().solve(e)); }
 
+/// Sets the option at dotted path `key` (of an EstimatorOptions) from `value` (bool, int or double).
+struct KeySetter {
+  std::string key, value, prefix;
+  bool done = false;
+  bool matches(const char* name) {
+    if (prefix + name != key) return false;
+    done = true;
+    return true;
+  }
+  void operator()(const char* name, bool& f, const char*) {
+    if (matches(name)) f = value == "true" || value == "1";
+  }
+  void operator()(const char* name, int& f, const char*) {
+    if (matches(name)) f = std::stoi(value);
+  }
+  void operator()(const char* name, double& f, const char*) {
+    if (matches(name)) f = std::stod(value);
+  }
+  template <class T>
+  void operator()(const char*, T&, const char*) {}  // strings and lists: not needed here
+  template <class S> void section(const char* name, S& sub) {
+    const std::string saved = prefix;
+    prefix += std::string(name) + ".";
+    sub.visit(*this);
+    prefix = saved;
+  }
+};
+
 bool set_option(EstimatorOptions& o, const std::string& name) {
+  if (const auto eq = name.find('='); eq != std::string::npos) {
+    KeySetter k{name.substr(0, eq), name.substr(eq + 1), ""};
+    o.visit(k);
+    return k.done;
+  }
   if (name == "reference_align") o.tracker.reference_align = true;
   else if (name == "no_fej") o.state.first_estimate_jacobians = false;
   else if (name == "no_slam") o.points.max_slam_points = 0;
@@ -112,10 +146,10 @@ int run_state(const sim::Simulation& simulation, const EstimatorOptions& options
   return 0;
 }
 
-int run_tracks(const sim::Simulation& simulation) {
+int run_tracks(const sim::Simulation& simulation, const EstimatorOptions& options) {
   sim::SimulatedSource source(simulation);
   const SensorCalibration& calib = source.calibration();
-  PointTracker tracker(calib.camera, EstimatorOptions{}.tracker);
+  PointTracker tracker(calib.camera, options.tracker);
   const sim::SceneGeometry& geometry = simulation.geometry();
   std::map<FeatureId, Vec3> first_point;  // the surface point each track started on
   std::size_t k = 0;
@@ -179,5 +213,5 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "unknown option '%s'\n", argv[i]);
       return 2;
     }
-  return mode == "state" ? run_state(simulation, options) : run_tracks(simulation);
+  return mode == "state" ? run_state(simulation, options) : run_tracks(simulation, options);
 }
