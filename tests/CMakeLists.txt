@@ -1,6 +1,13 @@
 # Test helper: one gtest executable per call, discovered into CTest.
 # Tests that read ../shared/data get its path as PGDVIO_SHARED_DATA and skip when it is absent.
 set(PGDVIO_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "real-data fixtures")
+# Sanitized code runs 5-20x slower, and the fault tests run whole simulated sequences: give them
+# room so that a slow, shared machine does not turn into a timeout what is no finding.
+if(PGDVIO_SANITIZE OR PGDVIO_FUZZ)
+  set(PGDVIO_TEST_TIMEOUT 5400)
+else()
+  set(PGDVIO_TEST_TIMEOUT 600)
+endif()
 function(pgdvio_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -10,7 +17,7 @@ function(pgdvio_add_test name)
     PGDVIO_SHARED_DATA="${PGDVIO_SHARED_DATA}"
     PGDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PGDVIO_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PGDVIO_TEST_TIMEOUT})
 endfunction()
 
 foreach(dir core imu state points planes drift estimator io sim eval report suite app api python robust robust_faults)
