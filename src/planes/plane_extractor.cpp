@@ -23,14 +23,18 @@ double ms_since(Clock::time_point t0) {
 
 bool in_range(float z, float lo, float hi) { return z >= lo && z <= hi; }  // false for NaN
 
+/// Removes x (at most once in v) by moving the last element into its place. The search runs from
+/// the back: a node's recent neighbours are at the back of its list, and the neighbour that
+/// merges away is most often one of them (the same element is found either way).
 void erase_value(std::vector<int>& v, int x) {
-  const auto it = std::find(v.begin(), v.end(), x);
-  if (it == v.end()) return;
+  const auto it = std::find(v.rbegin(), v.rend(), x);
+  if (it == v.rend()) return;
   *it = v.back();
   v.pop_back();
 }
 
-bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+/// Whether x is in v; from the back too (see erase_value()).
+bool contains(const std::vector<int>& v, int x) { return std::find(v.rbegin(), v.rend(), x) != v.rend(); }
 
 /// A unit vector orthogonal to n (built from the coordinate axis least aligned with it).
 Eigen::Vector3d orthogonal_unit(const Eigen::Vector3d& n) {
@@ -66,7 +70,6 @@ PlaneExtractor::PlaneExtractor(const CameraModel& cam, const PlaneExtractorOptio
   bw_ = cam_.width / opt_.block_size;  // pixels beyond the last whole block are not used
   bh_ = cam_.height / opt_.block_size;
   const std::size_t nb = static_cast<std::size_t>(bw_) * bh_;
-  blocks_.resize(nb);
   nodes_.resize(nb);
   block_next_.resize(nb);
   block_label_.resize(nb);
@@ -81,12 +84,10 @@ double PlaneExtractor::tolerance_mse(const PlaneSums& s) const {
   return (sg * sg * s.szzzz + 2.0 * sg * e * s.szz) / s.n + e * e;
 }
 
-bool PlaneExtractor::screen_block(const BlockSums& bs, Block& b, PlaneExtractorStats& st) const {
+bool PlaneExtractor::screen_block(const BlockSums& bs, PlaneExtractorStats& st) const {
   // Feng Sec. III-A: a block is a node of the graph unless it misses depth, holds a depth step
   // or its points do not fit a plane within the depth-dependent tolerance (classify_fitted_block()).
   const int s = opt_.block_size;
-  b.sums = bs.sums;
-  b.ok = false;
   if (bs.sums.n < (1.0 - opt_.max_missing_ratio) * s * s) {
     ++st.blocks_missing;
     return false;
@@ -98,14 +99,15 @@ bool PlaneExtractor::screen_block(const BlockSums& bs, Block& b, PlaneExtractorS
   return true;
 }
 
-void PlaneExtractor::classify_fitted_block(const PlaneFit& f, Block& b, PlaneExtractorStats& st) const {
-  if (!f.valid || f.mse > tolerance_mse(b.sums)) {
+void PlaneExtractor::classify_fitted_block(const PlaneFit& f, const PlaneSums& sums, Node& nd,
+                                           PlaneExtractorStats& st) const {
+  if (!f.valid || f.mse > tolerance_mse(sums)) {
     ++st.blocks_nonplanar;
     return;
   }
-  b.normal = f.normal;
-  b.mse = f.mse;
-  b.ok = true;
+  nd.normal = f.normal;
+  nd.mse = f.mse;
+  nd.alive = true;
 }
 
 void PlaneExtractor::fit_blocks(const cv::Mat& depth, PlaneExtractorStats& st) {
@@ -114,16 +116,23 @@ void PlaneExtractor::fit_blocks(const cv::Mat& depth, PlaneExtractorStats& st) {
                            static_cast<float>(opt_.depth_sigma_const), static_cast<float>(opt_.depth_sigma_quad)};
   sweep_.run(depth, rays_, p, block_sums_);
   // The blocks that pass the cheap tests are fitted together (fit_planes(): the same fits, faster).
+  // A planar block's fit goes straight into its graph node (cluster() fills in the rest); the
+  // sums stay in block_sums_ (no second copy of them, 0.3 MB at 10 px blocks on 640x480).
   fit_queue_.clear();
   fit_block_.clear();
-  for (std::size_t i = 0; i < blocks_.size(); ++i)
-    if (screen_block(block_sums_[i], blocks_[i], st)) {
-      fit_queue_.push_back(&blocks_[i].sums);
+  for (std::size_t i = 0; i < block_sums_.size(); ++i) {
+    nodes_[i].alive = false;
+    if (screen_block(block_sums_[i], st)) {
+      fit_queue_.push_back(&block_sums_[i].sums);
       fit_block_.push_back(static_cast<int>(i));
     }
+  }
   fit_out_.resize(fit_queue_.size());
   fit_planes(fit_queue_.data(), fit_queue_.size(), fit_out_.data());
-  for (std::size_t k = 0; k < fit_out_.size(); ++k) classify_fitted_block(fit_out_[k], blocks_[fit_block_[k]], st);
+  for (std::size_t k = 0; k < fit_out_.size(); ++k) {
+    const int i = fit_block_[k];
+    classify_fitted_block(fit_out_[k], block_sums_[i].sums, nodes_[i], st);
+  }
 }
 
 std::vector<int> PlaneExtractor::cluster(PlaneExtractorStats& st) {
@@ -134,12 +143,9 @@ std::vector<int> PlaneExtractor::cluster(PlaneExtractorStats& st) {
   for (int i = 0; i < nb; ++i) {
     Node& nd = nodes_[i];
     nd.nbrs.clear();
-    nd.alive = blocks_[i].ok;
     block_next_[i] = -1;
-    if (!nd.alive) continue;
-    nd.sums = blocks_[i].sums;
-    nd.normal = blocks_[i].normal;
-    nd.mse = blocks_[i].mse;
+    if (!nd.alive) continue;  // set with the block's fit (fit_blocks())
+    nd.sums = block_sums_[i].sums;
     nd.version = 0;
     nd.head = nd.tail = i;
   }
@@ -391,7 +397,7 @@ Eigen::Matrix4d plane_covariance(const PlaneSums& s, const Eigen::Vector3d& n, d
   return 0.5 * (cov + cov.transpose());
 }
 
-std::optional<PlaneObservation> PlaneExtractor::make_observation(const PlaneSums& s, int root) const {
+std::optional<PlaneObservation> PlaneExtractor::make_observation(const PlaneSums& s) const {
   const PlaneFit fit = fit_plane(s);  // Sec. III-E: least squares on all member points
   if (!fit.valid || fit.d <= 0.0 || !large_enough(s, fit.normal)) return std::nullopt;
   PlaneObservation o;
@@ -414,8 +420,6 @@ std::optional<PlaneObservation> PlaneExtractor::make_observation(const PlaneSums
   j.leftCols<3>() = o.d * Eigen::Matrix3d::Identity();
   j.col(3) = o.n;
   o.cov_Pi = j * o.cov_nd * j.transpose();
-  for (int b = nodes_[root].head; b >= 0; b = block_next_[b]) o.blocks.push_back(b);
-  std::sort(o.blocks.begin(), o.blocks.end());
   o.axis_u = orthogonal_unit(o.n);
   o.axis_v = o.n.cross(o.axis_u);
   return o;
@@ -525,11 +529,15 @@ std::vector<PlaneObservation> PlaneExtractor::extract(const cv::Mat& depth, Plan
   t = Clock::now();
   std::vector<int> index(clusters.size(), -1);  // cluster -> plane returned, −1 = dropped
   for (std::size_t k = 0; k < clusters.size(); ++k) {
-    std::optional<PlaneObservation> o = make_observation(sums[k], clusters[k]);
+    std::optional<PlaneObservation> o = make_observation(sums[k]);
     if (!o) continue;
     index[k] = static_cast<int>(planes.size());
     planes.push_back(std::move(*o));
   }
+  // Each plane's blocks, ascending: the blocks labelled with its cluster, in one pass over the
+  // grid (instead of sorting each cluster's list).
+  for (int b = 0; b < bw_ * bh_; ++b)
+    if (const int k = block_label_[b]; k >= 0 && index[k] >= 0) planes[index[k]].blocks.push_back(b);
   fill_hulls(index, planes);
   st.planes = static_cast<int>(planes.size());
   st.ms_fit = ms_since(t);

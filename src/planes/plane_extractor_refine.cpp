@@ -207,7 +207,7 @@ std::vector<PlaneSums> PlaneExtractor::refine_and_sum(const cv::Mat& depth, cons
   for (int b = 0; b < bw_ * bh_; ++b) {
     const int k = block_label_[b];
     if (!block_redo_[b]) {
-      if (k >= 0) sums[k] += blocks_[b].sums;  // interior block: all its pixels stay
+      if (k >= 0) sums[k] += block_sums_[b].sums;  // interior block: all its pixels stay
       continue;
     }
     block_candidates(b, cand);

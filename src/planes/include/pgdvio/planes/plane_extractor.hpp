@@ -128,14 +128,8 @@ class PlaneExtractor {
 
   const PlaneExtractorOptions& options() const { return opt_; }
 
-  /// Fit of one block of the grid.
-  struct Block {
-    PlaneSums sums;
-    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-    double mse = 0.0;  ///< m²
-    bool ok = false;   ///< planar block: a node of the AHC graph
-  };
-  /// A node of the AHC graph: a set of blocks, its sums and fit, and its neighbour nodes.
+  /// A node of the AHC graph: a set of blocks, its sums and fit, and its neighbour nodes. Node i
+  /// starts as block i (alive when the block is planar).
   struct Node {
     PlaneSums sums;
     Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
@@ -148,8 +142,8 @@ class PlaneExtractor {
 
  private:
   void fit_blocks(const cv::Mat& depth, PlaneExtractorStats& st);
-  bool screen_block(const BlockSums& bs, Block& b, PlaneExtractorStats& st) const;
-  void classify_fitted_block(const PlaneFit& f, Block& b, PlaneExtractorStats& st) const;
+  bool screen_block(const BlockSums& bs, PlaneExtractorStats& st) const;
+  void classify_fitted_block(const PlaneFit& f, const PlaneSums& sums, Node& nd, PlaneExtractorStats& st) const;
   std::vector<int> cluster(PlaneExtractorStats& st);
   int absorb_neighbours(int vi, double cos_max);
   int best_merge(int vi, double cos_max, PlaneSums* sums, PlaneFit* fit) const;
@@ -165,7 +159,7 @@ class PlaneExtractor {
                       std::vector<PlaneSums>& sums);
   void fill_hulls(const std::vector<int>& index, std::vector<PlaneObservation>& planes);
   void write_labels(const cv::Mat& depth, const std::vector<int>& index, cv::Mat& out) const;
-  std::optional<PlaneObservation> make_observation(const PlaneSums& s, int cluster_root) const;
+  std::optional<PlaneObservation> make_observation(const PlaneSums& s) const;  ///< its blocks: extract()
   bool large_enough(const PlaneSums& s, const Eigen::Vector3d& n) const;
   double footprint_area(const PlaneSums& s, double d) const;
   double tolerance_mse(const PlaneSums& s) const;
@@ -175,8 +169,7 @@ class PlaneExtractor {
   int bw_ = 0, bh_ = 0;                 ///< block grid size
   RayTable rays_;                       ///< undistorted normalized ray per pixel
   BlockSweep sweep_;                    ///< the block sums pass and its scratch
-  std::vector<BlockSums> block_sums_;   ///< its output
-  std::vector<Block> blocks_;
+  std::vector<BlockSums> block_sums_;   ///< its output: each block's sums
   std::vector<const PlaneSums*> fit_queue_;  ///< blocks to fit (fit_blocks())
   std::vector<int> fit_block_;               ///< ... their index
   std::vector<PlaneFit> fit_out_;            ///< ... and their fits
