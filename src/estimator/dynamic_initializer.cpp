@@ -126,6 +126,8 @@ InitAttempt try_dynamic_init(const std::deque<FrameObservations>& frames,
   // Gyroscope bias: gyro-integrated minus visual rotation over each interval.
   Vec3 bias_sum = Vec3::Zero();
   double dt_sum = 0.0;
+  std::vector<Vec3> bias_k;  // each interval's own estimate, rad/s
+  std::vector<double> dt_k;
   for (int k = 1; k < n; ++k) {
     ImuState x;
     x.t = t[k - 1];
@@ -135,10 +137,24 @@ InitAttempt try_dynamic_init(const std::deque<FrameObservations>& frames,
       return out;
     }
     const Mat3 dR_vis = (*poses)[k - 1].R.transpose() * (*poses)[k].R;
-    bias_sum += log_so3(r->R_ItoG()) - log_so3(dR_vis);
-    dt_sum += ns_to_seconds(t[k] - t[k - 1]);
+    const Vec3 d = log_so3(r->R_ItoG()) - log_so3(dR_vis);
+    const double dt = ns_to_seconds(t[k] - t[k - 1]);
+    bias_sum += d;
+    dt_sum += dt;
+    bias_k.push_back(d / dt);
+    dt_k.push_back(dt);
   }
-  const Vec3 bg = bias_sum / dt_sum;
+  const Vec3 bg_mean = bias_sum / dt_sum;
+  // The mean's standard error per axis, from the intervals' scatter about it (time-weighted).
+  Vec3 scatter = Vec3::Zero();
+  for (size_t k = 0; k < bias_k.size(); ++k) scatter += dt_k[k] * (bias_k[k] - bg_mean).cwiseAbs2();
+  const Vec3 se2 = scatter / dt_sum / std::max(1.0, static_cast<double>(bias_k.size()) - 1.0);
+  // Fused with the zero-mean prior N(0, sigma_gyro_bias²): on exact images se ≪ the prior and the
+  // mean stands; on a fast hand-held start (TUM fr1/rpy: se ≈ 0.024 rad/s against a true bias of
+  // ~0.002) it is pulled toward zero. See DynamicInitOptions::sigma_gyro_bias for the covariance.
+  const double sp2 = opt.sigma_gyro_bias * opt.sigma_gyro_bias;
+  Vec3 bg;
+  for (int a = 0; a < 3; ++a) bg[a] = bg_mean[a] * sp2 / (sp2 + se2[a]);
   // Linear system in [v_0, g] (header comment), one 3-row block per interval.
   Eigen::MatrixXd A(3 * (n - 1), 6);
   Eigen::VectorXd b(3 * (n - 1));
@@ -175,6 +191,7 @@ InitAttempt try_dynamic_init(const std::deque<FrameObservations>& frames,
   init.x.p_IinG = R_WtoG * (poses->back().p - poses->front().p);
   init.x.v_IinG = R_WtoG * v_last;
   init.x.bg = bg;
+  init.bg_standard_error = se2.cwiseSqrt();
   Vec15 sig;
   sig << opt.sigma_tilt, opt.sigma_tilt, sopt.sigma_yaw, Vec3::Constant(sopt.sigma_position),
       Vec3::Constant(opt.sigma_velocity), Vec3::Constant(opt.sigma_gyro_bias),

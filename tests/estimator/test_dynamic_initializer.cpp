@@ -3,6 +3,7 @@
 // gyroscope bias; it says why when it cannot start.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "feature_sim.hpp"
@@ -59,6 +60,45 @@ TEST(DynamicInitializer, RecoversGravityVelocityAndGyroBias) {
   // prior std (DynamicInitOptions::sigma_gyro_bias = 0.01) the filter starts with.
   EXPECT_LT((a.init->x.bg - truth.bg).norm(), 4e-3);
   EXPECT_EQ(a.init->x.t, frames.back().t + sim.calib.time_offset);
+}
+
+// The window's bias is fused with the zero-mean prior by its standard error: on good depth the
+// mean stands; on noisy depth, where the intervals scatter by more than the prior's std, the
+// fused estimate is closer to the truth than the mean it came from.
+TEST(DynamicInitializer, FusesANoisyGyroBiasWithThePrior) {
+  const testing::FeatureSim sim(3);
+  const std::deque<ImuSample> imu(sim.imu.begin(), sim.imu.end());
+  const DynamicInitOptions opt = ten_frames();
+  const double sp2 = opt.sigma_gyro_bias * opt.sigma_gyro_bias;
+  auto mean_of = [&](const ImuInit& in) {  // undo the fusion: the window's plain mean
+    Vec3 m;
+    for (int a = 0; a < 3; ++a) m[a] = in.x.bg[a] * (sp2 + std::pow(in.bg_standard_error[a], 2)) / sp2;
+    return m;
+  };
+  const InitAttempt good =
+      try_dynamic_init(frames_from(sim, 2.0, 10, 0.002, 5), imu, sim.calib, StaticInitOptions{}, opt);
+  ASSERT_TRUE(good.init.has_value()) << good.reason;
+  EXPECT_LT(good.init->bg_standard_error.maxCoeff(), 0.5 * opt.sigma_gyro_bias);
+  const Vec3 good_mean = mean_of(*good.init);
+  for (int a = 0; a < 3; ++a) EXPECT_GE(std::abs(good.init->x.bg[a]), 0.8 * std::abs(good_mean[a])) << a;
+  double err_fused = 0.0, err_mean = 0.0, se_max = 0.0;
+  int n = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const auto frames = frames_from(sim, 2.0, 10, 0.01, seed);  // 1 % depth
+    const InitAttempt a = try_dynamic_init(frames, imu, sim.calib, StaticInitOptions{}, opt);
+    if (!a.init) continue;  // a few windows fail the gravity check at this noise
+    const Vec3 truth = sim.truth(frames.back().t).bg;
+    err_fused += (a.init->x.bg - truth).squaredNorm();
+    err_mean += (mean_of(*a.init) - truth).squaredNorm();
+    se_max = std::max(se_max, a.init->bg_standard_error.maxCoeff());
+    ++n;
+  }
+  ASSERT_GE(n, 8);
+  std::printf("1 %% depth, %d windows: bias RMS error fused %.4f rad/s, mean %.4f; largest standard error %.4f\n",
+              n, std::sqrt(err_fused / n), std::sqrt(err_mean / n), se_max);
+  EXPECT_GT(se_max, opt.sigma_gyro_bias) << "the noisy windows should scatter beyond the prior";
+  EXPECT_LT(std::sqrt(err_fused / n), 0.7 * std::sqrt(err_mean / n))
+      << "fused " << std::sqrt(err_fused / n) << " rad/s against the mean's " << std::sqrt(err_mean / n);
 }
 
 TEST(DynamicInitializer, SaysWhyItCannotStart) {

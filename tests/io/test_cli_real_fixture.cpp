@@ -80,7 +80,8 @@ TEST_F(RealFixture, PointsAndPlanesOnTumFr1Rpy) {
   EXPECT_LE(ate_points, 0.02);          // target: 0.02 m, half of standing still
   EXPECT_LE(ate_points, 0.5 * still);
   EXPECT_LE(ate_planes, ate_points);    // target: planes no worse than points
-  // The 1 deg target is not met (1.59 deg measured, README); this bound holds what is reached.
+  // The camera's pose carries the real 1.5 deg camera-to-mocap rotation (1.52 deg measured); the
+  // 1 deg target is asserted on the IMU's pose, which the ground truth describes (next test).
   EXPECT_LE(rot_points, 2.0);
   EXPECT_EQ(sp["poses"].get<long>(), sp["frames_processed"].get<long>());
   // The moving start collects 20 frames: said once, not once per frame.
@@ -107,9 +108,8 @@ TEST_F(RealFixture, ImuPoseOnTheImuClock) {
   EXPECT_EQ(si["output_frame"], "imu");
   EXPECT_EQ(si["output_clock"], "imu");
   EXPECT_LE(imu["rmse"].get<double>(), cam["rmse"].get<double>());
-  EXPECT_LT(rot_imu, rot_cam - 0.3);  // 1.03 against 1.59 deg measured
-  // The 1 deg target is not met here either (1.03 deg measured, README); this holds what is reached.
-  EXPECT_LE(rot_imu, 1.1);
+  EXPECT_LT(rot_imu, rot_cam - 0.3);  // 0.94 against 1.52 deg measured
+  EXPECT_LE(rot_imu, 1.0);            // target: 1 deg after aligning the orientations
   // The stamps: the frame's, moved by the time offset the filter held; the last by the final one.
   const auto stamps = [](const std::string& file) {
     std::vector<double> t;

@@ -35,7 +35,13 @@ struct DynamicInitOptions {
   double max_gravity_error = 0.3;    ///< allowed | |g| − gravity |, m/s²
   double sigma_tilt = 0.05;          ///< prior std of roll/pitch, rad
   double sigma_velocity = 0.1;       ///< prior std of the velocity, m/s
-  double sigma_gyro_bias = 0.01;     ///< prior std of the gyroscope bias, rad/s
+  /// Prior std of the gyroscope bias, rad/s. The window's bias estimate is fused with N(0, σ²) by
+  /// its standard error, but the filter starts with σ itself, not the smaller fused std: the
+  /// intervals' errors are correlated (chained alignments, rolling shutter), so their scatter
+  /// understates the error. On the real fixture (IMU seeds 5-7, IMU pose and clock) the fusion
+  /// took the rotation error from 1.03 / 1.11 / 1.02 deg to 0.94 / 1.09 / 0.98; starting with the
+  /// fused std as well gave 0.93 / 1.07 / 0.97 but left planes behind points (0.0156 against 0.0154 m).
+  double sigma_gyro_bias = 0.01;
 
   template <class V>
   void visit(V& v) {

@@ -42,6 +42,9 @@ struct StaticInitOptions {
 struct ImuInit {
   ImuState x;
   Mat15 P = Mat15::Zero();
+  /// The moving start's gyroscope-bias standard error per axis, from its intervals' scatter, rad/s
+  /// (zero for the static start, whose bias is the mean of the still gyroscope).
+  Vec3 bg_standard_error = Vec3::Zero();
 };
 
 /// Result of one attempt: a state, or why not yet (a one-line, human-readable reason).
