@@ -98,6 +98,8 @@ struct FrameBuffers {
   std::unique_ptr<float[]> ze;                // zd, negated where it lies on a depth edge
   std::unique_ptr<float[]> u, v;              // surface coordinates (written for cylinder pixels only)
   std::unique_ptr<float[]> cosi;              // |cos| of the incidence angle (every pixel, by shading)
+  std::unique_ptr<float[]> ju_x, ju_y, jv_x, jv_y;  // area sampling: d(u, v)/d(pixel x, y) (cylinder pixels only)
+  std::unique_ptr<float[]> acc_b, acc_g, acc_r;     // area sampling: albedo sums of one run
   std::unique_ptr<std::uint8_t[]> cb, cg, cr; // colour planes
   std::vector<RectView> views;                // per rectangle
   std::vector<std::pair<int, Hit>> mirrored;  // pixels that show a reflection, in pixel order
@@ -105,6 +107,9 @@ struct FrameBuffers {
   explicit FrameBuffers(int count)
       : n(count), z(count, kInf), id(count, -1), zd(uninitialized<float>(count)), ze(uninitialized<float>(count)),
         u(uninitialized<float>(count)), v(uninitialized<float>(count)), cosi(uninitialized<float>(count)),
+        ju_x(uninitialized<float>(count)), ju_y(uninitialized<float>(count)), jv_x(uninitialized<float>(count)),
+        jv_y(uninitialized<float>(count)), acc_b(uninitialized<float>(count)), acc_g(uninitialized<float>(count)),
+        acc_r(uninitialized<float>(count)),
         cb(uninitialized<std::uint8_t>(count)), cg(uninitialized<std::uint8_t>(count)),
         cr(uninitialized<std::uint8_t>(count)) {}
   /// The state of a new frame: nothing in view. The other buffers are written before they are read.
@@ -170,6 +175,23 @@ void surface_run(Shading s, RectView r, Albedo albedo, int n, int i0, const floa
                  std::uint8_t* __restrict cb, std::uint8_t* __restrict cg, std::uint8_t* __restrict cr,
                  const float* __restrict gauss);
 
+/// Area sampling (CameraOptions::area_samples): the sub-pixel offsets of the samples and the
+/// per-pixel derivatives of the ray (normalized coordinates) along the image's x and y.
+struct AreaSampling {
+  const float *a, *b;  // offsets from the pixel centre, pixels, in [−0.5, 0.5)
+  int n;               // samples per pixel
+  float inv_k;         // 1 / √n: a sample's share of the pixel's side
+  const float *rxx, *rxy, *ryx, *ryy;  // d ray_x / d x, d ray_x / d y, d ray_y / d x, d ray_y / d y
+};
+template <bool kRect, class Albedo>
+void area_run(Shading s, AreaSampling m, RectView r, Albedo albedo, int n, int i0, const float* __restrict rx,
+              const float* __restrict ry, const float* __restrict rn, const float* __restrict z,
+              const float* __restrict bu, const float* __restrict bv, const float* __restrict jux,
+              const float* __restrict juy, const float* __restrict jvx, const float* __restrict jvy,
+              float* __restrict cosi, float* __restrict ab, float* __restrict ag, float* __restrict ar,
+              std::uint8_t* __restrict cb, std::uint8_t* __restrict cg, std::uint8_t* __restrict cr,
+              const float* __restrict gauss);
+
 /// The constants of shading one frame and the loops over runs of pixels.
 struct Shading {
   float gain_b, gain_g, gain_r, ambient, spacing, inv_spacing, ceiling, inv_f, sigma;
@@ -207,6 +229,20 @@ struct Shading {
   void surface(FrameBuffers& b, int i0, int i1, const RectView& r, Albedo albedo) const {
     surface_run<kRect>(*this, r, albedo, i1 - i0, i0, rx + i0, ry + i0, rn + i0, b.z.data() + i0, b.u.get() + i0,
                        b.v.get() + i0, b.cosi.get() + i0, b.cb.get() + i0, b.cg.get() + i0, b.cr.get() + i0, gauss);
+  }
+
+  /// The same run with each pixel's albedo the mean of m.n samples spread over the pixel's area.
+  template <bool kRect, class Albedo>
+  void surface_area(FrameBuffers& b, const AreaSampling& m, int i0, int i1, const RectView& r, Albedo albedo) const {
+    AreaSampling at = m;
+    at.rxx += i0;
+    at.rxy += i0;
+    at.ryx += i0;
+    at.ryy += i0;
+    area_run<kRect>(*this, at, r, albedo, i1 - i0, i0, rx + i0, ry + i0, rn + i0, b.z.data() + i0, b.u.get() + i0,
+                    b.v.get() + i0, b.ju_x.get() + i0, b.ju_y.get() + i0, b.jv_x.get() + i0, b.jv_y.get() + i0,
+                    b.cosi.get() + i0, b.acc_b.get(), b.acc_g.get(), b.acc_r.get(), b.cb.get() + i0, b.cg.get() + i0,
+                    b.cr.get() + i0, gauss);
   }
 
   /// A mirror rectangle's pixels, one by one: those with a reflection show the reflected surface.
@@ -274,6 +310,68 @@ template <bool kRect, class Albedo>
     }
     const float footprint = pz * rn[x] * s.inv_f / vmax(c, 0.25f);
     const Shading::Bgr o = s.lit(i0 + x, albedo(u, v, footprint), s.ox + pz * (s.r00 * px + s.r01 * py + s.r02),
+                                 s.oy + pz * (s.r10 * px + s.r11 * py + s.r12),
+                                 s.oz + pz * (s.r20 * px + s.r21 * py + s.r22), gauss);
+    cb[x] = o.b;
+    cg[x] = o.g;
+    cr[x] = o.r;
+  }
+}
+
+// Area sampling: a pixel's colour is the mean albedo over its footprint on the surface, lit
+// once at its centre (the light varies over metres, the texture over millimetres). Rectangles
+// cast each sample's ray (the centre's ray moved by the sample's offset along the ray's
+// derivatives) onto their plane, which is exact for any pose and lens; cylinders move (u, v)
+// along their tangent plane by the Jacobian that rasterization wrote. The samples loop outside
+// the pixels, so the pixel loop vectorizes as the point-sampled one does.
+template <bool kRect, class Albedo>
+[[PGDVIO_PIXEL_LOOP]] void area_run(Shading s, AreaSampling m, RectView r, Albedo albedo, int n, int i0,
+                                const float* __restrict rx, const float* __restrict ry, const float* __restrict rn,
+                                const float* __restrict z, const float* __restrict bu, const float* __restrict bv,
+                                const float* __restrict jux, const float* __restrict juy,
+                                const float* __restrict jvx, const float* __restrict jvy, float* __restrict cosi,
+                                float* __restrict ab, float* __restrict ag, float* __restrict ar,
+                                std::uint8_t* __restrict cb, std::uint8_t* __restrict cg,
+                                std::uint8_t* __restrict cr, const float* __restrict gauss) {
+  const float* __restrict rxx = m.rxx;
+  const float* __restrict rxy = m.rxy;
+  const float* __restrict ryx = m.ryx;
+  const float* __restrict ryy = m.ryy;
+  for (int x = 0; x < n; ++x) {
+    if constexpr (kRect) cosi[x] = std::abs(r.nx * rx[x] + r.ny * ry[x] + r.nz) / rn[x];
+    ab[x] = 0.0f;
+    ag[x] = 0.0f;
+    ar[x] = 0.0f;
+  }
+  for (int k = 0; k < m.n; ++k) {
+    const float a = m.a[k], b = m.b[k];
+    for (int x = 0; x < n; ++x) {
+      const float pz = z[x];
+      float u, v;
+      if constexpr (kRect) {
+        const float qx0 = rx[x] + a * rxx[x] + b * rxy[x], qy0 = ry[x] + a * ryx[x] + b * ryy[x];
+        const float zq0 = r.d / (r.nx * qx0 + r.ny * qy0 + r.nz);
+        // A sample ray that misses the plane (beyond its horizon) takes the centre's.
+        const bool ok = (zq0 > kNear) & (zq0 < 1e6f);
+        const float qx = ok ? qx0 : rx[x], qy = ok ? qy0 : ry[x], zq = ok ? zq0 : pz;
+        u = zq * (r.ux * qx + r.uy * qy + r.uz) - r.cu;
+        v = zq * (r.vx * qx + r.vy * qy + r.vz) - r.cv;
+      } else {
+        u = bu[x] + a * jux[x] + b * juy[x];
+        v = bv[x] + a * jvx[x] + b * jvy[x];
+      }
+      const float footprint = pz * rn[x] * s.inv_f / vmax(cosi[x], 0.25f) * m.inv_k;
+      const detail::Rgb c = albedo(u, v, footprint);
+      ab[x] += c.b;
+      ag[x] += c.g;
+      ar[x] += c.r;
+    }
+  }
+  const float inv_n = 1.0f / static_cast<float>(m.n);
+  for (int x = 0; x < n; ++x) {
+    const float px = rx[x], py = ry[x], pz = z[x];
+    const detail::Rgb mean{ab[x] * inv_n, ag[x] * inv_n, ar[x] * inv_n};
+    const Shading::Bgr o = s.lit(i0 + x, mean, s.ox + pz * (s.r00 * px + s.r01 * py + s.r02),
                                  s.oy + pz * (s.r10 * px + s.r11 * py + s.r12),
                                  s.oz + pz * (s.r20 * px + s.r21 * py + s.r22), gauss);
     cb[x] = o.b;
@@ -409,6 +507,35 @@ Renderer::Renderer(const SceneGeometry& geometry, const CameraModel& camera, con
                        std::is_sorted(col_lo_.begin(), col_lo_.end()) && std::is_sorted(col_hi_.begin(), col_hi_.end());
   }
   for (const Rect& r : geo_.rects()) has_mirror_ = has_mirror_ || r.mirror;
+  if (opt_.camera.area_samples > 1) {
+    // k x k strata, one sample in each, placed so that the n samples also have n distinct
+    // columns and n distinct rows (an n-rooks pattern): an edge along x or y is resolved in
+    // steps of 1/n of a pixel, not 1/k.
+    const int k = static_cast<int>(std::lround(std::sqrt(static_cast<double>(opt_.camera.area_samples))));
+    PGDVIO_ASSERT(k * k == opt_.camera.area_samples);
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < k; ++j) {
+        area_a_.push_back(static_cast<float>((i * k + j + 0.5) / (k * k) - 0.5));
+        area_b_.push_back(static_cast<float>((j * k + i + 0.5) / (k * k) - 0.5));
+      }
+    // The ray's derivatives by central differences of the neighbours' rays (one-sided at the
+    // border): exact for a pinhole, second order for a lens.
+    ray_xx_.resize(n);
+    ray_xy_.resize(n);
+    ray_yx_.resize(n);
+    ray_yy_.resize(n);
+    const int w = cam_.width, h = cam_.height;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const int i = y * w + x;
+        const int xl = std::max(x - 1, 0), xr = std::min(x + 1, w - 1), yu = std::max(y - 1, 0), yd = std::min(y + 1, h - 1);
+        const float sx = 1.0f / static_cast<float>(std::max(xr - xl, 1)), sy = 1.0f / static_cast<float>(std::max(yd - yu, 1));
+        ray_xx_[i] = (ray_x_[y * w + xr] - ray_x_[y * w + xl]) * sx;
+        ray_yx_[i] = (ray_y_[y * w + xr] - ray_y_[y * w + xl]) * sx;
+        ray_xy_[i] = (ray_x_[yd * w + x] - ray_x_[yu * w + x]) * sy;
+        ray_yy_[i] = (ray_y_[yd * w + x] - ray_y_[yu * w + x]) * sy;
+      }
+  }
   // The table is standardized to mean 0 and variance 1 exactly, so the noise it gives has
   // the modelled σ however few entries it has.
   std::mt19937_64 rng(stream_seed(seed_, "render-table"));
@@ -532,6 +659,21 @@ void Renderer::raster_cylinders(const Mat3& R_CtoG, const Vec3& o, int y0, int y
         b.v[i] = static_cast<float>(h.v);
         b.id[i] = base + static_cast<int>(k);
         b.cosi[i] = static_cast<float>(std::abs(h.n.dot(dir)) / dir.norm());
+        if (!area_a_.empty()) {
+          // (u, v) along the tangent plane at the hit for a ray moved by one pixel along x or y:
+          // dX = t (dd − dir (n·dd)/(n·dir)), dd the ray's derivative.
+          const bool cap = std::abs(h.n.z()) > 0.5;
+          const Vec3 eu = cap ? Vec3::UnitX() : Vec3(-h.n.y(), h.n.x(), 0.0), ev = cap ? Vec3::UnitY() : Vec3::UnitZ();
+          auto step = [&](double drx, double dry) {
+            const Vec3 dd = R_CtoG * Vec3(drx, dry, 0.0);
+            return Vec3(h.t * (dd - dir * (h.n.dot(dd) / h.n.dot(dir))));
+          };
+          const Vec3 dx = step(ray_xx_[i], ray_yx_[i]), dy = step(ray_xy_[i], ray_yy_[i]);
+          b.ju_x[i] = static_cast<float>(eu.dot(dx));
+          b.ju_y[i] = static_cast<float>(eu.dot(dy));
+          b.jv_x[i] = static_cast<float>(ev.dot(dx));
+          b.jv_y[i] = static_cast<float>(ev.dot(dy));
+        }
       }
   }
 }
@@ -655,6 +797,10 @@ void Renderer::shade(const Mat3& R_CtoG, const Vec3& o, std::size_t k, int y0, i
                   gauss_.data()};
   const auto& rects = geo_.rects();
   const int w = cam_.width, nr = static_cast<int>(rects.size());
+  const bool area = !area_a_.empty();
+  const AreaSampling m{area_a_.data(), area_b_.data(), static_cast<int>(area_a_.size()),
+                       area ? 1.0f / std::sqrt(static_cast<float>(area_a_.size())) : 1.0f,
+                       ray_xx_.data(), ray_xy_.data(), ray_yx_.data(), ray_yy_.data()};
   for (int y = y0; y < y1; ++y)
     for (int x0 = 0; x0 < w;) {
       // One run = consecutive pixels of the row showing the same primitive.
@@ -668,10 +814,16 @@ void Renderer::shade(const Mat3& R_CtoG, const Vec3& o, std::size_t k, int y0, i
       } else if (id < nr && rects[id].mirror) {
         s.mirror(b, i0, i1, rects[id], b.views[id], b.next_mirror);
       } else if (id < nr) {
-        with_albedo(rects[id].texture, rects[id].seed, [&](auto a) { s.surface<true>(b, i0, i1, b.views[id], a); });
+        with_albedo(rects[id].texture, rects[id].seed, [&](auto a) {
+          if (area) s.surface_area<true>(b, m, i0, i1, b.views[id], a);
+          else s.surface<true>(b, i0, i1, b.views[id], a);
+        });
       } else {
         const Cyl& cyl = geo_.cylinders()[id - nr];
-        with_albedo(cyl.texture, cyl.seed, [&](auto a) { s.surface<false>(b, i0, i1, b.views.front(), a); });
+        with_albedo(cyl.texture, cyl.seed, [&](auto a) {
+          if (area) s.surface_area<false>(b, m, i0, i1, b.views.front(), a);
+          else s.surface<false>(b, i0, i1, b.views.front(), a);
+        });
       }
     }
 }

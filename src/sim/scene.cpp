@@ -356,6 +356,8 @@ void validate_sensor_effects(const Scene& s, const LineOf& line, const std::stri
   if (c.rows_per_band < 1) bad("sensors.camera.rows_per_band", "must be >= 1");
   if (!(c.exposure_time >= 0.0 && c.exposure_time <= period)) bad("sensors.camera.exposure_time", "must be in [0, frame period]");
   if (c.blur_samples < 1 || c.blur_samples > 64) bad("sensors.camera.blur_samples", "must be in [1, 64]");
+  if (const int k = static_cast<int>(std::lround(std::sqrt(std::max(c.area_samples, 0)))); c.area_samples < 1 || c.area_samples > 64 || k * k != c.area_samples)
+    bad("sensors.camera.area_samples", "must be a square in [1, 64] (1, 4, 9, 16, 25, 36, 49, 64)");
   if (!(std::abs(d.time_offset) <= period)) bad("sensors.depth.time_offset", "must be within one frame period");
   if (!(d.readout_time >= 0.0 && d.readout_time <= period)) bad("sensors.depth.readout_time", "must be in [0, frame period]");
   if (d.edge_fattening_px < 0 || d.edge_fattening_px > 32) bad("sensors.depth.edge_fattening_px", "must be in [0, 32]");

@@ -38,6 +38,7 @@ SensorOptions kinect_v1() {
   c.readout_time = 0.030;   // rows read out over ~30 ms of the 33 ms frame (MT9M112 colour sensor)
   c.exposure_time = 0.015;  // indoor auto-exposure
   c.blur_samples = 6;
+  c.area_samples = 4;       // the pixel integrates light over its area (no texture aliasing)
   DepthOptions& d = s.depth;
   d.min_range = 0.5;
   d.max_range = 5.0;
@@ -63,6 +64,7 @@ SensorOptions realsense_d455() {
   s.camera.distortion = true;      // the CID-SIMS radtan coefficients
   s.camera.exposure_time = 0.008;  // indoor auto-exposure
   s.camera.blur_samples = 4;
+  s.camera.area_samples = 4;      // the pixel integrates light over its area
   DepthOptions& d = s.depth;
   d.min_range = 0.4;
   d.max_range = 6.0;

@@ -12,7 +12,8 @@
 // (se3, camera positions, as test_faults). OPTIONs change one estimator default each:
 // reference_align, no_fej, no_slam, gate_0.99, fixed_calibration, max_reprojection_2.5,
 // no_depth_rows, slam_drift_0.5, planes (estimator.mode), or KEY=VALUE for any bool, int or
-// double estimator option by its dotted path (e.g. tracker.klt_window=21, tracker.reference_align=true).
+// double estimator option by its dotted path (e.g. tracker.klt_window=21, tracker.reference_align=true);
+// area_samples=N renders both walls with N texture samples per pixel (sensors.camera.area_samples).
 //
 // tracks: the same tracker the estimator runs (its options as given; the true motion for its
 // rolling-shutter and depth-time compensation, which are off or unused on these images). Each track's first pixel is cast into the scene from the true camera;
@@ -206,12 +207,20 @@ int main(int argc, char** argv) {
   o.duration = 20.0;
   o.width = 320;
   o.height = 240;
-  const sim::Simulation simulation(testing::wall_room(wall), o);
+  sim::Scene scene = testing::wall_room(wall);
   EstimatorOptions options;
-  for (int i = 4; i < argc; ++i)
+  for (int i = 4; i < argc; ++i) {
+    // The renderer's texture filtering (docs/simulator.md), for both walls alike.
+    const std::string arg = argv[i], area = "area_samples=";
+    if (arg.rfind(area, 0) == 0) {
+      scene.sensors.camera.area_samples = std::stoi(arg.substr(area.size()));
+      continue;
+    }
     if (!set_option(options, argv[i])) {
       std::fprintf(stderr, "unknown option '%s'\n", argv[i]);
       return 2;
     }
+  }
+  const sim::Simulation simulation(scene, o);
   return mode == "state" ? run_state(simulation, options) : run_tracks(simulation, options);
 }

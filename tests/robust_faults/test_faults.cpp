@@ -87,20 +87,24 @@ TEST(Faults, MovingPersonSizedBox) {
 }
 
 // NOT YET SURVIVED within 2x: the filter keeps running through the 2.6 s without features, but
-// ends at a median ATE of 0.057 m against 0.0135 m clean (4.2x; docs/robustness.md). The filter
-// itself bridges the blank consistently on exact tracks (test_plain_wall_filter.cpp); on rendered
-// images the tracks drift off their surface points while the wall closes in and as the turn
-// ends, and after 2.6 s of IMU alone the filter's wide covariance takes that drift into the
-// velocity and the accelerometer bias. tracker.reference_align removes the jump on the return
-// but helps the clean run as much (0.031 m against 0.008 m, 3.9x). `planes` mode does not hold it
-// either: one plane fixes only the distance to it and two tilt angles, not the motion along it
-// (0.050 m against 0.013 m clean, 3.9x). Disabled until the estimator bridges it; run it with
+// ends at a median ATE of 0.042 m against 0.0089 m clean (4.8x; docs/robustness.md). Both runs
+// render like a camera that integrates over its pixels (sensors.camera.area_samples 4, as the
+// real-camera presets): point-sampled, the brick wall's sub-pixel mortar aliased and its tracks
+// slid 2-4 px a frame on the return from the wall (0.057 m against 0.0135 m, 4.2x); area-sampled
+// they do not, and the return is consistent. The filter itself bridges the blank consistently on
+// exact tracks (test_plain_wall_filter.cpp). What is left is the approach, where the few floor
+// tracks that stay drift 0.9-1.3 px (4-5 a frame over 3 px) and take the velocity along the drive
+// 0.005-0.018 m/s off before the blank, and the motion along the wall after the return. `planes`
+// mode did not hold it either with point sampling (3.9x; one plane fixes only the distance to it
+// and two tilt angles). Disabled until the estimator bridges it; run it with
 // --gtest_also_run_disabled_tests. What the error is made of: docs/robustness.md and
 // plain_wall_diag.cpp.
 TEST(Faults, DISABLED_FacingAPlainWall) {
   testing::FaultRunSetup setup;
   setup.duration = 20.0;
-  const auto runs = expect_survives("3 s facing a plain wall", testing::wall_room("noise"), testing::wall_room("plain"), {1, 2, 3}, setup);
+  sim::Scene clean = testing::wall_room("noise"), faulty = testing::wall_room("plain");
+  clean.sensors.camera.area_samples = faulty.sensors.camera.area_samples = 4;
+  const auto runs = expect_survives("3 s facing a plain wall", clean, faulty, {1, 2, 3}, setup);
   // The wall took the features away for at least 2.5 s.
   for (const auto& r : runs) EXPECT_GE(r.health.imu_only_longest_s, 2.5);
 }

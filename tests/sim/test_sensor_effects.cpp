@@ -617,6 +617,116 @@ TEST(ImuAxes, AxisErrorsLeaveTheNoiseStreamUnchanged) {
   }
 }
 
+// ---- area sampling -------------------------------------------------------------------------
+
+/// The room's brick wall (scene y = 0) seen square on from 3.2 m (camera at (2.5, 3.2, 1.3)
+/// facing −y): at fx 193 its 1.2 cm mortar is 0.72 px wide and a brick 13 x 4.5 px.
+CameraPose facing_brick_wall(const Simulation& sim) {
+  CameraPose p;
+  p.R_CtoG << -1, 0, 0, 0, 0, -1, 0, -1, 0;  // camera x = −x, y = −z (down), z = −y
+  p.p_CinG = Eigen::Vector3d(2.5, 3.2, 1.3) - sim.origin_shift();
+  return p;
+}
+
+/// The grey image of rows 60-179, columns 60-269 of a render, as float: only the brick wall,
+/// and within 125 px of the image centre, where a pixel's footprint (1.66 cm at the centre)
+/// stays under the 2.4 cm below which the texture draws the mortar.
+cv::Mat wall_grey(const cv::Mat& color) {
+  cv::Mat grey, f;
+  cv::cvtColor(color(cv::Rect(60, 60, 210, 120)), grey, cv::COLOR_BGR2GRAY);
+  grey.convertTo(f, CV_32F);
+  return f;
+}
+
+/// The wall rendered with the principal point moved by (dx, dy) px: the image moves by (dx, dy).
+cv::Mat shifted_render(const Simulation& sim, const SensorOptions& s, double dx, double dy,
+                       const Eigen::Vector3d& at_in_scene = {2.5, 3.2, 1.3}) {
+  CameraModel cam = sim.true_calibration().camera;
+  cam.cx += dx;
+  cam.cy += dy;
+  const Renderer r(sim.geometry(), cam, s, 3);
+  CameraPose p = facing_brick_wall(sim);
+  p.p_CinG = at_in_scene - sim.origin_shift();
+  return r.render(p.R_CtoG, p.p_CinG, 0).color;
+}
+
+constexpr const char* kQuiet = "{color: {pixel_noise: 0}, depth: {noise: false}}";
+
+TEST(AreaSampling, OffInTheExactPresetOnInTheRealCameraPresets) {
+  EXPECT_EQ(sensor_preset("exact")->camera.area_samples, 1);
+  EXPECT_EQ(parse_scene(testing::room_yaml(), "room.yaml").sensors.camera.area_samples, 1);
+  EXPECT_GT(sensor_preset("kinect_v1")->camera.area_samples, 1);
+  EXPECT_GT(sensor_preset("realsense_d455")->camera.area_samples, 1);
+  EXPECT_THROW(parse_scene(testing::room_yaml("wheeled", "sensors: {camera: {area_samples: 8}}\n"), "a.yaml"), InputError);
+  EXPECT_THROW(parse_scene(testing::room_yaml("wheeled", "sensors: {camera: {area_samples: 81}}\n"), "a.yaml"), InputError);
+  // area_samples 1 is the point-sampled renderer, byte for byte.
+  const Simulation sim = room(kQuiet);
+  SensorOptions one = sim.scene().sensors;
+  one.camera.area_samples = 1;
+  EXPECT_EQ(cv::norm(shifted_render(sim, sim.scene().sensors, 0, 0), shifted_render(sim, one, 0, 0), cv::NORM_INF), 0.0);
+}
+
+// The box filter over the pixel, measured: the mean of 8 x 8 point-sampled renders whose image
+// is moved by sub-pixel offsets spread over the pixel is what a sensor integrating light over
+// its pixels records. Area sampling must match it; point sampling does not (a mortar line 0.72
+// px wide is either drawn at full contrast or missed, so the lines appear, vanish and shift by a
+// pixel as the camera moves).
+TEST(AreaSampling, BrickWallMatchesTheMeanOfSubPixelShiftedRenders) {
+  const Simulation sim = room(kQuiet);
+  const SensorOptions point = sim.scene().sensors;
+  cv::Mat reference = cv::Mat::zeros(120, 210, CV_32F);
+  const int k = 8;
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j)
+      reference += wall_grey(shifted_render(sim, point, (i + 0.5) / k - 0.5, (j + 0.5) / k - 0.5)) / (k * k);
+  const double contrast = cv::norm(wall_grey(shifted_render(sim, point, 0, 0)), reference, cv::NORM_L1) / reference.total();
+  std::printf("point sampled: mean |error| %.2f grey levels against the box filter\n", contrast);
+  EXPECT_GT(contrast, 5.0);
+  double err[3];
+  const int samples[3] = {4, 16, 64};
+  for (int m = 0; m < 3; ++m) {
+    SensorOptions area = point;
+    area.camera.area_samples = samples[m];
+    const cv::Mat a = wall_grey(shifted_render(sim, area, 0, 0));
+    err[m] = cv::norm(a, reference, cv::NORM_L1) / reference.total();
+    double lo, hi;
+    cv::minMaxLoc(cv::abs(a - reference), &lo, &hi);
+    std::printf("area_samples %d: mean |error| %.2f, largest %.1f grey levels\n", samples[m], err[m], hi);
+  }
+  // 4 samples (the presets') take point sampling's error down by more than 2/3 and 16 by more
+  // than 4/5; more samples come closer (the rest is the reference's own 64 samples and its
+  // 8-bit renders).
+  EXPECT_LT(err[0], 0.3 * contrast);
+  EXPECT_LT(err[1], 0.2 * contrast);
+  EXPECT_LT(err[1], err[0]);
+  EXPECT_LT(err[2], err[1]);
+}
+
+// The same on the curved side of the pillar (cylinders sample along their tangent plane), seen
+// from 1.15 m: its 3 cm noise cells are 5 px, so only their edges differ.
+TEST(AreaSampling, CylinderMatchesTheMeanOfSubPixelShiftedRenders) {
+  const Simulation sim = room(kQuiet);
+  const SensorOptions point = sim.scene().sensors;
+  SensorOptions area = point;
+  area.camera.area_samples = 16;
+  const Eigen::Vector3d at(6.5, 4.4, 1.0);
+  auto pillar = [](const cv::Mat& color) {
+    cv::Mat grey, f;
+    cv::cvtColor(color(cv::Rect(135, 40, 50, 160)), grey, cv::COLOR_BGR2GRAY);
+    grey.convertTo(f, CV_32F);
+    return f;
+  };
+  cv::Mat reference = cv::Mat::zeros(160, 50, CV_32F);
+  const int k = 8;
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j)
+      reference += pillar(shifted_render(sim, point, (i + 0.5) / k - 0.5, (j + 0.5) / k - 0.5, at)) / (k * k);
+  const double e_point = cv::norm(pillar(shifted_render(sim, point, 0, 0, at)), reference, cv::NORM_L1) / reference.total();
+  const double e_area = cv::norm(pillar(shifted_render(sim, area, 0, 0, at)), reference, cv::NORM_L1) / reference.total();
+  std::printf("pillar: mean |error| against the box filter %.2f point sampled, %.2f with 16 samples\n", e_point, e_area);
+  EXPECT_LT(e_area, 0.3 * e_point);
+}
+
 // ---- presets end to end --------------------------------------------------------------------
 
 TEST(SensorPresets, KinectFrameRendersWithEveryEffect) {

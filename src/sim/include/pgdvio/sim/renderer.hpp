@@ -75,6 +75,10 @@ class Renderer {
   bool has_mirror_ = false;           ///< any mirror wall (they take a slower per-pixel path)
   std::vector<float> ray_x_, ray_y_;  ///< undistorted normalized coordinates per pixel
   std::vector<float> ray_norm_;       ///< |(x, y, 1)| per pixel
+  /// Area sampling (CameraOptions::area_samples > 1; empty otherwise): the samples' offsets
+  /// from the pixel centre (pixels) and the derivatives of the ray along the image's x and y.
+  std::vector<float> area_a_, area_b_;
+  std::vector<float> ray_xx_, ray_xy_, ray_yx_, ray_yy_;
   std::vector<float> gauss_;          ///< table of standard normal samples (mean 0, variance 1 exactly)
   std::vector<float> ratio_of_cos_;   ///< θ/(π/2 − θ) of the incidence angle, over cos θ in bins
   /// Distorted cameras: range of the normalized ray coordinates over each row (y) and column (x),

@@ -29,6 +29,7 @@ struct CameraOptions {
   int rows_per_band = 8;           ///< rolling shutter: rows that share one pose (1 = a pose per row)
   double exposure_time = 0.0;      ///< motion blur: exposure of each row, s (0 = instantaneous)
   int blur_samples = 6;            ///< motion blur: sub-frames averaged over the exposure
+  int area_samples = 1;            ///< texture samples per pixel over its area (a square k²; 1 = the centre only)
 
   template <class V> void visit(V& v) {
     v("width", width, "image width, pixels (intrinsics scale with it)");
@@ -50,6 +51,7 @@ struct CameraOptions {
     v("rows_per_band", rows_per_band, "rows rendered with one pose under a rolling shutter");
     v("exposure_time", exposure_time, "exposure time of a row (motion blur), s");
     v("blur_samples", blur_samples, "sub-frames averaged over the exposure");
+    v("area_samples", area_samples, "texture samples averaged over each pixel's area (1, 4, 9, ..., 64; 1 = point sampling)");
   }
 
   bool explicit_distortion() const {
