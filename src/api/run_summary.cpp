@@ -88,6 +88,8 @@ nlohmann::json drift_json(const DriftLog& log) {
                           {"pairs", pairs},
                           {"correction", {{"translation_m", d.translation_m}, {"rotation_deg", d.rotation_deg}}}});
   }
+  nlohmann::json correction_gated = nlohmann::json::array();
+  for (const auto& [t, m2] : log.correction_gated) correction_gated.push_back({{"t", ns_to_seconds(t)}, {"mahalanobis2", m2}});
   const DriftCheckCounts& c = log.checks;
   return nlohmann::json{{"detections", detections},
                         {"attempts", c.attempts},
@@ -102,6 +104,7 @@ nlohmann::json drift_json(const DriftLog& log) {
                         {"degenerate_patches", c.degenerate_patches},
                         {"pairs_unusable", log.pairs_unusable},
                         {"update_gated", log.gated},
+                        {"correction_gated", correction_gated},
                         {"curved_planes_left_out", log.curved_planes},
                         {"duplicates_merged", log.duplicates_merged},
                         {"ms", {{"mean", log.ms.mean()}, {"p50", log.ms.quantile(0.5)}, {"p99", log.ms.quantile(0.99)}}}};

@@ -113,6 +113,25 @@ double gate_multiplier(int dof, double confidence) {
 
 }  // namespace
 
+PoseCorrection pose_correction(const Vec3& p_IinG, const Mat3& R_GtoI, const Eigen::Matrix<double, 6, 6>& P_pose,
+                               const RigidMotion& T, const Vec3& a_in) {
+  const Vec3 a = a_in.normalized();
+  PoseCorrection pc;
+  // The yaw of R about a: its rotation vector's component along a (R turns about a alone).
+  pc.c(0) = a.dot(log_so3(T.R));
+  pc.c.tail<3>() = T.R * p_IinG + T.t - p_IinG;
+  Eigen::Matrix<double, 4, 6> J = Eigen::Matrix<double, 4, 6>::Zero();
+  J.block<1, 3>(0, 0) = a.transpose() * R_GtoI.transpose();
+  J.block<3, 3>(1, 3) = Mat3::Identity();
+  pc.C = J * P_pose * J.transpose();
+  return pc;
+}
+
+PoseCorrection pose_correction(const State& state, const RigidMotion& T, const Vec3& a) {
+  const Eigen::Matrix<double, 6, 6> P = state.covariance_of({&state.imu_pose_var()});
+  return pose_correction(state.imu().p_IinG, state.imu().R_GtoI, P, T, a);
+}
+
 DeDriftResult de_drift_update(State& state, const std::vector<DeDriftPair>& pairs_in,
                               const std::vector<long>& moving_planes, const Vec3& up_G,
                               const DeDriftOptions& options) {
@@ -152,13 +171,30 @@ DeDriftResult de_drift_update(State& state, const std::vector<DeDriftPair>& pair
   }
   const Mat3 R_GtoI0 = state.imu().R_GtoI;
   const Vec3 p_IinG0 = state.imu().p_IinG;
-  if (options.prealign) {
+  const bool correction_gate = options.correction_confidence < 1.0;
+  RigidMotion alignment;
+  if (options.prealign || correction_gate) {
     std::vector<Vec3> from, to;
     for (const DeDriftPair& p : pairs) {
       from.push_back(state.plane(p.drifting_id)->Pi_G);
       to.push_back(p.Pi_r);
     }
-    res.alignment = align_planes(from, to, up_G, options.max_align_iterations);
+    alignment = align_planes(from, to, up_G, options.max_align_iterations);
+  }
+  if (correction_gate) {
+    // The correction the pairs ask for against how far the filter's covariance says the pose can
+    // be off in the directions it drifts in (DeDriftOptions::correction_confidence).
+    PGDVIO_ASSERT(options.correction_covariance_scale > 0.0);
+    const PoseCorrection pc = pose_correction(state, alignment, up_G);
+    res.correction_mahalanobis2 = pc.mahalanobis2(options.correction_covariance_scale);
+    res.correction_gate = boost::math::quantile(boost::math::chi_squared(4), options.correction_confidence);
+    if (!(res.correction_mahalanobis2 <= res.correction_gate)) {
+      res.correction_gated = true;
+      return res;
+    }
+  }
+  if (options.prealign) {
+    res.alignment = alignment;
     // The local map moves with the pose: every plane seen with it, the drifting ones included.
     std::vector<long> moving = moving_planes;
     for (const DeDriftPair& p : pairs) moving.push_back(p.drifting_id);

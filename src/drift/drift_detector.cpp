@@ -59,6 +59,7 @@ Matching run_matcher(const MatchProblem& p, const DriftDetectorOptions& o) {
 // A matched pair (local subgraph vertex a → global subgraph vertex ja).
 struct Match {
   int a = 0, ja = 0;
+  int jm = -1;  ///< in the binary check's matches (ja a seen part): the map subgraph vertex
 };
 
 // o as a length, m: √o for an overlap area, o (minus the gap) otherwise; continuous and increasing.
@@ -216,7 +217,7 @@ SeenParts seen_parts(const PatchGraph& A, const PatchGraph& M, const std::vector
   for (const Match& x : matches) {
     PlanePatch part = part_seen(M.patch(x.ja), moved_patch(A.patch(x.a), T.R, T.t));
     if (part.hull.size() < 3) continue;
-    kept.push_back({x.a, parts.add(std::move(part))});
+    kept.push_back({x.a, parts.add(std::move(part)), x.ja});
   }
   return parts;
 }
@@ -235,6 +236,36 @@ std::vector<Match> yaw_agreement(const PatchGraph& A, const SeenParts& S, const 
     if (!(std::abs(std::remainder(y - psi, 2.0 * M_PI)) > o.binary_yaw_deg * kDegToRad)) kept.push_back(x);
   }
   return kept;
+}
+
+// The largest value each check saw among the accepted matches (DriftMargins), computed exactly
+// (none of the binary check's shortcuts): how far inside its thresholds a detection was.
+DriftMargins margins_of(const PatchGraph& A, const CrossRelations& AM, const SeenParts& S,
+                        const std::vector<Match>& kept, double psi, const Vec3& up, const DriftDetectorOptions& o) {
+  constexpr double kRadToDeg = 180.0 / M_PI;
+  DriftMargins g;
+  for (std::size_t x = 0; x < kept.size(); ++x) {
+    const Match& mx = kept[x];
+    g.unary_angle_deg = std::max(g.unary_angle_deg, AM.theta(mx.a, mx.jm) * kRadToDeg);
+    g.unary_distance = std::max(g.unary_distance, AM.d(mx.a, mx.jm));
+    const double y = match_yaw(A.patch(mx.a), S.patch(mx.ja), up);
+    if (std::isfinite(y)) g.yaw_deg = std::max(g.yaw_deg, std::abs(std::remainder(y - psi, 2.0 * M_PI)) * kRadToDeg);
+    for (std::size_t z = x + 1; z < kept.size(); ++z) {
+      const Match& my = kept[z];
+      const PatchRelation& ra = A.relation(mx.a, my.a);
+      const double theta_m = S.theta(mx.ja, my.ja), d_m = S.d(mx.ja, my.ja);
+      g.edge_angle_deg = std::max(g.edge_angle_deg, std::abs(ra.theta - theta_m) * kRadToDeg);
+      g.edge_distance = std::max(g.edge_distance, std::abs(ra.d - d_m));
+      for (int dir = 0; dir < 2; ++dir) {
+        const Match& p = dir ? my : mx;
+        const Match& q = dir ? mx : my;
+        const double oa = projected_overlap(A.patch(p.a), A.patch(q.a), ra.theta, ra.d, o.relations);
+        const double os = projected_overlap(S.patch(p.ja), S.patch(q.ja), theta_m, d_m, o.relations);
+        g.edge_overlap = std::max(g.edge_overlap, std::abs(overlap_length(oa) - overlap_length(os)));
+      }
+    }
+  }
+  return g;
 }
 
 std::vector<PlanePatch> usable(const std::vector<PlanePatch>& v, long& degenerate) {
@@ -312,6 +343,7 @@ std::optional<DriftDetection> DriftDetector::detect(const std::vector<PlanePatch
   det.score = m.objective;
   det.information = information;
   det.weakest_information = eig(0);
+  det.margins = margins_of(A, AM, S, kept, psi, up_G, o);
   ++n.accepted;
   return det;
 }

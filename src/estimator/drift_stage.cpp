@@ -82,6 +82,7 @@ bool DriftStage::detect_and_update(State& state, PlaneUpdater& planes, Timestamp
   }
   const DeDriftResult res = de_drift_update(state, pairs, moving, kUpG, options_.update);
   if (res.gated) ++log_.gated;
+  if (res.correction_gated) log_.correction_gated.emplace_back(t, res.correction_mahalanobis2);
   if (!res.applied) return false;
   for (const auto& [l, g] : rec.pairs) planes.merge(l, g);
   rec.translation_m = res.translation_m;

@@ -28,10 +28,12 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "pgdvio/drift/de_drift_update.hpp"
 #include "pgdvio/drift/drift_detector.hpp"
 #include "pgdvio/drift/patch_geometry.hpp"
 #include "pgdvio/drift/patch_relations.hpp"
@@ -55,6 +57,8 @@ struct Args {
   std::string dataset, config;
   double from = 0.0, to = 1e18;
   bool verbose = false;
+  bool accepted_only = false;  ///< --accepted: only the accepted detections, with their pairs' true planes
+  std::string dump;            ///< --dump FILE: the accepted detections' patches and pose, as C++ (twin_rooms_run.hpp)
 };
 
 /// x_true = R x_est + t: the ground truth's correction of the estimate at one time.
@@ -63,12 +67,84 @@ struct Correction {
   Vec3 t = Vec3::Zero();
 };
 
+/// What the filter's covariance says about an accepted detection's correction, before it is applied.
+struct CorrectionCheck {
+  double yaw_deg = 0.0;        ///< the alignment's yaw (align_planes of the pairs)
+  Vec3 dp = Vec3::Zero();      ///< how far it moves the IMU position, m
+  double sigma_yaw_deg = 0.0;  ///< the IMU pose's yaw σ in {G}
+  double sigma_x = 0.0, sigma_y = 0.0;  ///< its position σ in {G}, m
+  double mahalanobis2 = 0.0;   ///< [ψ, δp_x, δp_y]ᵀ C⁻¹ [...] with C the pose's covariance of those
+  double mahalanobis2_4 = 0.0; ///< the same with δp_z (4 dof)
+  double sigma_z = 0.0;
+  double plane_chi2 = 0.0;     ///< the de-drift gate's χ² of the pairs' offsets (3 per pair)
+  double plane_gate = 0.0;     ///< its 99.9 % threshold
+  Vec3 p_IinG = Vec3::Zero();
+  Mat3 R_GtoI = Mat3::Identity();
+  Eigen::Matrix<double, 6, 6> P_pose = Eigen::Matrix<double, 6, 6>::Zero();  ///< [δθ, δp]
+  std::vector<std::pair<long, Vec3>> Pi_local;  ///< the paired local landmarks' Π in the state
+};
+
 struct Attempt {
   Timestamp t = 0;
   std::vector<PlanePatch> local, global;
   std::vector<MapPlane> map;  // the whole plane map after the frame
   std::string outcome;
+  std::optional<DriftDetection> det;
+  CorrectionCheck check;
 };
+
+/// The accepted detection's correction against the current pose covariance (see CorrectionCheck).
+CorrectionCheck check_correction(const State& st, const std::vector<MapPlane>& map, const DriftDetection& det,
+                                 const Vec3& up, const DriftSuppressionOptions& opts) {
+  CorrectionCheck c;
+  std::map<long, const MapPlane*> by_id;
+  for (const MapPlane& m : map) by_id[m.id] = &m;
+  std::vector<Vec3> from, to;
+  std::vector<DeDriftPair> pairs;
+  for (const auto& [l, g] : det.pairs) {
+    const PlaneLandmark* pl = st.plane(l);
+    const auto r = by_id.find(g);
+    if (!pl || r == by_id.end()) continue;
+    from.push_back(pl->Pi_G);
+    c.Pi_local.emplace_back(l, pl->Pi_G);
+    to.push_back(r->second->n * r->second->d);
+    pairs.push_back({l, to.back(), r->second->in_state ? g : -1, r->second->cov_Pi});
+  }
+  if (from.empty()) return c;
+  const RigidMotion T = align_planes(from, to, up, 10);
+  const Vec3 p = st.imu().p_IinG;
+  c.dp = T.R * p + T.t - p;
+  c.yaw_deg = std::atan2(T.R(1, 0), T.R(0, 0)) * kDeg;
+  // Global yaw of the body-frame error δθ: e_zᵀ R_ItoG δθ (docs/conventions.md).
+  const MatX P = st.covariance_of({&st.imu_pose_var()});
+  c.p_IinG = p;
+  c.R_GtoI = st.imu().R_GtoI;
+  c.P_pose = P;
+  Eigen::Matrix<double, 3, 6> J = Eigen::Matrix<double, 3, 6>::Zero();
+  J.block<1, 3>(0, 0) = up.transpose() * st.imu().R_GtoI.transpose();
+  J(1, 3) = 1.0;
+  J(2, 4) = 1.0;
+  const Mat3 C = J * P * J.transpose();
+  c.sigma_yaw_deg = std::sqrt(C(0, 0)) * kDeg;
+  c.sigma_x = std::sqrt(C(1, 1));
+  c.sigma_y = std::sqrt(C(2, 2));
+  const Vec3 v(c.yaw_deg / kDeg, c.dp.x(), c.dp.y());
+  c.mahalanobis2 = v.dot(C.ldlt().solve(v));
+  Eigen::Matrix<double, 4, 6> J4 = Eigen::Matrix<double, 4, 6>::Zero();
+  J4.topRows<3>() = J;
+  J4(3, 5) = 1.0;
+  const Eigen::Matrix4d C4 = J4 * P * J4.transpose();
+  const Eigen::Vector4d v4(v(0), v(1), v(2), c.dp.z());
+  c.mahalanobis2_4 = v4.dot(C4.ldlt().solve(v4));
+  c.sigma_z = std::sqrt(C4(3, 3));
+  State copy = st;
+  DeDriftOptions gate = opts.update;
+  gate.gate_confidence = 0.999;
+  const DeDriftResult res = de_drift_update(copy, pairs, {}, up, gate);
+  c.plane_chi2 = res.innovation_chi2;
+  c.plane_gate = res.gate;
+  return c;
+}
 
 /// The pose of `traj` nearest to `t` (frames are the stamps of both).
 std::size_t nearest(const Trajectory& traj, Timestamp t) {
@@ -117,6 +193,85 @@ std::string why_unary(const PlanePatch& l, const PlanePatch& g, const DriftDetec
   return why.empty() ? "candidate" : why;
 }
 
+template <class CorrectionAt>
+void print_accepted(const Attempt& at, double s, const std::vector<TruePlane>& truth, const CorrectionAt& correction_at,
+                    const std::map<long, Timestamp>& last_seen, const DriftDetectorOptions& o) {
+  const DriftDetection& det = *at.det;
+  const DriftMargins& m = det.margins;
+  const CorrectionCheck& c = at.check;
+  std::cout << fmt::format(
+      "t {:.2f} s: accepted {} pairs; IoU {:.3f} (>= {:.2f}), J {:.3f}, information {:.3f} (weakest {:.2e}; >= {:.2f})\n"
+      "  margins: unary theta {:.2f}/{:.0f} deg, d {:.3f}/{:.2f} m; binary dtheta {:.2f}/{:.1f} deg, dd {:.3f}/{:.2f} m, "
+      "do {:.3f}/{:.2f} m, yaw {:.2f}/{:.1f} deg\n"
+      "  correction: yaw {:.2f} deg, dp ({:.3f}, {:.3f}, {:.3f}) m; pose sigma yaw {:.2f} deg, x {:.3f}, y {:.3f} m; "
+      "mahalanobis^2 {:.1f} (3 dof), {:.1f} (4 dof, sigma z {:.3f} m); plane gate chi2 {:.1f} / {:.1f}\n",
+      s, det.pairs.size(), det.overlap_ratio, o.min_overlap_ratio, det.score, det.information, det.weakest_information,
+      o.min_correction_information, m.unary_angle_deg, o.unary_angle_deg, m.unary_distance, o.unary_distance,
+      m.edge_angle_deg, o.binary_angle_deg, m.edge_distance, o.binary_distance, m.edge_overlap, o.binary_overlap,
+      m.yaw_deg, o.binary_yaw_deg, c.yaw_deg, c.dp.x(), c.dp.y(), c.dp.z(), c.sigma_yaw_deg, c.sigma_x, c.sigma_y,
+      c.mahalanobis2, c.mahalanobis2_4, c.sigma_z, c.plane_chi2, c.plane_gate);
+  const auto find = [](const std::vector<PlanePatch>& v, long id) -> const PlanePatch* {
+    for (const PlanePatch& p : v)
+      if (p.id == id) return &p;
+    return nullptr;
+  };
+  for (const auto& [l, g] : det.pairs) {
+    const PlanePatch* pl = find(at.local, l);
+    const PlanePatch* pg = find(at.global, g);
+    if (!pl || !pg) continue;
+    const auto ls = last_seen.find(g);
+    const Correction cg = correction_at(ls == last_seen.end() ? at.t : ls->second);
+    const PlanePatch lt = moved(*pl, correction_at(at.t)), gt_ = moved(*pg, cg);
+    const long tl = true_plane(truth, lt), tg = true_plane(truth, gt_);
+    const auto kind = [&](long id) -> std::string {
+      for (const TruePlane& t : truth)
+        if (t.id == id) return t.kind;
+      return "none";
+    };
+    std::cout << fmt::format(
+        "  {} -> {}: true {} ({}) -> {} ({}){}; n_l ({:.3f}, {:.3f}, {:.3f}) d {:.3f}, n_g ({:.3f}, {:.3f}, {:.3f}) d {:.3f}; "
+        "area {:.2f} / {:.2f} m2; theta {:.2f} deg, d {:.3f} m; in truth apart {:.3f} m\n",
+        l, g, tl, kind(tl), tg, kind(tg), tl == tg ? "" : "  WRONG", pl->n.x(), pl->n.y(), pl->n.z(), pl->d, pg->n.x(),
+        pg->n.y(), pg->n.z(), pg->d, pl->area, pg->area, normal_angle(pl->n, pg->n) * kDeg, patch_distance(*pl, *pg),
+        patch_distance(lt, gt_));
+  }
+}
+
+/// The patches the detector got at an accepted attempt (every local one, and the map patches that
+/// can be a unary candidate of one: normal within δθ, distance within δd; the detector drops every
+/// other map column before matching), the IMU pose and its covariance, as C++ initializers.
+void dump_accepted(std::FILE* f, const Attempt& at, double s, const DriftDetectorOptions& o) {
+  const auto patch = [&](const PlanePatch& p) {
+    std::fprintf(f, "  {%ld, {%.9f, %.9f, %.9f}, %.9f, {", p.id, p.n.x(), p.n.y(), p.n.z(), p.d);
+    for (std::size_t k = 0; k < p.hull.size(); ++k)
+      std::fprintf(f, "%s%.6f, %.6f, %.6f", k ? ", " : "", p.hull[k].x(), p.hull[k].y(), p.hull[k].z());
+    std::fprintf(f, "}},\n");
+  };
+  std::fprintf(f, "// %.3f s: accepted pairs", s);
+  for (const auto& [l, g] : at.det->pairs) std::fprintf(f, " %ld->%ld", l, g);
+  std::fprintf(f, "\ninline const std::vector<RunPatch> kLocal_%d = {\n", static_cast<int>(s * 100));
+  for (const PlanePatch& p : at.local) patch(p);
+  std::fprintf(f, "};\ninline const std::vector<RunPatch> kMap_%d = {\n", static_cast<int>(s * 100));
+  for (const PlanePatch& g : at.global) {
+    bool near = false;
+    for (const PlanePatch& l : at.local)
+      near = near || (normal_angle(l.n, g.n) < o.unary_angle_deg / kDeg && patch_distance(l, g) < o.unary_distance);
+    if (near && g.hull.size() >= 3) patch(g);
+  }
+  const CorrectionCheck& c = at.check;
+  std::fprintf(f, "};\n// IMU pose: p_IinG, R_GtoI (row-major), covariance of [dtheta, dp] (row-major)\n");
+  std::fprintf(f, "inline const double kPose_%d[3 + 9 + 36] = {", static_cast<int>(s * 100));
+  for (int k = 0; k < 3; ++k) std::fprintf(f, "%.9g, ", c.p_IinG(k));
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) std::fprintf(f, "%.12g, ", c.R_GtoI(r, k));
+  for (int r = 0; r < 6; ++r)
+    for (int k = 0; k < 6; ++k) std::fprintf(f, "%.9g%s", c.P_pose(r, k), r == 5 && k == 5 ? "" : ", ");
+  std::fprintf(f, "};\n// The paired local landmarks' closest points in the state (the de-drift alignment's input)\n");
+  std::fprintf(f, "inline const std::vector<RunPi> kPi_%d = {", static_cast<int>(s * 100));
+  for (const auto& [id, P] : c.Pi_local) std::fprintf(f, "{%ld, {%.9f, %.9f, %.9f}}, ", id, P.x(), P.y(), P.z());
+  std::fprintf(f, "};\n\n");
+}
+
 int run(const Args& a) {
   const Config config = a.config.empty() ? Config{} : load_config(a.config);
   EstimatorOptions opts;
@@ -150,6 +305,10 @@ int run(const Args& a) {
                                                           : "accepted";
     // The global map is kept only inside the window (it is the bulk of the memory).
     if (in_window) at.global = global;
+    if (det) {
+      at.det = det;
+      at.check = check_correction(*est.state(), est.plane_map(), *det, up, opts.drift);
+    }
     attempts.push_back(std::move(at));
     return det;
   });
@@ -179,6 +338,7 @@ int run(const Args& a) {
     c.t = gt.p_BinW[j] - c.R * est_traj.p_BinW[i];
     return c;
   };
+  std::FILE* dump = a.dump.empty() ? nullptr : std::fopen(a.dump.c_str(), "w");
   // When each plane was last and first in a local map (the attempts see every observed plane).
   std::map<long, Timestamp> last_seen, first_seen;
   std::map<std::string, long> verdicts, outcomes;
@@ -189,7 +349,10 @@ int run(const Args& a) {
     for (const PlanePatch& p : at.local) {
       if (!first_seen.count(p.id)) first_seen[p.id] = at.t;
     }
-    if (shown) {
+    if (shown && at.det && dump) dump_accepted(dump, at, s, o);
+    if (shown && a.accepted_only) {
+      if (at.det) print_accepted(at, s, truth, correction_at, last_seen, o);
+    } else if (shown) {
       ++outcomes[at.outcome];
       const Correction now = correction_at(at.t);
       // The drift: the estimate's error in the frame of its start (the first correction undone).
@@ -259,6 +422,7 @@ int run(const Args& a) {
     }
     for (const PlanePatch& p : at.local) last_seen[p.id] = at.t;
   }
+  if (dump) std::fclose(dump);
   std::cout << "attempts in the window by outcome:";
   for (const auto& [k, v] : outcomes) std::cout << fmt::format(" {} {};", k, v);
   std::cout << "\nlocal planes by verdict:";
@@ -284,8 +448,10 @@ int main(int argc, char** argv) {
     else if (k == "--config") a.config = value();
     else if (k == "--from") a.from = std::stod(value());
     else if (k == "--to") a.to = std::stod(value());
+    else if (k == "--accepted") a.accepted_only = true;
+    else if (k == "--dump") a.dump = value();
     else {
-      std::cerr << "usage: drift_revisit_diagnosis --dataset D [--config C] [--from S] [--to S]\n";
+      std::cerr << "usage: drift_revisit_diagnosis --dataset D [--config C] [--from S] [--to S] [--accepted] [--dump FILE]\n";
       return 2;
     }
   }

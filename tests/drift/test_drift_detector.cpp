@@ -7,11 +7,15 @@
 #include <random>
 
 #include "pgdvio/core/options.hpp"
+#include <boost/math/distributions/chi_squared.hpp>
+
 #include "pgdvio/drift/constraint_check.hpp"
+#include "pgdvio/drift/de_drift_update.hpp"
 #include "pgdvio/drift/drift_detector.hpp"
 #include "pgdvio/drift/ground_overlap.hpp"
 #include "pgdvio/drift/unary_check.hpp"
 #include "plane_scenes.hpp"
+#include "run_detections.hpp"
 #include "twin_rooms_run.hpp"
 
 namespace pgdvio {
@@ -208,6 +212,100 @@ TEST(DriftDetector, TwinRoomsRunMatchOfCylinderFacetsIsTurnedAway) {
   DriftCheckCounts n;
   EXPECT_FALSE(DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n));
   EXPECT_EQ(n.binary, 1) << "overlap " << n.overlap << " matcher " << n.matcher_empty;
+}
+
+// A detection of a run with the IMU pose and its covariance then (run_detections.hpp).
+struct RunDetection {
+  const char* what;
+  const std::vector<test::RunPatch>& local;
+  const std::vector<test::RunPatch>& map;
+  const double* pose;  // p_IinG, R_GtoI, covariance of [δθ, δp] (row-major)
+  const std::vector<test::RunPi>& Pi;  // the paired local landmarks' Π in the state
+  std::vector<std::pair<long, long>> pairs;  // what the run accepted
+};
+
+// The correction gate of the de-drift update (DeDriftOptions::correction_confidence) on a
+// detection: the rigid alignment of the pairs' local planes onto their map planes, as the pose
+// change it implies, against the run's pose covariance widened by κ; returns cᵀ (κ C)⁻¹ c. The
+// alignment moves the local landmarks' estimates (not their latest views) onto the map planes.
+double correction_gate_value(const RunDetection& r, const DriftDetection& det, const std::vector<PlanePatch>& map,
+                             const DeDriftOptions& o) {
+  std::vector<Vec3> from, to;
+  for (const auto& [l, g] : det.pairs) {
+    const auto pl = std::find_if(r.Pi.begin(), r.Pi.end(), [&](const test::RunPi& x) { return x.id == l; });
+    const auto pg = std::find_if(map.begin(), map.end(), [&](const PlanePatch& p) { return p.id == g; });
+    if (pl == r.Pi.end() || pg == map.end()) {
+      ADD_FAILURE() << r.what << ": pair " << l << " -> " << g << " not in the run's data";
+      return 0.0;
+    }
+    from.emplace_back(pl->Pi[0], pl->Pi[1], pl->Pi[2]);
+    to.push_back(pg->n * pg->d);
+  }
+  const RigidMotion T = align_planes(from, to, kUp, o.max_align_iterations);
+  const Vec3 p(r.pose[0], r.pose[1], r.pose[2]);
+  const Mat3 R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r.pose + 3);
+  const Eigen::Matrix<double, 6, 6> P = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(r.pose + 12);
+  const PoseCorrection pc = pose_correction(p, R, P, T, kUp);
+  std::printf("%s: correction yaw %.2f deg, dp (%.3f, %.3f, %.3f) m; pose sigma yaw %.2f deg, x %.3f y %.3f m; "
+              "c'C^-1c %.1f, /kappa %.1f\n",
+              r.what, pc.c(0) * 180.0 / M_PI, pc.c(1), pc.c(2), pc.c(3), std::sqrt(pc.C(0, 0)) * 180.0 / M_PI,
+              std::sqrt(pc.C(1, 1)), std::sqrt(pc.C(2, 2)), pc.mahalanobis2(1.0),
+              pc.mahalanobis2(o.correction_covariance_scale));
+  return pc.mahalanobis2(o.correction_covariance_scale);
+}
+
+DriftDetection accepted_as_in_the_run(const RunDetection& r, const std::vector<PlanePatch>& local,
+                                      const std::vector<PlanePatch>& map) {
+  DriftCheckCounts n;
+  const auto det = DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n);
+  EXPECT_TRUE(det) << r.what << ": overlap " << n.overlap << " binary " << n.binary << " matcher " << n.matcher_empty;
+  if (!det) return {};
+  std::vector<std::pair<long, long>> pairs = det->pairs, expected = r.pairs;
+  std::sort(pairs.begin(), pairs.end());
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(pairs, expected) << r.what;
+  const DriftMargins& m = det->margins;
+  std::printf("%s: IoU %.2f; unary theta %.2f deg, d %.3f m; binary dtheta %.2f deg, dd %.3f m, do %.3f m, yaw %.2f deg\n",
+              r.what, det->overlap_ratio, m.unary_angle_deg, m.unary_distance, m.edge_angle_deg, m.edge_distance,
+              m.edge_overlap, m.yaw_deg);
+  return *det;
+}
+
+// Twin-rooms at 640×480 (no drift) applied five false detections before the correction gate. The
+// first two, as the detector got them: room B's planes of the second lap against those of the
+// first, with fits to the cylinder's facets (no true plane: their normals follow the viewpoint)
+// and, at 97 s, room B's back wall against the one landmark of the back walls of both rooms
+// (coplanar, 4 m apart: the plane stage took the second for the first). Every check of Algorithm 1
+// passes them well inside its thresholds (the printed margins), since what differs is within the
+// weak unary window and the rigid relations agree. They ask for a correction of 0.7° / 0.05 m and
+// 2.2° / 0.2 m where the filter's pose σ is 0.08° and 1 cm: far outside what the covariance
+// allows, even widened by κ, and the gate refuses them.
+TEST(DriftDetector, TwinRoomsRunMatchesPassAlgorithm1ButAskForACorrectionTheCovarianceRulesOut) {
+  const DeDriftOptions o;
+  const double gate = boost::math::quantile(boost::math::chi_squared(4), o.correction_confidence);
+  const RunDetection runs[] = {
+      {"twin-rooms 96.1 s", test::kTwinRooms96sLocal, test::kTwinRooms96sMap, test::kTwinRooms96sPose, test::kTwinRooms96sPi,
+       {{542, 96}, {852, 97}, {853, 555}, {855, 111}, {856, 102}}},
+      {"twin-rooms 97.1 s", test::kTwinRooms97sLocal, test::kTwinRooms97sMap, test::kTwinRooms97sPose, test::kTwinRooms97sPi,
+       {{853, 98}, {861, 74}, {866, 120}, {869, 115}}},
+  };
+  for (const RunDetection& r : runs) {
+    const std::vector<PlanePatch> local = run_patches(r.local), map = run_patches(r.map);
+    const DriftDetection det = accepted_as_in_the_run(r, local, map);
+    EXPECT_GT(correction_gate_value(r, det, map, o), gate) << r.what;
+  }
+}
+
+// The right correction at the revisit of figure-eight-handheld seed 2 (320×240): the estimate is
+// 3° off in yaw, the filter's pose σ 0.38° and 9 cm; the same gate lets it through.
+TEST(DriftDetector, ARevisitAfterDriftAsksForACorrectionTheCovarianceAllows) {
+  const DeDriftOptions o;
+  const double gate = boost::math::quantile(boost::math::chi_squared(4), o.correction_confidence);
+  const RunDetection r{"figure-eight-handheld seed 2, 101.7 s", test::kHandheldRevisitLocal, test::kHandheldRevisitMap,
+                       test::kHandheldRevisitPose, test::kHandheldRevisitPi, {{170, 24}, {191, 0}, {192, 1}}};
+  const std::vector<PlanePatch> local = run_patches(r.local), map = run_patches(r.map);
+  const DriftDetection det = accepted_as_in_the_run(r, local, map);
+  EXPECT_LT(correction_gate_value(r, det, map, o), gate);
 }
 
 TEST(DriftDetector, UnaryCheckRejectsAGhostBeyondItsThresholds) {

@@ -41,6 +41,21 @@ struct DeDriftOptions {
   /// 0.5 m / 5° within a prior that holds it has χ² 4.9-13.5 on 12 dof (test_de_drift_update).
   /// probability; 1 turns the gate off
   double gate_confidence = 1.0;
+  /// The correction gate: the pose change that the pairs' rigid alignment implies, c = [ψ, δp]
+  /// (the yaw about gravity and the IMU position's shift: the four directions a VIO drifts in),
+  /// against the filter's covariance of the pose in those directions scaled by
+  /// `correction_covariance_scale`: cᵀ (κ C)⁻¹ c above the χ²(4) quantile → the detection is not
+  /// applied. A revisit after drift asks for a correction the filter's uncertainty allows; a
+  /// match of planes that only resemble each other asks for one far outside it. probability; 1
+  /// turns it off. On twin-rooms at 640×480 (no drift) the five false detections asked for
+  /// 228-10 735 × C on (ψ, x, y), the right ones elsewhere (office 34.5 s, figure-eight-handheld
+  /// seed 2 at its revisit) 32-114 (docs/drift-update.md, "The correction gate").
+  double correction_confidence = 0.999;
+  /// κ, how much the pose covariance is widened for the correction gate, unitless. The filter's
+  /// covariance is smaller than its error: the pose NEES on rendered images is 61.7 (position)
+  /// and 14.7 (orientation) where 3 is consistent (README), 20× and 5×; 10 lies between, and
+  /// between the right corrections (≤ 114 × C) and the false ones (≥ 228 × C) measured.
+  double correction_covariance_scale = 10.0;
 
   template <class V>
   void visit(V& v) {
@@ -48,6 +63,8 @@ struct DeDriftOptions {
     v("prealign", prealign, "remove the pairs' rigid yaw + translation before the EKF update");
     v("max_align_iterations", max_align_iterations, "Gauss-Newton steps of the rigid alignment at most");
     v("gate_confidence", gate_confidence, "chi^2 quantile the pairs' offsets must stay within under the covariance (1: no gate)");
+    v("correction_confidence", correction_confidence, "chi^2(4) quantile the implied pose correction (yaw, position) must stay within under the scaled pose covariance (1: no gate)");
+    v("correction_covariance_scale", correction_covariance_scale, "factor on the pose covariance for the correction gate (the filter's overconfidence)");
   }
 };
 
@@ -73,6 +90,10 @@ struct DeDriftResult {
   bool gated = false;          ///< refused by the gate: the offsets are beyond the covariance
   double innovation_chi2 = 0.0;  ///< the pairs' offsets before the update, χ² (gate_confidence)
   double gate = 0.0;           ///< the threshold it was compared against
+  bool correction_gated = false;  ///< refused by the correction gate (correction_confidence)
+  /// The implied pose correction [ψ, δp] against the scaled pose covariance, cᵀ (κ C)⁻¹ c
+  double correction_mahalanobis2 = 0.0;
+  double correction_gate = 0.0;  ///< the χ²(4) threshold it was compared against
   int pairs = 0;               ///< pairs used
   RigidMotion alignment;       ///< the rigid motion removed first (identity without prealign)
   double chi2 = 0.0;           ///< rᵀ S⁻¹ r of the EKF update's residual (after the alignment)
@@ -94,6 +115,20 @@ Eigen::Matrix<double, 3, 4> yaw_translation_jacobian(const Vec3& Pi, const Vec3&
 /// translation along every wall of a corridor) are left at zero.
 RigidMotion align_planes(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Vec3& up_G,
                          int max_iterations);
+
+/// The change of the IMU pose that the rigid motion T of {G} implies, [ψ, δp] (ψ about `a`, up,
+/// δp = R p + t − p), and the filter's covariance of the pose in those directions from `P_pose`,
+/// the covariance of [δθ, δp] (the yaw of the body-frame orientation error δθ is aᵀ R_ItoG δθ,
+/// docs/conventions.md).
+struct PoseCorrection {
+  Eigen::Vector4d c = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d C = Eigen::Matrix4d::Zero();
+  double mahalanobis2(double scale) const { return c.dot((scale * C).ldlt().solve(c)); }
+};
+PoseCorrection pose_correction(const Vec3& p_IinG, const Mat3& R_GtoI, const Eigen::Matrix<double, 6, 6>& P_pose,
+                               const RigidMotion& T, const Vec3& a);
+/// The same for the state's current IMU pose and its covariance.
+PoseCorrection pose_correction(const State& state, const RigidMotion& T, const Vec3& a);
 
 /// Applies the pairs to `state`: with `prealign`, first the rigid alignment of the drifting planes
 /// onto the references, applied to the IMU, the clones, the SLAM points and the planes in

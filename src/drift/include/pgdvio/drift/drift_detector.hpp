@@ -34,6 +34,17 @@ struct DriftCheckCounts {
   long degenerate_patches = 0;  ///< patches left out for fewer than 3 hull corners
 };
 
+/// How close an accepted detection came to each threshold of Algorithm 1: the largest value over
+/// its pairs (unary) or pairs of pairs (binary), in the units of the option it is compared with.
+struct DriftMargins {
+  double unary_angle_deg = 0.0;    ///< θ between a local and its map plane (unary_angle_deg)
+  double unary_distance = 0.0;     ///< d between them, m (unary_distance)
+  double edge_angle_deg = 0.0;     ///< Δθ of matched edges (binary_angle_deg)
+  double edge_distance = 0.0;      ///< Δd of matched edges, m (binary_distance)
+  double edge_overlap = 0.0;       ///< Δo of matched edges as lengths, m (binary_overlap)
+  double yaw_deg = 0.0;            ///< a match's yaw against the median (binary_yaw_deg)
+};
+
 /// One accepted detection: local (drifting) plane id → global (reference) plane id.
 struct DriftDetection {
   std::vector<std::pair<long, long>> pairs;
@@ -44,6 +55,7 @@ struct DriftDetection {
   double information = 0.0;
   /// ... and on the weakest (0 along the walls of a corridor)
   double weakest_information = 0.0;
+  DriftMargins margins;  ///< the largest value each check saw among the accepted pairs
 };
 
 class DriftDetector {

@@ -91,6 +91,9 @@ struct DriftLog {
   DriftCheckCounts checks;   ///< what Algorithm 1 turned away
   long pairs_unusable = 0;   ///< detected pairs that were not a local landmark and a global plane
   long gated = 0;            ///< detections the de-drift update's gate refused (DeDriftOptions)
+  /// Detections the correction gate refused (DeDriftOptions::correction_confidence): frame time,
+  /// ns, and the correction's cᵀ (κ C)⁻¹ c
+  std::vector<std::pair<Timestamp, double>> correction_gated;
   long duplicates_merged = 0;  ///< landmark pairs fused as one plane entered twice (merge_duplicates)
   long curved_planes = 0;    ///< local planes left out as curved (max_normal_spread_deg), summed over attempts
   TimingHistogram ms;        ///< wall time of the stage on the frames it ran (its cadence), ms
