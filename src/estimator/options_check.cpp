@@ -33,7 +33,7 @@ class GenericCheck {
     if (!std::isfinite(v)) fail_(path, "must be a finite number");
     if ((key.rfind("sigma", 0) == 0 || key == "pixel_sigma") && !(v > 0)) fail_(path, "must be > 0");
     if (key.size() >= 10 && key.compare(key.size() - 10, 10, "confidence") == 0) {
-      const bool may_be_one = key == "gate_confidence";
+      const bool may_be_one = key == "gate_confidence" || key == "correction_confidence";
       if (!(v > 0 && (v < 1 || (may_be_one && v == 1))))
         fail_(path, may_be_one ? "must be in (0, 1]" : "must be in (0, 1)");
     }
@@ -102,6 +102,7 @@ void check_planes(const EstimatorOptions& o, const Fail& fail) {
   at_least(fail, "drift.every_frames", d.every_frames, 1);
   at_least(fail, "drift.detector.min_matches", d.detector.min_matches, 1);
   at_least(fail, "drift.detector.min_local_planes", d.detector.min_local_planes, 1);
+  if (!(d.update.correction_covariance_scale > 0)) fail("drift.update.correction_covariance_scale", "must be > 0");
   if (d.detector.matcher != "fgm" && d.detector.matcher != "spectral")
     fail("drift.detector.matcher", "expected fgm or spectral, got '" + d.detector.matcher + "'");
 }
