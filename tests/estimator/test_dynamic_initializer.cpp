@@ -69,27 +69,30 @@ TEST(DynamicInitializer, FusesANoisyGyroBiasWithThePrior) {
   const testing::FeatureSim sim(3);
   const std::deque<ImuSample> imu(sim.imu.begin(), sim.imu.end());
   const DynamicInitOptions opt = ten_frames();
-  const double sp2 = opt.sigma_gyro_bias * opt.sigma_gyro_bias;
-  auto mean_of = [&](const ImuInit& in) {  // undo the fusion: the window's plain mean
-    Vec3 m;
-    for (int a = 0; a < 3; ++a) m[a] = in.x.bg[a] * (sp2 + std::pow(in.bg_standard_error[a], 2)) / sp2;
-    return m;
-  };
-  const InitAttempt good =
-      try_dynamic_init(frames_from(sim, 2.0, 10, 0.002, 5), imu, sim.calib, StaticInitOptions{}, opt);
+  // The window's plain mean, from the initializer itself: under a prior this wide the fusion
+  // leaves the mean as it is.
+  DynamicInitOptions flat = opt;
+  flat.sigma_gyro_bias = 1e3;
+  const auto good_frames = frames_from(sim, 2.0, 10, 0.002, 5);
+  const InitAttempt good = try_dynamic_init(good_frames, imu, sim.calib, StaticInitOptions{}, opt);
+  const InitAttempt good_mean = try_dynamic_init(good_frames, imu, sim.calib, StaticInitOptions{}, flat);
   ASSERT_TRUE(good.init.has_value()) << good.reason;
+  ASSERT_TRUE(good_mean.init.has_value()) << good_mean.reason;
   EXPECT_LT(good.init->bg_standard_error.maxCoeff(), 0.5 * opt.sigma_gyro_bias);
-  const Vec3 good_mean = mean_of(*good.init);
-  for (int a = 0; a < 3; ++a) EXPECT_GE(std::abs(good.init->x.bg[a]), 0.8 * std::abs(good_mean[a])) << a;
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_GE(std::abs(good.init->x.bg[a]), 0.8 * std::abs(good_mean.init->x.bg[a])) << a;
+    EXPECT_LE(std::abs(good.init->x.bg[a]), std::abs(good_mean.init->x.bg[a])) << a;
+  }
   double err_fused = 0.0, err_mean = 0.0, se_max = 0.0;
   int n = 0;
   for (unsigned seed = 1; seed <= 12; ++seed) {
     const auto frames = frames_from(sim, 2.0, 10, 0.01, seed);  // 1 % depth
     const InitAttempt a = try_dynamic_init(frames, imu, sim.calib, StaticInitOptions{}, opt);
-    if (!a.init) continue;  // a few windows fail the gravity check at this noise
+    const InitAttempt plain = try_dynamic_init(frames, imu, sim.calib, StaticInitOptions{}, flat);
+    if (!a.init || !plain.init) continue;  // a few windows fail the gravity check at this noise
     const Vec3 truth = sim.truth(frames.back().t).bg;
     err_fused += (a.init->x.bg - truth).squaredNorm();
-    err_mean += (mean_of(*a.init) - truth).squaredNorm();
+    err_mean += (plain.init->x.bg - truth).squaredNorm();
     se_max = std::max(se_max, a.init->bg_standard_error.maxCoeff());
     ++n;
   }
