@@ -102,6 +102,7 @@ nlohmann::json drift_json(const DriftLog& log) {
                           {"binary", c.binary},
                           {"unconstrained", c.unconstrained}}},
                         {"degenerate_patches", c.degenerate_patches},
+                        {"curved_facets", c.curved_facets},
                         {"pairs_unusable", log.pairs_unusable},
                         {"update_gated", log.gated},
                         {"correction_gated", correction_gated},

@@ -15,6 +15,7 @@ add_library(pgdvio_drift
   ground_overlap.cpp
   constraint_check.cpp
   unary_check.cpp
+  curved_surface_check.cpp
   drift_detector.cpp
   de_drift_update.cpp
 )

@@ -13,6 +13,7 @@
 #include "pgdvio/core/assert.hpp"
 #include "pgdvio/drift/affinity.hpp"
 #include "pgdvio/drift/constraint_check.hpp"
+#include "pgdvio/drift/curved_surface_check.hpp"
 #include "pgdvio/drift/de_drift_update.hpp"  // RigidMotion
 #include "pgdvio/drift/fgm_matcher.hpp"
 #include "pgdvio/drift/ground_overlap.hpp"
@@ -268,11 +269,20 @@ DriftMargins margins_of(const PatchGraph& A, const CrossRelations& AM, const See
   return g;
 }
 
-std::vector<PlanePatch> usable(const std::vector<PlanePatch>& v, long& degenerate) {
-  std::vector<PlanePatch> out;
+// The patches with an area (degenerate ones counted), less the fits to a curved surface
+// (curved_surface_check.hpp, counted).
+std::vector<PlanePatch> usable(const std::vector<PlanePatch>& v, const DriftDetectorOptions& o, long& degenerate,
+                               long& curved) {
+  std::vector<PlanePatch> flat;
   for (const PlanePatch& p : v) {
-    if (p.hull.size() >= 3) out.push_back(p);
+    if (p.hull.size() >= 3) flat.push_back(p);
     else ++degenerate;
+  }
+  const std::vector<bool> facet = curved_facets(flat, o);
+  std::vector<PlanePatch> out;
+  for (std::size_t k = 0; k < flat.size(); ++k) {
+    if (facet[k]) ++curved;
+    else out.push_back(std::move(flat[k]));
   }
   return out;
 }
@@ -293,8 +303,8 @@ std::optional<DriftDetection> DriftDetector::detect(const std::vector<PlanePatch
   DriftCheckCounts& n = counts ? *counts : unused;
   const DriftDetectorOptions& o = options_;
   ++n.attempts;
-  const std::vector<PlanePatch> local = usable(local_in, n.degenerate_patches);
-  const std::vector<PlanePatch> global = usable(global_in, n.degenerate_patches);
+  const std::vector<PlanePatch> local = usable(local_in, o, n.degenerate_patches, n.curved_facets);
+  const std::vector<PlanePatch> global = usable(global_in, o, n.degenerate_patches, n.curved_facets);
   if (static_cast<int>(local.size()) < o.min_local_planes) return ++n.too_few_local, std::nullopt;
 
   // Unary check, and the subgraphs of the rows and columns that kept a candidate.

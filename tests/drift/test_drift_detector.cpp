@@ -10,6 +10,8 @@
 #include <boost/math/distributions/chi_squared.hpp>
 
 #include "pgdvio/drift/constraint_check.hpp"
+#include "pgdvio/drift/curved_surface_check.hpp"
+#include "pgdvio/drift/patch_relations.hpp"
 #include "pgdvio/drift/de_drift_update.hpp"
 #include "pgdvio/drift/drift_detector.hpp"
 #include "pgdvio/drift/ground_overlap.hpp"
@@ -202,16 +204,37 @@ TEST(DriftDetector, ConstraintCheckRejectsAMatchOfHorizontalPlanesOnly) {
 // and the horizontal translation, and with the map planes' whole outlines the relations agreed
 // within δθ', δd', δo': Algorithm 1 accepted exactly the run's pairs. What is wrong is the
 // cylinder itself (fits whose normals turn with the viewpoint: the pairs' yaws differ by 4.7°,
-// 0.1° and 2.0°). The binary check now turns it away: it compares the relations of the map
-// planes where the view sees them, moved by the matches' median yaw, and asks the survivors to
-// agree on that yaw. The drift stage does not hand these planes over either (a reference seen
-// 0.7 s before, `revisit_frames`, and fits whose normals spread, `max_normal_spread_deg`:
-// docs/drift.md, "What the stage leaves out").
+// 0.1° and 2.0°). The curved-surface check now leaves the fits out of both maps: the two local
+// ones cross each other at 5.7°, the map's fan holds a dozen at 6-27°. The table's side and the
+// large walls the map's fits cross keep their place. Without the check, the binary check turns
+// the run's match away (it compares the map planes where the view sees them, moved by the
+// matches' median yaw, and asks the survivors to agree on that yaw).
 TEST(DriftDetector, TwinRoomsRunMatchOfCylinderFacetsIsTurnedAway) {
   const std::vector<PlanePatch> local = run_patches(test::kTwinRooms135sLocal), map = run_patches(test::kTwinRooms135sMap);
+  const auto flagged = [](const std::vector<PlanePatch>& v) {
+    const std::vector<bool> f = curved_facets(v, DriftDetectorOptions{});
+    std::vector<long> ids;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (f[k]) ids.push_back(v[k].id);
+    return ids;
+  };
+  const std::vector<long> fl = flagged(local), fm = flagged(map);
+  EXPECT_EQ(fl, (std::vector<long>{1328, 1335}));
+  for (long id : {1318L, 591L}) EXPECT_NE(std::find(fm.begin(), fm.end(), id), fm.end()) << id;
+  // The table's side (1331, and its older landmark 590) and the walls (20: 14.9 m², 640: 74 m²).
+  for (long id : {590L, 20L, 640L}) EXPECT_EQ(std::find(fm.begin(), fm.end(), id), fm.end()) << id;
   DriftCheckCounts n;
-  EXPECT_FALSE(DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n));
-  EXPECT_EQ(n.binary, 1) << "overlap " << n.overlap << " matcher " << n.matcher_empty;
+  const auto det = DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n);
+  EXPECT_EQ(n.curved_facets, static_cast<long>(fl.size() + fm.size()));
+  if (det)
+    for (const auto& [l, g] : det->pairs) EXPECT_TRUE(l != 1328 && l != 1335) << l << " -> " << g;
+
+  DriftDetectorOptions off;
+  off.facet_max_angle_deg = 0.0;
+  DriftCheckCounts m;
+  EXPECT_FALSE(DriftDetector(off).detect(local, map, kUp, &m));
+  EXPECT_EQ(m.curved_facets, 0);
+  EXPECT_EQ(m.binary, 1) << "overlap " << m.overlap << " matcher " << m.matcher_empty;
 }
 
 // A detection of a run with the IMU pose and its covariance then (run_detections.hpp).
@@ -254,10 +277,14 @@ double correction_gate_value(const RunDetection& r, const DriftDetection& det, c
   return pc.mahalanobis2(o.correction_covariance_scale);
 }
 
+// The detector as the run had it: `curved` false leaves the curved-surface check out, which came
+// after these runs.
 DriftDetection accepted_as_in_the_run(const RunDetection& r, const std::vector<PlanePatch>& local,
-                                      const std::vector<PlanePatch>& map) {
+                                      const std::vector<PlanePatch>& map, bool curved = true) {
+  DriftDetectorOptions o;
+  if (!curved) o.facet_max_angle_deg = 0.0;
   DriftCheckCounts n;
-  const auto det = DriftDetector(DriftDetectorOptions{}).detect(local, map, kUp, &n);
+  const auto det = DriftDetector(o).detect(local, map, kUp, &n);
   EXPECT_TRUE(det) << r.what << ": overlap " << n.overlap << " binary " << n.binary << " matcher " << n.matcher_empty;
   if (!det) return {};
   std::vector<std::pair<long, long>> pairs = det->pairs, expected = r.pairs;
@@ -291,10 +318,89 @@ TEST(DriftDetector, TwinRoomsRunMatchesPassAlgorithm1ButAskForACorrectionTheCova
   };
   for (const RunDetection& r : runs) {
     const std::vector<PlanePatch> local = run_patches(r.local), map = run_patches(r.map);
-    const DriftDetection det = accepted_as_in_the_run(r, local, map);
+    const DriftDetection det = accepted_as_in_the_run(r, local, map, /*curved=*/false);
     EXPECT_GT(correction_gate_value(r, det, map, o), gate) << r.what;
   }
 }
+
+// The same two detections with the curved-surface check. The pairs that made them were fits to
+// the cylinder of room B (no true plane by eval-map's rules; drift_revisit_diagnosis --accepted):
+// 855 and 856 at 96.1 s cross at 8.7°, their map partners 111 and 102 at 9.6°; at 97.1 s the
+// local 855/862 and 866/869 at 4.0° and 4.6°, the map's 112, 115, 120, 124 at 4-16°. The check
+// leaves them out. At 97.1 s nothing is left to match (no candidates); at 96.1 s what is left is
+// room B's wall and the two faces of its table against their landmarks of the first lap, the
+// same true planes 0.000-0.055 m apart (a revisit of room B, with a correction the gate allows).
+TEST(DriftDetector, CurvedSurfaceCheckLeavesOutTheCylinderFitsOfTheTwinRoomsRun) {
+  const auto ids = [](const std::vector<PlanePatch>& v) {
+    const std::vector<bool> f = curved_facets(v, DriftDetectorOptions{});
+    std::vector<long> out;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (f[k]) out.push_back(v[k].id);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const std::vector<PlanePatch> l96 = run_patches(test::kTwinRooms96sLocal), m96 = run_patches(test::kTwinRooms96sMap);
+  const std::vector<PlanePatch> l97 = run_patches(test::kTwinRooms97sLocal), m97 = run_patches(test::kTwinRooms97sMap);
+  EXPECT_EQ(ids(l96), (std::vector<long>{855, 856}));
+  EXPECT_EQ(ids(m96), (std::vector<long>{102, 111}));
+  EXPECT_EQ(ids(l97), (std::vector<long>{855, 862, 866, 869}));
+  EXPECT_EQ(ids(m97), (std::vector<long>{112, 115, 120, 124}));
+
+  DriftCheckCounts n97;
+  EXPECT_FALSE(DriftDetector(DriftDetectorOptions{}).detect(l97, m97, kUp, &n97));
+  EXPECT_EQ(n97.no_candidates, 1);
+  EXPECT_EQ(n97.curved_facets, 8);
+
+  const RunDetection r{"twin-rooms 96.1 s, curved-surface check", test::kTwinRooms96sLocal, test::kTwinRooms96sMap,
+                       test::kTwinRooms96sPose, test::kTwinRooms96sPi, {{542, 96}, {852, 97}, {853, 555}}};
+  const DriftDetection det = accepted_as_in_the_run(r, l96, m96);
+  const DeDriftOptions o;
+  EXPECT_LT(correction_gate_value(r, det, m96, o), boost::math::quantile(boost::math::chi_squared(4), o.correction_confidence));
+}
+
+// The check on made-up geometry. A fan of fits to a 0.25 m cylinder (1.2 m tall), each the
+// 0.34 m chord that faces the viewpoint it was made from, 7° apart: every one is a facet. Not
+// facets: the planes of a room with its furniture (faces meet edge to edge at 90°), two landmarks
+// of one wall 1° apart (the fit's noise, below δ_min), a wall and a plane that crosses it at 45°
+// (beyond δ_max), a wall crossed by a small fit at 10° (the fit is a facet, the 15 m² wall keeps
+// its place: facet_area_ratio). And a ghost room is still found with every pair right.
+TEST(DriftDetector, CurvedSurfaceCheckFindsTheFitsOfACylinderAndNoFlatPlane) {
+  const DriftDetectorOptions o;
+  const Vec3 c(2.0, 4.0, 0.0);
+  std::vector<PlanePatch> fan;
+  for (int k = 0; k < 4; ++k) {
+    const double phi = (200.0 + 7.0 * k) * M_PI / 180.0;
+    const Vec3 radial(std::cos(phi), std::sin(phi), 0.0), along(-std::sin(phi), std::cos(phi), 0.0);
+    const Vec3 corner = c + 0.25 * radial - 0.17 * along;
+    fan.push_back(test::rect_patch(100 + k, corner, 0.34 * along, Vec3(0, 0, 1.2)));
+  }
+  for (bool f : curved_facets(fan, o)) EXPECT_TRUE(f);
+
+  long id = 1;
+  const std::vector<PlanePatch> room = test::room(id, 0.0);
+  for (bool f : curved_facets(room, o)) EXPECT_FALSE(f);
+
+  const PlanePatch wall = test::wall(1, 0.0, 5.0, 6.0, 5.0, 0.0, 2.5);
+  const PlanePatch again = test::moved(wall, test::yaw(1.0), Vec3::Zero(), Vec3(3.0, 5.0, 0.0));
+  EXPECT_FALSE(facets_of_one_surface(wall, again, o));
+  const PlanePatch steep = test::moved(test::wall(2, 2.0, 5.0, 4.0, 5.0, 0.0, 2.5), test::yaw(45.0), Vec3::Zero(),
+                                       Vec3(3.0, 5.0, 0.0));
+  EXPECT_FALSE(facets_of_one_surface(wall, steep, o));
+  const PlanePatch fit = test::moved(test::wall(3, 2.6, 5.0, 3.4, 5.0, 0.2, 1.4), test::yaw(10.0), Vec3::Zero(),
+                                     Vec3(3.0, 5.0, 0.0));
+  EXPECT_TRUE(facets_of_one_surface(wall, fit, o));
+  EXPECT_EQ(curved_facets({wall, fit}, o), (std::vector<bool>{false, true}));
+
+  std::vector<PlanePatch> map = room;
+  map.insert(map.end(), fan.begin(), fan.end());
+  DriftCheckCounts n;
+  const auto det = DriftDetector(o).detect(ghost(room, test::yaw(5.0), Vec3(0.5, 0.0, 0.0)), map, kUp, &n);
+  ASSERT_TRUE(det.has_value());
+  EXPECT_EQ(n.curved_facets, 4);
+  for (const auto& [l, g] : det->pairs) EXPECT_EQ(l, g + 1000);
+  EXPECT_GE(det->pairs.size(), 0.9 * room.size());
+}
+
 
 // The right correction at the revisit of figure-eight-handheld seed 2 (320×240): the estimate is
 // 3° off in yaw, the filter's pose σ 0.38° and 9 cm; the same gate lets it through.
@@ -491,7 +597,7 @@ TEST(DriftDetector, TooFewLocalPlanes) {
 
 TEST(DriftDetectorOptions, EveryFieldIsListedWithItsDoc) {
   const std::vector<OptionField> fields = list_options(DriftDetectorOptions{});
-  EXPECT_EQ(fields.size(), 12u + 2u + 5u + 3u + 2u);  // detector, relations, affinity, fgm, spectral
+  EXPECT_EQ(fields.size(), 17u + 2u + 5u + 3u + 2u);  // detector, relations, affinity, fgm, spectral
   for (const OptionField& f : fields) EXPECT_FALSE(f.doc.empty()) << f.path;
   const auto has = [&](const std::string& path) {
     return std::any_of(fields.begin(), fields.end(), [&](const OptionField& f) { return f.path == path; });
@@ -499,6 +605,8 @@ TEST(DriftDetectorOptions, EveryFieldIsListedWithItsDoc) {
   EXPECT_TRUE(has("unary_distance"));
   EXPECT_TRUE(has("min_correction_information"));
   EXPECT_TRUE(has("binary_yaw_deg"));
+  EXPECT_TRUE(has("facet_min_angle_deg"));
+  EXPECT_TRUE(has("facet_area_ratio"));
   EXPECT_TRUE(has("relations.parallel_angle_deg"));
   EXPECT_TRUE(has("affinity.edge_sigma_distance"));
   EXPECT_TRUE(has("fgm.alpha_steps"));

@@ -32,6 +32,8 @@ struct DriftCheckCounts {
   long unconstrained = 0;     ///< the survivors leave a direction of the correction free
   long accepted = 0;          ///< detections
   long degenerate_patches = 0;  ///< patches left out for fewer than 3 hull corners
+  /// patches left out as fits to a curved surface (curved_surface_check.hpp), local and global
+  long curved_facets = 0;
 };
 
 /// How close an accepted detection came to each threshold of Algorithm 1: the largest value over

@@ -58,6 +58,20 @@ struct DriftDetectorOptions {
   /// none; three faces facing ±y fix the yaw and y (a twin-rooms run: 1.9e-5 along x); the ghost
   /// of a room fixes all three (6.0 on the weakest).
   double min_correction_information = 0.05;
+  /// The curved-surface check (not in the paper; curved_surface_check.hpp): a patch that crosses
+  /// another of its map at an angle in [facet_min_angle_deg, facet_max_angle_deg] and lies over it
+  /// (at least `facet_min_overlap` of the smaller one's projection on the other's hull) is a plane
+  /// fit to a curved surface and is left out of matching. The fan of fits of a 0.25 m cylinder on
+  /// twin-rooms at 640×480 differs by 5.6-22° between neighbours; two landmarks of one flat plane
+  /// seen in the same frames differ by the fit's noise (about 1°). degrees
+  double facet_min_angle_deg = 3.0;
+  double facet_max_angle_deg = 30.0;  ///< degrees (beyond: a corner or an edge, not a tangent); 0 turns the check off
+  double facet_max_distance = 0.05;   ///< the two patches touch or cross: 3D distance at most this, m
+  double facet_min_overlap = 0.5;     ///< fraction of the smaller patch's projected area, unitless
+  /// Of such a pair the smaller is a facet, and the larger too unless its area is more than this
+  /// many times the smaller's: two fits of one surface from nearby views have similar extents,
+  /// and a flat wall (15-74 m² on twin-rooms) that a fit of 0.4-2 m² crosses keeps its place.
+  double facet_area_ratio = 2.0;
   std::string matcher = "fgm";     ///< "fgm" or "spectral"
   PatchRelationOptions relations;
   AffinityOptions affinity;
@@ -77,6 +91,11 @@ struct DriftDetectorOptions {
     v("binary_overlap", binary_overlap, "binary check: difference of matched edges' overlaps as lengths (sqrt of areas, gaps), m");
     v("binary_yaw_deg", binary_yaw_deg, "binary check: a match's yaw about gravity against the matches' median, degrees");
     v("min_correction_information", min_correction_information, "constraint check: middle eigenvalue of the matched planes' information on the yaw + horizontal translation correction (sum of squared direction cosines): two of three directions fixed");
+    v("facet_min_angle_deg", facet_min_angle_deg, "curved-surface check: smallest angle between two crossing, overlapping patches that makes them facets of a curved surface, degrees");
+    v("facet_max_angle_deg", facet_max_angle_deg, "curved-surface check: largest such angle, degrees");
+    v("facet_max_distance", facet_max_distance, "curved-surface check: the two patches touch or cross within this 3D distance, m");
+    v("facet_min_overlap", facet_min_overlap, "curved-surface check: overlap as a fraction of the smaller patch's projected area");
+    v("facet_area_ratio", facet_area_ratio, "curved-surface check: the larger patch of such a pair is a facet too unless its area is more than this many times the smaller's");
     v("matcher", matcher, "graph matcher: fgm or spectral");
     v.section("relations", relations);
     v.section("affinity", affinity);
