@@ -47,9 +47,41 @@ Eigen::Matrix<double, 3, 4> yaw_translation_jacobian(const Vec3& Pi, const Vec3&
   return J;
 }
 
-RigidMotion align_planes(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Vec3& up_G,
-                         int max_iterations) {
-  PGDVIO_ASSERT(from.size() == to.size());
+namespace {
+
+RigidMotion align_closest_points(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Vec3& up_G,
+                                 int max_iterations);
+
+/// The closest point Π = n d of a plane, taken about `pivot` instead of the origin.
+Vec3 closest_point_about(const Vec3& Pi, const Vec3& pivot) {
+  const double d = Pi.norm();
+  if (!(d > 0.0)) return Pi;
+  const Vec3 n = Pi / d;
+  return n * (d - n.dot(pivot));
+}
+
+}  // namespace
+
+RigidMotion align_planes(const std::vector<Vec3>& from_G, const std::vector<Vec3>& to_G, const Vec3& up_G,
+                         int max_iterations, const Vec3& pivot) {
+  PGDVIO_ASSERT(from_G.size() == to_G.size());
+  // About the pivot: x_p = x − pivot, and the motion found there, x_p' = R x_p + t_p, is
+  // x' = R x + (pivot + t_p − R pivot) in {G}.
+  std::vector<Vec3> from, to;
+  for (const Vec3& Pi : from_G) from.push_back(closest_point_about(Pi, pivot));
+  for (const Vec3& Pi : to_G) to.push_back(closest_point_about(Pi, pivot));
+  const RigidMotion Tp = align_closest_points(from, to, up_G, max_iterations);
+  RigidMotion T;
+  T.R = Tp.R;
+  T.t = pivot + Tp.t - Tp.R * pivot;
+  return T;
+}
+
+namespace {
+
+// align_planes about the origin of the given closest points.
+RigidMotion align_closest_points(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Vec3& up_G,
+                                 int max_iterations) {
   const Vec3 a = up_G.normalized();
   RigidMotion T;
   std::vector<Vec3> moved(from.size());
@@ -79,8 +111,6 @@ RigidMotion align_planes(const std::vector<Vec3>& from, const std::vector<Vec3>&
   }
   return T;
 }
-
-namespace {
 
 /// The stacked pairs of Eq. (23) as they are now: r = 0 − (Π_d − Π_r), H = I on each Π_d.
 struct PairRows {
@@ -179,7 +209,9 @@ DeDriftResult de_drift_update(State& state, const std::vector<DeDriftPair>& pair
       from.push_back(state.plane(p.drifting_id)->Pi_G);
       to.push_back(p.Pi_r);
     }
-    alignment = align_planes(from, to, up_G, options.max_align_iterations);
+    // About the IMU position: the yaw turns the view about the camera (align_planes).
+    alignment = align_planes(from, to, up_G, options.max_align_iterations,
+                             options.align_about_pose ? state.imu().p_IinG : Vec3::Zero());
   }
   if (correction_gate) {
     // The correction the pairs ask for against how far the filter's covariance says the pose can
@@ -193,7 +225,8 @@ DeDriftResult de_drift_update(State& state, const std::vector<DeDriftPair>& pair
       return res;
     }
   }
-  if (options.prealign) {
+  const double yaw_deg = std::abs(up_G.normalized().dot(log_so3(alignment.R))) * kRadToDeg;
+  if (options.prealign && yaw_deg >= options.prealign_min_yaw_deg) {
     res.alignment = alignment;
     // The local map moves with the pose: every plane seen with it, the drifting ones included.
     std::vector<long> moving = moving_planes;

@@ -211,6 +211,36 @@ TEST(DeDriftUpdate, FirstEstimatesMoveWithTheAlignment) {
   EXPECT_GT(plain.lin_rot_deg, 4.0);
 }
 
+// A small yaw (1°, 0.1 m) is inside the EKF's linear range: the alignment is not applied first
+// (DeDriftOptions::prealign_min_yaw_deg), the EKF update alone weighs the pairs against the
+// covariance, and it still removes most of the offset. The 5° ghost above is aligned first.
+TEST(DeDriftUpdate, ASmallYawIsLeftToTheEkfUpdate) {
+  RigidMotion drift;
+  drift.R = exp_so3(Vec3(0, 0, 1 * kDeg));
+  drift.t = (Mat3::Identity() - drift.R) * Vec3(1.0, 1.0, 0.2) + Vec3(0.08, -0.06, 0.0);
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    Ghost g = make_ghost(drift, true, seed);
+    const Errors before = errors(g, kMatched);
+    std::vector<DeDriftPair> pairs;
+    for (int i : kMatched) pairs.push_back({static_cast<long>(i), g.Pi_true[i]});
+    std::vector<long> local;
+    for (std::size_t i = 0; i < g.Pi_true.size(); ++i) local.push_back(static_cast<long>(i));
+    const DeDriftOptions o;
+    const DeDriftResult r = de_drift_update(g.state, pairs, local, Vec3::UnitZ(), o);
+    ASSERT_TRUE(r.applied);
+    EXPECT_LT(log_so3(r.alignment.R).norm(), 1e-12) << "the alignment was applied";
+    EXPECT_LT(r.alignment.t.norm(), 1e-12);
+    const Errors after = errors(g, kMatched);
+    std::printf("seed %u, 1 deg / 0.1 m: pose %.3f m %.2f deg -> %.3f m %.2f deg, NEES %.1f\n", seed, before.pos,
+                before.rot_deg, after.pos, after.rot_deg, after.nees_pose);
+    EXPECT_LT(after.pos, 0.5 * before.pos);
+    EXPECT_LT(after.rot_deg, 0.5 * before.rot_deg);
+  }
+  DeDriftResult big;
+  run_update(true, true, 1, &big);
+  EXPECT_GT(log_so3(big.alignment.R).norm(), 4.0 * kDeg);
+}
+
 TEST(DeDriftUpdate, AlignmentRecoversARigidYawAndTranslation) {
   RigidMotion T;
   T.R = exp_so3(Vec3(0, 0, -7 * kDeg));
@@ -220,6 +250,10 @@ TEST(DeDriftUpdate, AlignmentRecoversARigidYawAndTranslation) {
   const RigidMotion A = align_planes(from, to, Vec3::UnitZ(), 10);
   EXPECT_LT(log_so3(A.R * T.R.transpose()).norm(), 1e-9);
   EXPECT_LT((A.t - T.t).norm(), 1e-9);
+  // About a pivot (drift.update.align_about_pose): the same motion of {G} when the planes fit.
+  const RigidMotion Ap = align_planes(from, to, Vec3::UnitZ(), 10, Vec3(2.0, -1.0, 0.5));
+  EXPECT_LT(log_so3(Ap.R * T.R.transpose()).norm(), 1e-9);
+  EXPECT_LT((Ap.t - T.t).norm(), 1e-9);
   // A corridor (floor and two side walls): the yaw and the translation across it are fixed, the
   // translation along it (x) is not and is left alone: of the true −0.2 m nothing is recovered,
   // what remains (4.4 mm, measured) is a later yaw step turning the translation found before it.

@@ -28,6 +28,18 @@ struct DeDriftOptions {
   /// Remove the rigid yaw + translation the pairs show before the EKF update (off: a plain
   /// single update, for comparison).
   bool prealign = true;
+  /// The alignment's closest points and yaw about the IMU position (false: about the origin of
+  /// {G}, where a plane's yaw weight is its squared distance from where {G} began; align_planes).
+  /// Off by default: not yet measured on the scenes (docs/drift-update.md, "The lever arm").
+  bool align_about_pose = false;
+  /// The alignment is applied first only when its yaw is at least this, degrees; a smaller
+  /// correction is left to the EKF update alone, which weighs the pairs against the filter's
+  /// covariance instead of moving the pose by all of it. The alignment exists for the yaw the
+  /// EKF's linearization gets wrong: on the 0.5 m / 5° ghost of test_de_drift_update the plain
+  /// update leaves 4× the pose error. Every detection measured on the scenes had a yaw of 2.9° or
+  /// less (office seed 2 0.12°, figure-eight-handheld seeds 1-3 0.45-2.89°), and there the EKF
+  /// alone gave the lower RMSE ATE on every run (docs/drift-update.md). 4 lies between; 0: always.
+  double prealign_min_yaw_deg = 4.0;
   int max_align_iterations = 10;  ///< Gauss-Newton steps of the rigid alignment at most, count
   /// The pairs' offsets Π_d − Π_r, before anything moves, against what the filter's covariance
   /// of that difference allows (χ² with 3 per pair; both planes' covariance and, for a reference
@@ -61,6 +73,8 @@ struct DeDriftOptions {
   void visit(V& v) {
     v("sigma", sigma, "std of the de-drift residual n_r per axis of the plane, m");
     v("prealign", prealign, "remove the pairs' rigid yaw + translation before the EKF update");
+    v("align_about_pose", align_about_pose, "rigid alignment about the IMU position (false: about the origin of {G})");
+    v("prealign_min_yaw_deg", prealign_min_yaw_deg, "the alignment is applied first only for a yaw at least this large, degrees (0: always)");
     v("max_align_iterations", max_align_iterations, "Gauss-Newton steps of the rigid alignment at most");
     v("gate_confidence", gate_confidence, "chi^2 quantile the pairs' offsets must stay within under the covariance (1: no gate)");
     v("correction_confidence", correction_confidence, "chi^2(4) quantile the implied pose correction (yaw, position) must stay within under the scaled pose covariance (1: no gate)");
@@ -112,9 +126,16 @@ Eigen::Matrix<double, 3, 4> yaw_translation_jacobian(const Vec3& Pi, const Vec3&
 
 /// The yaw about `up_G` and the translation that best move the planes `from` onto `to`
 /// (Σ |T(Π_from) − Π_to|², Gauss-Newton); directions the planes do not constrain (e.g. a
-/// translation along every wall of a corridor) are left at zero.
+/// translation along every wall of a corridor) are left at zero. The closest points are taken
+/// about `pivot` (the planes' n·(x − pivot) = d − n·pivot), and the yaw turns about it: a yaw moves
+/// Π by a × Π, so the yaw information of a plane is its squared lever arm |a × Π|², and with
+/// closest points about the origin of {G} that lever is the plane's distance from wherever {G}
+/// began. About the camera it is the plane's distance from the camera, whose view the drift
+/// turns, and the directions left alone are left alone at the camera (the pose does not move
+/// along them). The result is the same motion of {G} whatever the pivot when the planes fit
+/// exactly; with noise it weights the planes by where they are from the pivot.
 RigidMotion align_planes(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Vec3& up_G,
-                         int max_iterations);
+                         int max_iterations, const Vec3& pivot = Vec3::Zero());
 
 /// The change of the IMU pose that the rigid motion T of {G} implies, [ψ, δp] (ψ about `a`, up,
 /// δp = R p + t − p), and the filter's covariance of the pose in those directions from `P_pose`,
