@@ -16,6 +16,9 @@
 //   bench_nees_rendered [--seeds 1-10] [--duration 20] [--width 320 --height 240]
 //                       [--config FILE] [--mode points] [--scene FILE] [--skip 1] [--csv DIR]
 //                       [--depth-check 1]   (the tracker's depth and pixel errors instead, no filter)
+//                       [--area-samples N]  (sensors.camera.area_samples: texture samples per pixel)
+//                       [--oracle-pixel SIGMA] [--oracle-depth SCALE]  (true pixels / depths
+//                                            with white noise in place of the tracker's)
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -23,6 +26,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <random>
 #include <opencv2/core/utility.hpp>
 #include <string>
 #include <vector>
@@ -50,6 +55,13 @@ struct Args {
   std::string config, mode = "points", scene, csv;
   double skip = 1.0;  ///< s after initialization left out of the average
   bool depth_check = false;  ///< measure the tracker's depth errors instead (depth_check())
+  int area_samples = 0;      ///< texture samples per pixel (sensors.camera.area_samples); 0 = the scene's
+  /// Diagnosis (oracle_measurements()): < 0 off; else each track's pixel is replaced by the true
+  /// projection of the point under its first pixel plus white noise of this σ, px.
+  double oracle_pixel = -1.0;
+  /// < 0 off; else each depth is replaced by that point's true depth plus white noise of this
+  /// fraction of the depth model's σ.
+  double oracle_depth = -1.0;
 };
 
 struct SeedResult {
@@ -85,13 +97,52 @@ sim::Simulation make_simulation(const Args& a, std::int64_t seed) {
   o.duration = a.duration;
   o.width = a.width;
   o.height = a.height;
-  return sim::Simulation(a.scene.empty() ? sim::parse_scene(testing::handheld_room_scene("nees_room", 1, 1.0), "nees_room.yaml") : sim::load_scene(a.scene), o);
+  sim::Scene scene = a.scene.empty() ? sim::parse_scene(testing::handheld_room_scene("nees_room", 1, 1.0), "nees_room.yaml") : sim::load_scene(a.scene);
+  if (a.area_samples > 0) scene.sensors.camera.area_samples = a.area_samples;
+  return sim::Simulation(scene, o);
+}
+
+/// --oracle-pixel / --oracle-depth: puts the truth with white noise in place of the tracker's
+/// pixels or depths, to tell the front end's errors from the filter's own inconsistency. The
+/// point a track follows is the surface point under its first pixel (true pose and camera).
+void oracle_measurements(const Args& a, const EstimatorOptions& opts, const sim::Simulation& simulation,
+                         std::int64_t seed, Estimator& est) {
+  if (a.oracle_pixel < 0.0 && a.oracle_depth < 0.0) return;
+  auto frame_of = std::make_shared<std::map<Timestamp, std::size_t>>();
+  for (std::size_t k = 0; k < simulation.frame_count(); ++k) (*frame_of)[simulation.frame_stamp(k)] = k;
+  auto point = std::make_shared<std::map<FeatureId, Vec3>>();
+  auto rng = std::make_shared<std::mt19937_64>(static_cast<std::uint64_t>(seed) * 7919u + 17u);
+  est.set_observation_hook([&a, &opts, &simulation, frame_of, point, rng](FrameObservations& obs) {
+    const auto k = frame_of->find(obs.t);
+    if (k == frame_of->end()) return;
+    const sim::CameraMotion c = simulation.camera_at_frame(k->second);
+    const CameraModel& cam = simulation.true_calibration().camera;
+    std::normal_distribution<double> n01(0.0, 1.0);
+    for (PointObservation& o : obs.points) {
+      auto f = point->find(o.id);
+      if (f == point->end()) {
+        const auto hit = simulation.geometry().cast(c.p_CinG, c.R_CtoG * Vec3(o.uv_norm.x(), o.uv_norm.y(), 1.0));
+        if (!hit) continue;
+        f = point->emplace(o.id, hit->p).first;
+      }
+      const Vec3 p_C = c.R_CtoG.transpose() * (f->second - c.p_CinG);
+      const auto q = cam.project(p_C);
+      if (!q) continue;
+      if (a.oracle_pixel >= 0.0) {
+        o.pixel = *q + a.oracle_pixel * Vec2(n01(*rng), n01(*rng));
+        o.uv_norm = cam.undistort(o.pixel);
+      }
+      if (a.oracle_depth >= 0.0 && o.has_depth())
+        o.depth = p_C.z() + a.oracle_depth * depth_sigma(p_C.z(), opts.points.triangulation) * n01(*rng);
+    }
+  });
 }
 
 SeedResult run_seed(const Args& a, const EstimatorOptions& opts, std::int64_t seed) {
   const sim::Simulation simulation = make_simulation(a, seed);
   sim::SimulatedSource source(simulation);
   Estimator est(opts, source.calibration());
+  oracle_measurements(a, opts, simulation, seed, est);
   std::ofstream csv;
   if (!a.csv.empty()) {
     csv.open(a.csv + "/seed" + std::to_string(seed) + ".csv");
@@ -235,9 +286,9 @@ void depth_check(const Args& a, const EstimatorOptions& opts, std::int64_t seed)
     const int lo = age < 6 ? 5 * age : age == 6 ? 30 : age == 7 ? 60 : 120;
     const int hi = age < 6 ? 5 * age + 4 : age == 6 ? 59 : age == 7 ? 119 : 9999;
     std::printf("  track age %d-%d frames: %.0f pixels, error mean (%.3f, %.3f) px, RMS %.3f px, |error| median "
-                "%.3f px, 90th percentile %.3f px\n",
+                "%.3f px, 90th percentile %.3f px, 99th %.3f px\n",
                 lo, hi, b[0], b[1] / b[0], b[2] / b[0], std::sqrt(b[3] / b[0]), quantile(0.5),
-                quantile(0.9));
+                quantile(0.9), quantile(0.99));
   }
 }
 
@@ -263,6 +314,9 @@ Args parse(int argc, char** argv) {
     else if (k == "--skip") a.skip = std::stod(v);
     else if (k == "--csv") a.csv = v;
     else if (k == "--depth-check") a.depth_check = v == "1";
+    else if (k == "--area-samples") a.area_samples = std::stoi(v);
+    else if (k == "--oracle-pixel") a.oracle_pixel = std::stod(v);
+    else if (k == "--oracle-depth") a.oracle_depth = std::stod(v);
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       std::exit(2);

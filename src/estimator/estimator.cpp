@@ -191,6 +191,7 @@ std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   // Work on the images alone may have been done ahead (frame_preparer.hpp): the same result.
   const PreparedFrame* ahead = frame.prepared.get();
   FrameObservations obs = tracker_->track(frame, &motion, ahead ? &ahead->image : nullptr);
+  if (obs_hook_) obs_hook_(obs);
   if (!options_.use_depth())
     for (PointObservation& p : obs.points) p.depth = 0.0;
   tm.tracking = ms_since(t0);

@@ -117,12 +117,18 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
       ++stats.lost_fb;
       continue;
     }
-    if (options_.reference_align && !align_to_reference(gray, live_[i], cur_pts[i])) {
-      ++stats.lost_reference;
-      continue;
+    bool anchor_lost = live_[i].anchor_lost;
+    if ((options_.reference_align || (options_.reference_anchor && !anchor_lost)) &&
+        !align_to_reference(gray, live_[i], cur_pts[i])) {
+      if (options_.reference_align) {
+        ++stats.lost_reference;
+        continue;
+      }
+      anchor_lost = true;  // KLT's pixel from here on
+      ++stats.anchor_lost;
     }
     kept_prev.push_back(prev_pts[i]);
-    kept.push_back({live_[i].id, cur_pts[i], std::move(live_[i].reference)});
+    kept.push_back({live_[i].id, cur_pts[i], std::move(live_[i].reference), anchor_lost});
   }
   if (options_.use_ransac) {
     const ScopedCpuTimer timer(stats.ransac_ms);
@@ -224,9 +230,11 @@ void PointTracker::detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoin
       if (pass == 0 && in_cell >= cap) continue;
       ++in_cell;
       ++added;
-      live_.push_back({next_id_++, k.pt,
-                       options_.reference_align ? ReferencePatch(gray, to_eigen(k.pt), options_.klt_window / 2)
-                                                : ReferencePatch()});
+      const bool aligned = options_.reference_align || options_.reference_anchor;
+      ReferencePatch reference = aligned ? ReferencePatch(gray, to_eigen(k.pt), options_.klt_window / 2) : ReferencePatch();
+      // A window without texture to align on cannot hold the track (reference_anchor).
+      const bool anchor_lost = options_.reference_anchor && !reference.valid();
+      live_.push_back({next_id_++, k.pt, std::move(reference), anchor_lost});
       cv::circle(free, k.pt, radius, cv::Scalar(0), cv::FILLED);
     }
   }
@@ -268,6 +276,7 @@ void PointTracker::read_depth(const RgbdFrame& frame, const FrameMotion* motion,
   for (const Live& l : live_) {
     PointObservation o;
     o.id = l.id;
+    o.anchor_lost = l.anchor_lost;
     o.pixel = rolling ? to_reference_time(to_eigen(l.pixel), *motion) : to_eigen(l.pixel);
     const std::optional<Eigen::Vector2d> uv = camera_.try_undistort(o.pixel);
     if (!uv) continue;  // no ray for this pixel under the current intrinsics: not observed

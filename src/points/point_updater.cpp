@@ -357,6 +357,9 @@ void PointUpdater::choose_tracks(const State& state, const FrameObservations& fr
   // MSCKF: lost tracks, and live tracks about to lose their oldest clone unless they qualify as
   // SLAM points; SLAM candidates: live tracks spanning slam_track_length clones.
   std::vector<std::pair<int, FeatureId>> promotable;
+  std::set<FeatureId> unanchored;  // not promoted (marginalize_lost_slam)
+  for (const PointObservation& o : frame.points)
+    if (o.anchor_lost) unanchored.insert(o.id);
   for (const auto& [id, track] : db_.tracks()) {
     if (slam_.count(id)) continue;
     if (track.last_seen() < frame.t) {
@@ -364,7 +367,7 @@ void PointUpdater::choose_tracks(const State& state, const FrameObservations& fr
       continue;
     }
     const int n = clones_seen(state, track);
-    if (options_.use_slam && n >= options_.slam_track_length) promotable.emplace_back(n, id);
+    if (options_.use_slam && n >= options_.slam_track_length && !unanchored.count(id)) promotable.emplace_back(n, id);
     else if (marginalizing && track.times.front() <= *marginalizing) msckf.push_back(id);
   }
   // Longest tracks first (id breaks ties, so the choice is deterministic).
@@ -386,8 +389,13 @@ void PointUpdater::choose_tracks(const State& state, const FrameObservations& fr
 
 void PointUpdater::marginalize_lost_slam(State& state, const FrameObservations& frame,
                                          PointUpdateStats& s) {
+  // A track no longer held to its first window (PointObservation::anchor_lost) ends as a SLAM
+  // point too: its pixel error adds up from frame to frame, which the SLAM update, using every
+  // frame's pixel as if its error were new, would take for information. Its track starts over
+  // as an MSCKF track.
   std::set<FeatureId> seen;
-  for (const PointObservation& o : frame.points) seen.insert(o.id);
+  for (const PointObservation& o : frame.points)
+    if (!o.anchor_lost) seen.insert(o.id);
   for (auto it = slam_.begin(); it != slam_.end();) {
     if (seen.count(*it)) {
       ++it;

@@ -114,11 +114,16 @@ struct RunResult {
   double rms_theta = 0.0;     // over frames, rad
   double mean_nees = 0.0;     // 6-dof pose NEES averaged over frames
   int slam_added = 0, msckf_used = 0;
+  int slam_added_late = 0, msckf_used_late = 0;  // from anchor_lost_from on
+  int slam_lost = 0;
+  std::size_t slam_at_end = 0;  // SLAM points in the state after the last frame
   double final_pose_trace = 0.0;  // trace of the last frame's 6-dof pose covariance
 };
 
+/// `anchor_lost_from` >= 0: every observation from that frame on is marked as no longer held to
+/// its track's first window (PointObservation::anchor_lost).
 void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, RunResult& out,
-         double slam_drift_px = 0.0) {
+         double slam_drift_px = 0.0, int anchor_lost_from = -1) {
   std::mt19937 rng(seed);
   const Scene s = make_scene(rng);
   StateOptions so;
@@ -147,7 +152,9 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
       ASSERT_TRUE(pr.has_value());
       state.propagate(pr->x, pr->Phi, pr->Q);
     }
-    const FrameObservations obs = observe(s, k, rng, with_depth);
+    FrameObservations obs = observe(s, k, rng, with_depth);
+    if (anchor_lost_from >= 0 && k >= anchor_lost_from)
+      for (PointObservation& o : obs.points) o.anchor_lost = true;
     state.clone(obs.t);
     std::optional<Timestamp> marg;
     if (static_cast<int>(state.clones().size()) > kWindow) marg = state.oldest_clone();
@@ -155,6 +162,11 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
       const PointUpdateStats st = updater.update(state, obs, marg);
       out.slam_added += st.slam_added;
       out.msckf_used += st.msckf_used;
+      out.slam_lost += st.slam_lost;
+      if (anchor_lost_from >= 0 && k >= anchor_lost_from) {
+        out.slam_added_late += st.slam_added;
+        out.msckf_used_late += st.msckf_used;
+      }
     }
     if (marg) state.marginalize_clone(*marg);
     // Errors in the state's convention: R_ItoG = R̂_ItoG Exp(δθ), p = p̂ + δp.
@@ -168,6 +180,7 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
     if (k > 0) out.mean_nees += e.dot(P.ldlt().solve(e));
     out.final_pose_trace = P.trace();
   }
+  out.slam_at_end = state.points().size();
   out.rms_theta = std::sqrt(out.rms_theta / kFrames);
   out.rms_pos = std::sqrt(out.rms_pos / kFrames);
   out.rms_cross = std::sqrt(out.rms_cross / kFrames);
@@ -215,6 +228,25 @@ TEST(PointUpdater, DriftingSlamPointsCarryLessInformation) {
     EXPECT_GT(drifting.slam_added, 20);
     EXPECT_GT(drifting.final_pose_trace, fixed.final_pose_trace) << "seed " << seed;
     EXPECT_LT(drifting.rms_pos, 0.5 * none.rms_pos) << "seed " << seed;
+  }
+}
+
+TEST(PointUpdater, TracksThatLoseTheirAnchorAreNoSlamPoints) {
+  // reference_anchor: a track whose pixel no longer matches its first window goes on with KLT's
+  // pixel, whose error adds up frame to frame. Its SLAM point is marginalized, it is not promoted
+  // again, and it still serves the MSCKF.
+  for (int seed = 0; seed < 3; ++seed) {
+    RunResult anchored, lost, none;
+    run(seed, true, true, false, anchored);
+    run(seed, true, true, false, lost, 0.0, kFrames / 2);
+    run(seed, false, true, false, none);
+    EXPECT_GT(anchored.slam_at_end, 10u) << "seed " << seed;
+    EXPECT_GT(lost.slam_added, 20) << "seed " << seed;   // before the anchors are lost
+    EXPECT_GE(lost.slam_lost, 10) << "seed " << seed;    // marginalized when they are
+    EXPECT_EQ(lost.slam_added_late, 0) << "seed " << seed;
+    EXPECT_EQ(lost.slam_at_end, 0u) << "seed " << seed;
+    EXPECT_GT(lost.msckf_used_late, 100) << "seed " << seed;
+    EXPECT_LT(lost.rms_pos, 0.5 * none.rms_pos) << "seed " << seed;
   }
 }
 

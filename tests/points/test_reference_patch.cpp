@@ -33,6 +33,17 @@ cv::Mat moved(const cv::Mat& img, const Eigen::Vector2d& shift, double gain = 1.
   return out;
 }
 
+/// A pinhole 400 x 300 camera, f = 300 px, for the tracker tests.
+CameraModel camera_400x300() {
+  CameraModel cam;
+  cam.fx = cam.fy = 300;
+  cam.cx = 199.5;
+  cam.cy = 149.5;
+  cam.width = 400;
+  cam.height = 300;
+  return cam;
+}
+
 TEST(ReferencePatch, FindsASubPixelShiftUnderAGainAndOffsetChange) {
   const cv::Mat a = blobs(3, 320, 240);
   const Eigen::Vector2d shift(2.3, -1.7);
@@ -81,12 +92,7 @@ TEST(ReferencePatch, RefusesAFlatWindowAndOneAtTheBorder) {
 // the true pixel of every track is known.
 TEST(PointTracker, ReferenceAlignmentKeepsTheErrorOfLongTracksBounded) {
   const cv::Mat texture = blobs(11, 480, 360);
-  CameraModel cam;
-  cam.fx = cam.fy = 300;
-  cam.cx = 199.5;
-  cam.cy = 149.5;
-  cam.width = 400;
-  cam.height = 300;
+  const CameraModel cam = camera_400x300();
   const Eigen::Vector2d step(0.37, 0.23);
   constexpr int kFrames = 60;
   const auto run = [&](bool reference) {
@@ -128,6 +134,61 @@ TEST(PointTracker, ReferenceAlignmentKeepsTheErrorOfLongTracksBounded) {
               kFrames - 1, klt, ref);
   EXPECT_LT(ref, 0.25);
   EXPECT_LT(ref, 0.5 * klt);
+}
+
+// reference_anchor: the same alignment, but a track it loses goes on with KLT's pixel, marked
+// anchor_lost, where reference_align ends it. The image turns 1.5° a frame about its centre:
+// frame-to-frame KLT follows that, the translational first window does not once it has turned
+// far enough.
+TEST(PointTracker, ReferenceAnchorKeepsTheTracksItLosesAndMarksThem) {
+  const cv::Mat texture = blobs(13, 400, 300);
+  const CameraModel cam = camera_400x300();
+  constexpr int kFrames = 25;
+  struct Count {
+    int first_alive = 0, first_lost = 0;  // tracks from frame 0 in the last frame
+    int early_lost = 0, early = 0;        // their observations in frames 1-3
+  };
+  const auto run = [&](bool anchor) {
+    TrackerOptions o;
+    (anchor ? o.reference_anchor : o.reference_align) = true;
+    o.use_ransac = false;  // the rotation is no rigid 3D motion RANSAC would need to check here
+    PointTracker tracker(cam, o);
+    std::map<FeatureId, bool> first;
+    Count c;
+    for (int k = 0; k < kFrames; ++k) {
+      const cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(199.5f, 149.5f), 1.5 * k, 1.0);
+      cv::Mat img;
+      cv::warpAffine(texture, img, M, texture.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+      RgbdFrame f;
+      f.t = k * 33'333'333LL;
+      f.color = img;
+      const FrameObservations obs = tracker.track(f);
+      for (const PointObservation& p : obs.points) {
+        if (k == 0) first[p.id] = true;
+        if (!first.count(p.id)) continue;
+        if (k >= 1 && k <= 3) {
+          ++c.early;
+          c.early_lost += p.anchor_lost;
+        }
+        if (k == kFrames - 1) {
+          ++c.first_alive;
+          c.first_lost += p.anchor_lost;
+        }
+      }
+    }
+    return c;
+  };
+  const Count anchor = run(true), align = run(false);
+  std::printf("after %d frames (36 deg): reference_anchor keeps %d of the first frame's tracks (%d of them "
+              "unanchored), reference_align %d; unanchored in frames 1-3: %d of %d\n",
+              kFrames - 1, anchor.first_alive, anchor.first_lost, align.first_alive, anchor.early_lost, anchor.early);
+  // Measured: 149 kept, 30 of them unanchored; reference_align 119; 12 of 517 in frames 1-3.
+  // While anchored a track has the same pixel in both modes, so the anchored ones are exactly
+  // those reference_align keeps; the unanchored ones are those it ends.
+  EXPECT_EQ(anchor.first_alive - anchor.first_lost, align.first_alive);
+  EXPECT_GE(anchor.first_lost, 20);                      // the turned windows lost them
+  EXPECT_LT(anchor.early_lost, anchor.early / 10 + 1);  // barely turned: still anchored
+  EXPECT_EQ(align.first_lost, 0);                       // reference_align never marks: it ends tracks
 }
 
 }  // namespace

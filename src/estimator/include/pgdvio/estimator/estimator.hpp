@@ -5,6 +5,7 @@
 // No file I/O, no globals, no printing: messages go to the injected Logger. Two Estimators can
 // run side by side in one process.
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -110,6 +111,9 @@ class Estimator {
   const DriftLog* drift_log() const { return drift_ ? &drift_->log() : nullptr; }
   /// Replaces the drift detector (full mode; tests use a stand-in for Algorithm 1).
   void set_drift_detector(DriftDetectFn detect);
+  /// Called on each frame's tracked observations before the filter uses them (benchmarks put
+  /// the true pixel or depth in place of the tracker's: bench/nees_rendered.cpp). Empty: none.
+  void set_observation_hook(std::function<void(FrameObservations&)> hook) { obs_hook_ = std::move(hook); }
   /// The filter state (nullptr before initialization).
   const State* state() const { return state_.get(); }
   /// High-rate pose: the last updated state propagated (mean only) to the newest IMU reading.
@@ -160,6 +164,7 @@ class Estimator {
   Propagator propagator_;
   std::unique_ptr<State> state_;
   std::unique_ptr<PointTracker> tracker_;
+  std::function<void(FrameObservations&)> obs_hook_;
   std::unique_ptr<PointUpdater> updater_;
   std::unique_ptr<PlaneExtractor> plane_extractor_;  // planes mode only
   std::unique_ptr<PlaneUpdater> plane_updater_;

@@ -27,6 +27,10 @@ struct PointObservation {
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();    ///< measured (distorted) pixel
   Eigen::Vector2d uv_norm = Eigen::Vector2d::Zero();  ///< undistorted normalized coordinates
   double depth = 0.0;  ///< metres along the optical axis; 0 = no valid depth
+  /// The tracker holds tracks to their first window (TrackerOptions::reference_anchor) and this
+  /// one no longer matches it: its pixel follows frame-to-frame KLT, whose error adds up along
+  /// the track, so it is not kept as a SLAM point (PointUpdater).
+  bool anchor_lost = false;
   bool has_depth() const { return depth > 0.0; }
 };
 
@@ -37,6 +41,7 @@ struct TrackerStats {
   int lost_fb = 0;          ///< rejected by the forward-backward check
   int lost_ransac = 0;      ///< rejected as epipolar outliers
   int lost_reference = 0;   ///< no longer matching the patch of their first sighting
+  int anchor_lost = 0;      ///< tracks that stopped matching it this frame and go on unanchored (reference_anchor)
   int detected = 0;         ///< new corners added
   int depth_valid = 0;      ///< observations with a valid depth
   int depth_missing = 0;    ///< no depth (0 / NaN / outside the image)
@@ -85,6 +90,10 @@ struct TrackerOptions {
   bool reference_align = false;
   double reference_max_shift = 1.0;  ///< the alignment may move KLT's pixel this far, else the track ends, pixels
   double reference_min_ncc = 0.7;    ///< the windows' correlation needed there, else the track ends, [-1, 1]
+  /// The same alignment without ending tracks: a track it loses (the bounds above) goes on with
+  /// KLT's pixel and is marked `anchor_lost` from then on, and only anchored tracks are SLAM
+  /// points; the MSCKF keeps every track as long as KLT does (README, "Consistency").
+  bool reference_anchor = false;
   DepthLookupOptions depth;      ///< per-feature depth look-up
   /// Rolling shutter: time from the first to the last image row, s (0: global shutter). Each
   /// feature is moved to where it would be seen at the middle row's time, by the rotation the
@@ -113,6 +122,7 @@ struct TrackerOptions {
     v("reference_align", reference_align, "align tracks against the window of their first sighting");
     v("reference_max_shift", reference_max_shift, "largest move of KLT's pixel by that alignment, pixels");
     v("reference_min_ncc", reference_min_ncc, "correlation with the first window needed to keep a track, [-1, 1]");
+    v("reference_anchor", reference_anchor, "align tracks to their first window; one it loses goes on unanchored, no SLAM point");
     v.section("depth", depth);
     v("rolling_shutter_readout", rolling_shutter_readout, "first-to-last row time of a rolling shutter, s (0 = global)");
     v("compensate_depth_time", compensate_depth_time, "move depth captured apart from colour by the IMU motion");
@@ -160,6 +170,7 @@ class PointTracker {
     FeatureId id;
     cv::Point2f pixel;
     ReferencePatch reference;  ///< the window at its first sighting
+    bool anchor_lost = false;  ///< reference_anchor: no longer held to that window
   };
   void track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, TrackerStats& stats);
   /// Moves `pixel` onto the best match of the track's first window; false: the track ends.
