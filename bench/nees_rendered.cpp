@@ -19,6 +19,7 @@
 //                       [--area-samples N]  (sensors.camera.area_samples: texture samples per pixel)
 //                       [--oracle-pixel SIGMA] [--oracle-depth SCALE]  (true pixels / depths
 //                                            with white noise in place of the tracker's)
+//                       [--oracle-for all|slam|msckf]  (which tracks get them)
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -62,6 +63,9 @@ struct Args {
   /// < 0 off; else each depth is replaced by that point's true depth plus white noise of this
   /// fraction of the depth model's σ.
   double oracle_depth = -1.0;
+  /// The oracle for "slam" (tracks that are SLAM points in the state), "msckf" (the others) or
+  /// "all" tracks.
+  std::string oracle_for = "all";
 };
 
 struct SeedResult {
@@ -112,13 +116,17 @@ void oracle_measurements(const Args& a, const EstimatorOptions& opts, const sim:
   for (std::size_t k = 0; k < simulation.frame_count(); ++k) (*frame_of)[simulation.frame_stamp(k)] = k;
   auto point = std::make_shared<std::map<FeatureId, Vec3>>();
   auto rng = std::make_shared<std::mt19937_64>(static_cast<std::uint64_t>(seed) * 7919u + 17u);
-  est.set_observation_hook([&a, &opts, &simulation, frame_of, point, rng](FrameObservations& obs) {
+  est.set_observation_hook([&a, &opts, &simulation, &est, frame_of, point, rng](FrameObservations& obs) {
     const auto k = frame_of->find(obs.t);
     if (k == frame_of->end()) return;
     const sim::CameraMotion c = simulation.camera_at_frame(k->second);
     const CameraModel& cam = simulation.true_calibration().camera;
     std::normal_distribution<double> n01(0.0, 1.0);
     for (PointObservation& o : obs.points) {
+      if (a.oracle_for != "all") {
+        const bool slam = est.state() && est.state()->point(static_cast<long>(o.id));
+        if (slam != (a.oracle_for == "slam")) continue;
+      }
       auto f = point->find(o.id);
       if (f == point->end()) {
         const auto hit = simulation.geometry().cast(c.p_CinG, c.R_CtoG * Vec3(o.uv_norm.x(), o.uv_norm.y(), 1.0));
@@ -317,6 +325,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--area-samples") a.area_samples = std::stoi(v);
     else if (k == "--oracle-pixel") a.oracle_pixel = std::stod(v);
     else if (k == "--oracle-depth") a.oracle_depth = std::stod(v);
+    else if (k == "--oracle-for") a.oracle_for = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       std::exit(2);
