@@ -5,12 +5,7 @@
 // measures the filter's consistency where the measurements have the errors real image
 // processing makes (KLT drift, depth read across edges, the same surface frame after frame).
 //
-// Alignment: a VIO cannot observe its global yaw and position, and the estimator starts with
-// them fixed (a σ of 1e-4). Each run's truth is therefore aligned to the first estimate by the
-// yaw and the translation that make the first state's yaw and position equal; the errors after
-// that are errors of the motion since the start, which the filter's covariance does describe.
-// Roll, pitch, velocity and biases are not aligned. NEES per frame is eᵀ P⁻¹ e of the 3×3 blocks
-// of position and orientation (IMU frame, the filter's error convention), averaged over the
+// The run and its alignment to the truth: tests/rendered_nees.hpp. NEES is averaged over the
 // frames from `--skip` s after initialization on and over the seeds (3 is ideal).
 //
 //   bench_nees_rendered [--seeds 1-10] [--duration 20] [--width 320 --height 240]
@@ -43,7 +38,7 @@
 #include "pgdvio/sim/simulation.hpp"
 #include "pgdvio/sim/source.hpp"
 #include "pgdvio/state/state.hpp"
-#include "sim_truth.hpp"
+#include "rendered_nees.hpp"
 #include "test_scenes.hpp"
 
 namespace pgdvio {
@@ -57,42 +52,7 @@ struct Args {
   double skip = 1.0;  ///< s after initialization left out of the average
   bool depth_check = false;  ///< measure the tracker's depth errors instead (depth_check())
   int area_samples = 0;      ///< texture samples per pixel (sensors.camera.area_samples); 0 = the scene's
-  /// Diagnosis (oracle_measurements()): < 0 off; else each track's pixel is replaced by the true
-  /// projection of the point under its first pixel plus white noise of this σ, px.
-  double oracle_pixel = -1.0;
-  /// < 0 off; else each depth is replaced by that point's true depth plus white noise of this
-  /// fraction of the depth model's σ.
-  double oracle_depth = -1.0;
-  /// The oracle for "slam" (tracks that are SLAM points in the state), "msckf" (the others) or
-  /// "all" tracks.
-  std::string oracle_for = "all";
-};
-
-struct SeedResult {
-  double nees_pos = 0.0, nees_ori = 0.0;  ///< sums over the samples
-  double nees_vel = 0.0, nees_bg = 0.0, nees_ba = 0.0;  ///< the same for the other IMU blocks
-  int samples = 0;
-  double final_pos_err = 0.0, final_pos_sigma = 0.0;  ///< m
-  double final_yaw_err = 0.0, final_yaw_sigma = 0.0;  ///< deg
-};
-
-Mat3 rot_z(double a) {
-  Mat3 R;
-  R << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
-  return R;
-}
-
-/// Aligns the truth to the first estimate by yaw and translation (header comment).
-struct Alignment {
-  Mat3 R = Mat3::Identity();
-  Vec3 p_true0 = Vec3::Zero(), p_est0 = Vec3::Zero();
-  ImuState apply(const ImuState& truth) const {
-    ImuState x = truth;
-    x.R_GtoI = truth.R_GtoI * R.transpose();
-    x.p_IinG = R * (truth.p_IinG - p_true0) + p_est0;
-    x.v_IinG = R * truth.v_IinG;
-    return x;
-  }
+  testing::OracleOptions oracle;  ///< --oracle-pixel, --oracle-depth, --oracle-for
 };
 
 sim::Simulation make_simulation(const Args& a, std::int64_t seed) {
@@ -104,102 +64,6 @@ sim::Simulation make_simulation(const Args& a, std::int64_t seed) {
   sim::Scene scene = a.scene.empty() ? sim::parse_scene(testing::handheld_room_scene("nees_room", 1, 1.0), "nees_room.yaml") : sim::load_scene(a.scene);
   if (a.area_samples > 0) scene.sensors.camera.area_samples = a.area_samples;
   return sim::Simulation(scene, o);
-}
-
-/// --oracle-pixel / --oracle-depth: puts the truth with white noise in place of the tracker's
-/// pixels or depths, to tell the front end's errors from the filter's own inconsistency. The
-/// point a track follows is the surface point under its first pixel (true pose and camera).
-void oracle_measurements(const Args& a, const EstimatorOptions& opts, const sim::Simulation& simulation,
-                         std::int64_t seed, Estimator& est) {
-  if (a.oracle_pixel < 0.0 && a.oracle_depth < 0.0) return;
-  auto frame_of = std::make_shared<std::map<Timestamp, std::size_t>>();
-  for (std::size_t k = 0; k < simulation.frame_count(); ++k) (*frame_of)[simulation.frame_stamp(k)] = k;
-  auto point = std::make_shared<std::map<FeatureId, Vec3>>();
-  auto rng = std::make_shared<std::mt19937_64>(static_cast<std::uint64_t>(seed) * 7919u + 17u);
-  est.set_observation_hook([&a, &opts, &simulation, &est, frame_of, point, rng](FrameObservations& obs) {
-    const auto k = frame_of->find(obs.t);
-    if (k == frame_of->end()) return;
-    const sim::CameraMotion c = simulation.camera_at_frame(k->second);
-    const CameraModel& cam = simulation.true_calibration().camera;
-    std::normal_distribution<double> n01(0.0, 1.0);
-    for (PointObservation& o : obs.points) {
-      if (a.oracle_for != "all") {
-        const bool slam = est.state() && est.state()->point(static_cast<long>(o.id));
-        if (slam != (a.oracle_for == "slam")) continue;
-      }
-      auto f = point->find(o.id);
-      if (f == point->end()) {
-        const auto hit = simulation.geometry().cast(c.p_CinG, c.R_CtoG * Vec3(o.uv_norm.x(), o.uv_norm.y(), 1.0));
-        if (!hit) continue;
-        f = point->emplace(o.id, hit->p).first;
-      }
-      const Vec3 p_C = c.R_CtoG.transpose() * (f->second - c.p_CinG);
-      const auto q = cam.project(p_C);
-      if (!q) continue;
-      if (a.oracle_pixel >= 0.0) {
-        o.pixel = *q + a.oracle_pixel * Vec2(n01(*rng), n01(*rng));
-        o.uv_norm = cam.undistort(o.pixel);
-      }
-      if (a.oracle_depth >= 0.0 && o.has_depth())
-        o.depth = p_C.z() + a.oracle_depth * depth_sigma(p_C.z(), opts.points.triangulation) * n01(*rng);
-    }
-  });
-}
-
-SeedResult run_seed(const Args& a, const EstimatorOptions& opts, std::int64_t seed) {
-  const sim::Simulation simulation = make_simulation(a, seed);
-  sim::SimulatedSource source(simulation);
-  Estimator est(opts, source.calibration());
-  oracle_measurements(a, opts, simulation, seed, est);
-  std::ofstream csv;
-  if (!a.csv.empty()) {
-    csv.open(a.csv + "/seed" + std::to_string(seed) + ".csv");
-    csv << "t,nees_pos,nees_ori,ex,ey,ez,sx,sy,sz,eox,eoy,eoz,sox,soy,soz\n";
-  }
-  SeedResult r;
-  std::optional<Alignment> align;
-  Timestamp t_init = 0;
-  while (auto e = source.next()) {
-    if (est.process(*e).empty() || !est.state()) continue;
-    const State& st = *est.state();
-    const ImuState& x = st.imu();
-    const ImuState truth = testing::true_imu_state(simulation, x.t);
-    if (!align) {
-      const Mat3 M = x.R_ItoG() * truth.R_ItoG().transpose();  // true → estimated, in {G}
-      align = Alignment{rot_z(std::atan2(M(1, 0), M(0, 0))), truth.p_IinG, x.p_IinG};
-      t_init = x.t;
-    }
-    const Vec15 err = local(x, align->apply(truth));
-    const int off = st.imu_pose_var().offset;
-    const Mat3 P_ori = st.covariance().block<3, 3>(off, off);
-    const Mat3 P_pos = st.covariance().block<3, 3>(off + 3, off + 3);
-    const Vec3 eo = err.segment<3>(ImuState::kTheta), ep = err.segment<3>(ImuState::kPos);
-    const double n_pos = ep.dot(P_pos.ldlt().solve(ep)), n_ori = eo.dot(P_ori.ldlt().solve(eo));
-    if (csv.is_open())
-      csv << ns_to_seconds(x.t) << ',' << n_pos << ',' << n_ori << ',' << ep.x() << ',' << ep.y()
-          << ',' << ep.z() << ',' << std::sqrt(P_pos(0, 0)) << ',' << std::sqrt(P_pos(1, 1)) << ','
-          << std::sqrt(P_pos(2, 2)) << ',' << eo.x() << ',' << eo.y() << ',' << eo.z() << ','
-          << std::sqrt(P_ori(0, 0)) << ',' << std::sqrt(P_ori(1, 1)) << ','
-          << std::sqrt(P_ori(2, 2)) << '\n';
-    r.final_pos_err = ep.norm();
-    r.final_pos_sigma = std::sqrt(P_pos.trace());
-    // Yaw in {G}: the error's rotation about gravity (R_ItoG δθ for the body-frame error).
-    r.final_yaw_err = std::abs((x.R_ItoG() * eo).z()) * 180.0 / M_PI;
-    const Mat3 P_g = x.R_ItoG() * P_ori * x.R_GtoI;
-    r.final_yaw_sigma = std::sqrt(P_g(2, 2)) * 180.0 / M_PI;
-    if (ns_to_seconds(x.t - t_init) < a.skip) continue;
-    r.nees_pos += n_pos;
-    r.nees_ori += n_ori;
-    const auto block_nees = [&](int b, const Variable& var) {
-      const Vec3 e = err.segment<3>(b);
-      return e.dot(st.covariance().block<3, 3>(var.offset, var.offset).ldlt().solve(e));
-    };
-    r.nees_vel += block_nees(ImuState::kVel, st.imu_vel_var());
-    r.nees_bg += block_nees(ImuState::kBg, st.imu_bg_var());
-    r.nees_ba += block_nees(ImuState::kBa, st.imu_ba_var());
-    ++r.samples;
-  }
-  return r;
 }
 
 /// --depth-check: the tracker's depths against the ray cast of the true scene at the same
@@ -323,9 +187,9 @@ Args parse(int argc, char** argv) {
     else if (k == "--csv") a.csv = v;
     else if (k == "--depth-check") a.depth_check = v == "1";
     else if (k == "--area-samples") a.area_samples = std::stoi(v);
-    else if (k == "--oracle-pixel") a.oracle_pixel = std::stod(v);
-    else if (k == "--oracle-depth") a.oracle_depth = std::stod(v);
-    else if (k == "--oracle-for") a.oracle_for = v;
+    else if (k == "--oracle-pixel") a.oracle.pixel = std::stod(v);
+    else if (k == "--oracle-depth") a.oracle.depth = std::stod(v);
+    else if (k == "--oracle-for") a.oracle.tracks = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       std::exit(2);
@@ -351,7 +215,10 @@ int main(int argc, char** argv) {
   double pos = 0.0, ori = 0.0;
   int n = 0;
   for (int s = a.seed_first; s <= a.seed_last; ++s) {
-    const SeedResult r = run_seed(a, opts, s);
+    std::ofstream csv;
+    if (!a.csv.empty()) csv.open(a.csv + "/seed" + std::to_string(s) + ".csv");
+    const testing::RenderedNeesResult r =
+        testing::rendered_nees(make_simulation(a, s), opts, a.oracle, a.skip, a.csv.empty() ? nullptr : &csv);
     const double k = r.samples ? 1.0 / r.samples : 0.0;
     std::printf("seed %d: %d samples, NEES position %.2f, orientation %.2f; final position error "
                 "%.1f mm (sigma %.1f), yaw %.3f deg (sigma %.3f); NEES velocity %.2f, gyro bias "

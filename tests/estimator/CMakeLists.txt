@@ -4,3 +4,4 @@ pgdvio_add_test(test_timing_stats SOURCES test_timing_stats.cpp LIBS pgdvio::est
 pgdvio_add_test(test_nees_pipeline SOURCES test_nees_pipeline.cpp LIBS pgdvio::estimator pgdvio::sim)
 pgdvio_add_test(test_de_drift_update SOURCES test_de_drift_update.cpp LIBS pgdvio::drift pgdvio::planes)
 pgdvio_add_test(test_drift_stage SOURCES test_drift_stage.cpp LIBS pgdvio::estimator)
+pgdvio_add_test(test_nees_rendered SOURCES test_nees_rendered.cpp LIBS pgdvio::estimator pgdvio::sim)
