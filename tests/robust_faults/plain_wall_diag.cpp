@@ -4,6 +4,7 @@
 //
 //   plain_wall_diag state  plain|noise SEED [OPTION...]   the estimator's IMU state against the truth
 //   plain_wall_diag tracks plain|noise SEED [OPTION...]   the tracker's tracks against the geometry
+//   (OPTION dump=T0:T1: also one `##` line per continued observation between those times)
 //
 // state: errors (estimate − truth) of position, velocity, tilt and accelerometer bias in the
 // scene's axes (x towards the plain wall, y along it), after fixing position and yaw at 3.5 s
@@ -33,6 +34,7 @@
 #include "pgdvio/sim/simulation.hpp"
 #include "pgdvio/sim/source.hpp"
 #include "plain_wall_scene.hpp"
+#include "track_drift.hpp"
 
 namespace pgdvio {
 namespace {
@@ -147,48 +149,46 @@ int run_state(const sim::Simulation& simulation, const EstimatorOptions& options
   return 0;
 }
 
-int run_tracks(const sim::Simulation& simulation, const EstimatorOptions& options) {
-  sim::SimulatedSource source(simulation);
-  const SensorCalibration& calib = source.calibration();
-  PointTracker tracker(calib.camera, options.tracker);
+/// Per-observation lines of `tracks` between two times (OPTION dump=T0:T1), s.
+struct DumpWindow {
+  double from = 1e9, to = -1e9;
+};
+
+int run_tracks(const sim::Simulation& simulation, const EstimatorOptions& options, const DumpWindow& dump) {
   const sim::SceneGeometry& geometry = simulation.geometry();
-  std::map<FeatureId, Vec3> first_point;  // the surface point each track started on
-  std::size_t k = 0;
   std::printf("# t observations continued | drift median px, tracks > 3 px, largest px | depth error / depth mean, rms\n");
-  while (auto ev = source.next()) {
-    if (!std::holds_alternative<RgbdFrame>(*ev)) continue;
-    const sim::CameraMotion cam = simulation.camera_at_frame(k);
-    const double t = ns_to_seconds(simulation.frame_capture_time(k));
-    ++k;
-    FrameMotion motion;
-    motion.omega_C = cam.w_C;
-    motion.v_C = cam.R_CtoG.transpose() * cam.v_CinG;
-    const FrameObservations obs = tracker.track(std::get<RgbdFrame>(*ev), &motion);
-    std::vector<double> drift;
+  testing::walk_tracks(simulation, options.tracker, [&](double t, const FrameObservations& obs, const sim::CameraMotion& cam,
+                                                        const std::vector<testing::TrackedObservation>& continued) {
     double dz_sum = 0.0, dz_sq = 0.0;
     int dz_n = 0;
     for (const PointObservation& ob : obs.points) {
+      if (!ob.has_depth()) continue;
       const Vec3 ray = (cam.R_CtoG * Vec3(ob.uv_norm.x(), ob.uv_norm.y(), 1.0)).normalized();
       const auto hit = geometry.cast(cam.p_CinG, ray);
       if (!hit) continue;
-      if (ob.has_depth()) {
-        const double z = (cam.R_CtoG.transpose() * (hit->p - cam.p_CinG)).z(), r = (ob.depth - z) / z;
-        dz_sum += r;
-        dz_sq += r * r;
-        ++dz_n;
-      }
-      const auto [it, fresh] = first_point.emplace(ob.id, hit->p);
-      if (fresh) continue;
-      const Vec3 p_C = cam.R_CtoG.transpose() * (it->second - cam.p_CinG);
-      if (p_C.z() < 0.05) continue;
-      drift.push_back(calib.camera.fx * (p_C.head<2>() / p_C.z() - ob.uv_norm).norm());
+      const double z = (cam.R_CtoG.transpose() * (hit->p - cam.p_CinG)).z(), r = (ob.depth - z) / z;
+      dz_sum += r;
+      dz_sq += r * r;
+      ++dz_n;
+    }
+    std::vector<double> drift;
+    for (const testing::TrackedObservation& c : continued) {
+      drift.push_back(c.drift_px.norm());
+      if (t < dump.from || t > dump.to) continue;
+      // The drift split along the true image motion since the first sighting: negative lags
+      // behind the surface point. `x` is the scene coordinate towards the plain wall (x = 10).
+      const double along = c.flow_px.norm() > 1e-9 ? c.drift_px.dot(c.flow_px) / c.flow_px.norm() : 0.0;
+      std::printf("## %.3f %lu px %.1f %.1f | drift %.2f along %+.2f | flow %.1f | point x %.3f y %.3f z %.3f | depth %.3f true %.3f\n",
+                  t, static_cast<unsigned long>(c.ob->id), c.ob->pixel.x(), c.ob->pixel.y(), c.drift_px.norm(), along,
+                  c.flow_px.norm(), c.p_first_in_scene.x(), c.p_first_in_scene.y(), c.p_first_in_scene.z(), c.ob->depth,
+                  c.true_depth);
     }
     std::sort(drift.begin(), drift.end());
     const long over3 = std::count_if(drift.begin(), drift.end(), [](double d) { return d > 3.0; });
     std::printf("%.3f %zu %zu | %.2f %ld %.1f | %+.4f %.4f\n", t, obs.points.size(), drift.size(),
                 drift.empty() ? 0.0 : drift[drift.size() / 2], over3, drift.empty() ? 0.0 : drift.back(),
                 dz_n ? dz_sum / dz_n : 0.0, dz_n ? std::sqrt(dz_sq / dz_n) : 0.0);
-  }
+  });
   return 0;
 }
 
@@ -209,11 +209,18 @@ int main(int argc, char** argv) {
   o.height = 240;
   sim::Scene scene = testing::wall_room(wall);
   EstimatorOptions options;
+  DumpWindow dump;
   for (int i = 4; i < argc; ++i) {
     // The renderer's texture filtering (docs/simulator.md), for both walls alike.
     const std::string arg = argv[i], area = "area_samples=";
     if (arg.rfind(area, 0) == 0) {
       scene.sensors.camera.area_samples = std::stoi(arg.substr(area.size()));
+      continue;
+    }
+    if (const std::string d = "dump="; arg.rfind(d, 0) == 0) {
+      const std::size_t colon = arg.find(':');
+      dump.from = std::stod(arg.substr(d.size(), colon - d.size()));
+      dump.to = std::stod(arg.substr(colon + 1));
       continue;
     }
     if (!set_option(options, argv[i])) {
@@ -222,5 +229,5 @@ int main(int argc, char** argv) {
     }
   }
   const sim::Simulation simulation(scene, o);
-  return mode == "state" ? run_state(simulation, options) : run_tracks(simulation, options);
+  return mode == "state" ? run_state(simulation, options) : run_tracks(simulation, options, dump);
 }
