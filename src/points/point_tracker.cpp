@@ -75,10 +75,10 @@ FrameObservations PointTracker::track(const RgbdFrame& frame, const FrameMotion*
   const cv::Mat gray = image ? image->gray : to_gray(frame.color);
   std::vector<cv::Mat> pyramid = image ? image->pyramid : klt_pyramid(gray, options_);
   out.stats.pyramid_ms = thread_cpu_ms() - t0;
-  if (!prev_pyramid_.empty() && !live_.empty()) track_existing(gray, pyramid, out.stats);
+  if (!prev_pyramid_.empty() && !live_.empty()) track_existing(gray, pyramid, frame.depth, out.stats);
   out.stats.tracked = static_cast<int>(live_.size());
   t0 = thread_cpu_ms();
-  detect_new(gray, image ? &image->corners : nullptr, out.stats);
+  detect_new(gray, image ? &image->corners : nullptr, frame.depth, out.stats);
   out.stats.detection_ms = thread_cpu_ms() - t0;
   t0 = thread_cpu_ms();
   read_depth(frame, motion, out);
@@ -87,7 +87,8 @@ FrameObservations PointTracker::track(const RgbdFrame& frame, const FrameMotion*
   return out;
 }
 
-void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, TrackerStats& stats) {
+void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, const cv::Mat& depth,
+                                  TrackerStats& stats) {
   std::vector<cv::Point2f> prev_pts, cur_pts;
   prev_pts.reserve(live_.size());
   for (const Live& l : live_) prev_pts.push_back(l.pixel);
@@ -115,6 +116,10 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
     const double dx = back_pts[i].x - prev_pts[i].x, dy = back_pts[i].y - prev_pts[i].y;
     if (!bwd_ok[i] || std::hypot(dx, dy) > options_.fb_threshold) {
       ++stats.lost_fb;
+      continue;
+    }
+    if (window_spans_a_crease(depth, cur_pts[i])) {
+      ++stats.lost_crease;
       continue;
     }
     if (options_.reference_align && !align_to_reference(gray, live_[i], cur_pts[i])) {
@@ -189,7 +194,42 @@ std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<
   return inlier;
 }
 
-void PointTracker::detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoint>* ahead, TrackerStats& stats) {
+// A plane n·X = d seen by a pinhole has 1/z = (n·(x, y, 1))/d, affine in the pixel: a line along
+// any image row or column. A window across a crease (a floor meeting a blank wall) or a depth
+// edge breaks it; KLT there follows the crease, which moves unlike the point.
+bool PointTracker::window_spans_a_crease(const cv::Mat& depth, const cv::Point2f& pixel) const {
+  if (options_.max_window_crease <= 0.0 || depth.empty()) return false;
+  const int r = options_.klt_window / 2;
+  const int u = static_cast<int>(std::lround(pixel.x)), v = static_cast<int>(std::lround(pixel.y));
+  for (int along_column = 0; along_column < 2; ++along_column) {
+    std::vector<double> t, w;
+    for (int k = -r; k <= r; ++k) {
+      const int x = along_column ? u : u + k, y = along_column ? v + k : v;
+      if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
+      const float z = depth.at<float>(y, x);
+      if (!(z > 0.0f) || !std::isfinite(z)) continue;
+      t.push_back(k);
+      w.push_back(1.0 / z);
+    }
+    if (t.size() < 5) continue;  // too little depth to tell
+    const double n = static_cast<double>(t.size());
+    double st = 0.0, sw = 0.0, stt = 0.0, stw = 0.0;
+    for (size_t i = 0; i < t.size(); ++i) {
+      st += t[i];
+      sw += w[i];
+      stt += t[i] * t[i];
+      stw += t[i] * w[i];
+    }
+    const double slope = (n * stw - st * sw) / (n * stt - st * st), offset = (sw - slope * st) / n;
+    const double limit = options_.max_window_crease * sw / n;
+    for (size_t i = 0; i < t.size(); ++i)
+      if (std::abs(w[i] - offset - slope * t[i]) > limit) return true;
+  }
+  return false;
+}
+
+void PointTracker::detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoint>* ahead, const cv::Mat& depth,
+                              TrackerStats& stats) {
   const int wanted = options_.max_features - static_cast<int>(live_.size());
   if (wanted <= 0) return;
   // Occupancy mask: existing tracks block a disc of min_distance, the border is never used.
@@ -220,6 +260,7 @@ void PointTracker::detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoin
       if (added >= wanted) break;
       const int u = static_cast<int>(k.pt.x), v = static_cast<int>(k.pt.y);
       if (free.at<uchar>(v, u) == 0) continue;
+      if (window_spans_a_crease(depth, k.pt)) continue;
       int& in_cell = per_cell[static_cast<size_t>(cell_of(k.pt))];
       if (pass == 0 && in_cell >= cap) continue;
       ++in_cell;

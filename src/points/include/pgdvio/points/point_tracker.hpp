@@ -37,6 +37,7 @@ struct TrackerStats {
   int lost_fb = 0;          ///< rejected by the forward-backward check
   int lost_ransac = 0;      ///< rejected as epipolar outliers
   int lost_reference = 0;   ///< no longer matching the patch of their first sighting
+  int lost_crease = 0;      ///< their window came to span two surfaces (max_window_crease)
   int detected = 0;         ///< new corners added
   int depth_valid = 0;      ///< observations with a valid depth
   int depth_missing = 0;    ///< no depth (0 / NaN / outside the image)
@@ -85,6 +86,13 @@ struct TrackerOptions {
   bool reference_align = false;
   double reference_max_shift = 1.0;  ///< the alignment may move KLT's pixel this far, else the track ends, pixels
   double reference_min_ncc = 0.7;    ///< the windows' correlation needed there, else the track ends, [-1, 1]
+  /// Refuse a corner, and end a track, whose KLT window spans two surfaces: along the window's
+  /// middle row and column the inverse depth of one plane is a straight line (pinhole), and the
+  /// largest departure from the line fitted to it, over the mean inverse depth, is above this
+  /// (a crease such as a floor meeting a wall, or a depth edge). Unitless, 0 = off. Off: on the
+  /// plain-wall fault's approach (docs/robustness.md) 0.03 removes every track that slides along
+  /// the floor/wall corner, but on TUM fr1/rpy it costs ATE (0.0170 m against 0.0154 m).
+  double max_window_crease = 0.0;
   DepthLookupOptions depth;      ///< per-feature depth look-up
   /// Rolling shutter: time from the first to the last image row, s (0: global shutter). Each
   /// feature is moved to where it would be seen at the middle row's time, by the rotation the
@@ -113,6 +121,8 @@ struct TrackerOptions {
     v("reference_align", reference_align, "align tracks against the window of their first sighting");
     v("reference_max_shift", reference_max_shift, "largest move of KLT's pixel by that alignment, pixels");
     v("reference_min_ncc", reference_min_ncc, "correlation with the first window needed to keep a track, [-1, 1]");
+    v("max_window_crease", max_window_crease,
+      "largest relative misfit of inverse depth to a line across the KLT window (0 = off), unitless");
     v.section("depth", depth);
     v("rolling_shutter_readout", rolling_shutter_readout, "first-to-last row time of a rolling shutter, s (0 = global)");
     v("compensate_depth_time", compensate_depth_time, "move depth captured apart from colour by the IMU motion");
@@ -161,11 +171,15 @@ class PointTracker {
     cv::Point2f pixel;
     ReferencePatch reference;  ///< the window at its first sighting
   };
-  void track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, TrackerStats& stats);
+  void track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, const cv::Mat& depth,
+                      TrackerStats& stats);
+  /// Whether the KLT window at `pixel` spans two surfaces of `depth` (max_window_crease).
+  bool window_spans_a_crease(const cv::Mat& depth, const cv::Point2f& pixel) const;
   /// Moves `pixel` onto the best match of the track's first window; false: the track ends.
   bool align_to_reference(const cv::Mat& gray, const Live& live, cv::Point2f& pixel) const;
   /// `corners`: FAST's corners of `gray` sorted strongest first, or nullptr to find them here.
-  void detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoint>* corners, TrackerStats& stats);
+  void detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoint>* corners, const cv::Mat& depth,
+                  TrackerStats& stats);
   void read_depth(const RgbdFrame& frame, const FrameMotion* motion, FrameObservations& out);
   /// The pixel at the middle row's time of a feature seen at `pixel` (rolling shutter).
   Eigen::Vector2d to_reference_time(const Eigen::Vector2d& pixel, const FrameMotion& m) const;
