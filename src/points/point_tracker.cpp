@@ -199,6 +199,7 @@ std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<
 // edge breaks it; KLT there follows the crease, which moves unlike the point.
 bool PointTracker::window_spans_a_crease(const cv::Mat& depth, const cv::Point2f& pixel) const {
   if (options_.max_window_crease <= 0.0 || depth.empty()) return false;
+  PGDVIO_ASSERT(depth.type() == CV_32FC1);
   const int r = options_.klt_window / 2;
   const int u = static_cast<int>(std::lround(pixel.x)), v = static_cast<int>(std::lround(pixel.y));
   for (int along_column = 0; along_column < 2; ++along_column) {
