@@ -33,9 +33,6 @@ void erase_value(std::vector<int>& v, int x) {
   v.pop_back();
 }
 
-/// Whether x is in v; from the back too (see erase_value()).
-bool contains(const std::vector<int>& v, int x) { return std::find(v.rbegin(), v.rend(), x) != v.rend(); }
-
 /// A unit vector orthogonal to n (built from the coordinate axis least aligned with it).
 Eigen::Vector3d orthogonal_unit(const Eigen::Vector3d& n) {
   Eigen::Vector3d e = Eigen::Vector3d::Zero();
@@ -74,6 +71,7 @@ PlaneExtractor::PlaneExtractor(const CameraModel& cam, const PlaneExtractorOptio
   block_next_.resize(nb);
   block_label_.resize(nb);
   block_redo_.resize(nb);
+  nbr_mark_.assign(nb, 0);
 }
 
 double PlaneExtractor::tolerance_mse(const PlaneSums& s) const {
@@ -140,6 +138,7 @@ std::vector<int> PlaneExtractor::cluster(PlaneExtractorStats& st) {
   // Graph initialization (Feng Sec. III-B): planar blocks are nodes, 4-neighbours are edges.
   NodeHeap& heap = heap_;
   heap.clear();
+  mark_owner_ = -1;  // no node's neighbours are marked (merge_nodes())
   for (int i = 0; i < nb; ++i) {
     Node& nd = nodes_[i];
     nd.nbrs.clear();
@@ -303,13 +302,22 @@ void PlaneExtractor::merge_nodes(int vi, int ui, const PlaneSums& sums, const Pl
   block_next_[v.tail] = u.head;
   v.tail = u.tail;
   erase_value(v.nbrs, ui);
+  // The lists are symmetric (x lists v exactly when v lists x), so "does x list v" is "is x
+  // marked as v's neighbour": one look-up instead of a search of x's list. The marks hold for
+  // the node of the last merge; a merge into another node may have changed v's list, so they are
+  // set again when the merging node changes (absorb_neighbours() merges into one node in a row).
+  if (mark_owner_ != vi) {
+    mark_owner_ = vi;
+    if (++mark_stamp_ == 0) std::fill(nbr_mark_.begin(), nbr_mark_.end(), mark_stamp_++);  // wrapped
+    for (int x : v.nbrs) nbr_mark_[x] = mark_stamp_;
+  }
   for (int x : u.nbrs) {
     if (x == vi) continue;
-    std::vector<int>& xn = nodes_[x].nbrs;
-    erase_value(xn, ui);
-    if (!contains(xn, vi)) {
-      xn.push_back(vi);
+    erase_value(nodes_[x].nbrs, ui);
+    if (nbr_mark_[x] != mark_stamp_) {
+      nodes_[x].nbrs.push_back(vi);
       v.nbrs.push_back(x);
+      nbr_mark_[x] = mark_stamp_;
     }
   }
   u.alive = false;
@@ -346,27 +354,36 @@ void PlaneExtractor::merge_touching(std::vector<int>& clusters, PlaneExtractorSt
   }
   const double cos_max = std::cos(opt_.merge_max_angle_deg * std::numbers::pi / 180.0);
   std::vector<int> alive(clusters);  // root node per plane, −1 once joined to another
+  // Each touching pair's union is tested once: a merge changes only the pairs of the plane that
+  // grew (tested again) and of the one that went (dropped). kUnknown: not tested since.
+  enum : char { kUnknown, kApart, kJoinable };
+  std::vector<char> verdict(touch.size(), kUnknown);
+  std::vector<PlaneFit> pair_fit(touch.size());
   for (;;) {
     int bi = -1, bj = -1;
-    PlaneSums best_sums;
-    PlaneFit best_fit;
     for (int i = 0; i < nc; ++i)
       for (int j = i + 1; j < nc; ++j) {
-        if (!touch[i * nc + j] || alive[i] < 0 || alive[j] < 0) continue;
-        const Node& a = nodes_[alive[i]];
-        const Node& c = nodes_[alive[j]];
-        if (a.normal.dot(c.normal) < cos_max) continue;
-        const PlaneSums s = a.sums + c.sums;
-        const PlaneFit f = fit_plane(s);
-        if (!f.valid || f.mse > opt_.merge_mse_scale * tolerance_mse(s)) continue;
-        if (bi < 0 || f.mse < best_fit.mse) bi = i, bj = j, best_sums = s, best_fit = f;
+        const int ij = i * nc + j;
+        if (!touch[ij] || alive[i] < 0 || alive[j] < 0) continue;
+        if (verdict[ij] == kUnknown) {
+          verdict[ij] = kApart;
+          const Node& a = nodes_[alive[i]];
+          const Node& c = nodes_[alive[j]];
+          if (a.normal.dot(c.normal) < cos_max) continue;
+          const PlaneSums s = a.sums + c.sums;
+          const PlaneFit f = fit_plane(s);
+          if (!f.valid || f.mse > opt_.merge_mse_scale * tolerance_mse(s)) continue;
+          verdict[ij] = kJoinable, pair_fit[ij] = f;
+        }
+        if (verdict[ij] == kJoinable && (bi < 0 || pair_fit[ij].mse < pair_fit[bi * nc + bj].mse)) bi = i, bj = j;
       }
     if (bi < 0) break;
-    merge_nodes(alive[bi], alive[bj], best_sums, best_fit);
+    merge_nodes(alive[bi], alive[bj], nodes_[alive[bi]].sums + nodes_[alive[bj]].sums, pair_fit[bi * nc + bj]);
     ++st.merges;
     alive[bj] = -1;
     for (int q = 0; q < nc; ++q) {  // the union touches what either part touched
       const int lo = std::min(q, bj), hi = std::max(q, bj);
+      if (q != bi) verdict[std::min(q, bi) * nc + std::max(q, bi)] = kUnknown;  // bi grew
       if (q == bj || !touch[lo * nc + hi]) continue;
       touch[std::min(q, bi) * nc + std::max(q, bi)] = 1;
     }

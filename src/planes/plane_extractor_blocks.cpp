@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cmath>
 #include <cstring>
 
 #include "pgdvio/core/assert.hpp"
@@ -38,6 +39,10 @@ template <> struct MaskOf<F8> { using type = I8; };
 inline int lane_mask(int m) { return m; }  // scalar inner flag: all ones or 0
 template <class I>
 I lane_mask(const int* m) { I v; std::memcpy(&v, m, sizeof v); return v; }
+/// |a| > t, lane by lane (the step test of depth_step(): a > t or −a > t, false for NaN).
+inline bool exceeds(float a, float t) { return std::abs(a) > t; }
+inline I4 exceeds(F4 a, F4 t) { return reinterpret_cast<F4>(reinterpret_cast<I4>(a) & 0x7fffffff) > t; }
+inline I8 exceeds(F8 a, F8 t) { return reinterpret_cast<F8>(reinterpret_cast<I8>(a) & 0x7fffffff) > t; }
 /// z shifted right by one lane, lane 0 repeated: the left neighbours of a row's first columns.
 inline F4 shift_in_first(F4 z) { return __builtin_shuffle(z, I4{0, 0, 1, 2}); }
 inline F8 shift_in_first(F8 z) { return __builtin_shuffle(z, I8{0, 0, 1, 2, 3, 4, 5, 6}); }
@@ -60,8 +65,9 @@ template <class F, bool kSeparable>
     if constexpr (kLanes == 1) return lane_mask(inner[x]); else return lane_mask<typename MaskOf<F>::type>(inner + x);
   }();
   F acc[kSums] = {};
-  decltype(depth_step(F{}, F{}, lo, hi, 0.0f)) st{};
   F zu = load<F>(depth.ptr<float>(y0) + x);  // the block row's first row: its own upper neighbour
+  auto ok_u = (zu >= l) & (zu <= u);          // ... with depth (false for NaN)
+  decltype(ok_u) st{};
   for (int y = y0; y < y0 + p.block; ++y) {
     const float* row = depth.ptr<float>(y);
     const F z = load<F>(row + x);
@@ -70,9 +76,13 @@ template <class F, bool kSeparable>
       zl = x > 0 ? row[x - 1] : z;
     else
       zl = x > 0 ? load<F>(row + x - 1) : shift_in_first(z);
-    st |= (in & depth_step(z, zl, lo, hi, p.jump_ratio)) | depth_step(z, zu, lo, hi, p.jump_ratio);
-    zu = z;
+    // depth_step() to the left and the upper neighbour, written out: the range test of a pixel
+    // is done once (the upper row's is kept from the row before), and the two signs of the step
+    // are one test of its magnitude.
     const auto ok = (z >= l) & (z <= u);  // false for NaN
+    const F tol = p.jump_ratio * z;
+    st |= (in & ok & ((zl >= l) & (zl <= u)) & exceeds(z - zl, tol)) | (ok & ok_u & exceeds(z - zu, tol));
+    zu = z, ok_u = ok;
     const F m = masked(ok, one), zm = masked(ok, z);
     const F rx = load<F>(rays.row_x(y) + x);
     const F ry = kSeparable ? F{} + rays.row_y(y)[0] : load<F>(rays.row_y(y) + x);
@@ -124,6 +134,8 @@ template <bool kSeparable>
 }
 #endif
 
+}  // namespace
+
 bool cpu_has_avx2() {
 #if defined(__x86_64__)
   static const bool yes = __builtin_cpu_supports("avx2");
@@ -132,8 +144,6 @@ bool cpu_has_avx2() {
   return false;
 #endif
 }
-
-}  // namespace
 
 RayTable::RayTable(const CameraModel& cam) : w_(cam.width), h_(cam.height), separable_(!cam.has_distortion()) {
   PGDVIO_ASSERT(w_ > 0 && h_ > 0 && cam.fx > 0.0 && cam.fy > 0.0);

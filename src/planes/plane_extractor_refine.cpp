@@ -19,7 +19,7 @@ constexpr int kPad = 8;
 /// One image row of a re-decided block into the gathered arrays: the point p = ray·z of each of
 /// its `s` pixels, 0 for a pixel without depth in [lo, hi] (NaN included). A plain loop over the
 /// row (not std::copy_n, which calls memmove for a runtime length of a few floats).
-void gather_row(int s, const float* __restrict z, const float* __restrict rx, const float* __restrict ry,
+[[gnu::always_inline]] inline void gather_row(int s, const float* __restrict z, const float* __restrict rx, const float* __restrict ry,
                 bool separable, float lo, float hi, float* __restrict px, float* __restrict py,
                 float* __restrict pz) {
   const float ry0 = ry[0];
@@ -39,18 +39,58 @@ struct ClaimParams {
 
 /// A pixel with depth, within the limit of the plane and nearer to it than to the plane that
 /// labelled it so far takes its label. Branch-free, so that it vectorizes.
-void claim(int n, const float* __restrict px, const float* __restrict py, const float* __restrict pz,
+[[gnu::always_inline]] inline void claim(int n, const float* __restrict px, const float* __restrict py, const float* __restrict pz,
            const ClaimParams& c, std::int32_t* __restrict l, float* __restrict best) {
+  const float nx = c.nx, ny = c.ny, nz = c.nz, d = c.d, scale = c.scale, sig = c.sig, eps = c.eps;
+  const std::int32_t k = c.k;  // in registers: the loop's stores cannot change them
   for (int i = 0; i < n; ++i) {
     const float z = pz[i], b0 = best[i];
     const std::int32_t l0 = l[i];
-    const float e = std::abs(c.nx * px[i] + c.ny * py[i] + c.nz * z - c.d);
-    const float lim = std::min(c.scale * (c.sig * z * z + c.eps), b0);
+    const float e = std::abs(nx * px[i] + ny * py[i] + nz * z - d);
+    const float lim = std::min(scale * (sig * z * z + eps), b0);
     const bool take = (z > 0.0f) & (e < lim);
-    l[i] = take ? c.k : l0;
+    l[i] = take ? k : l0;
     best[i] = take ? e : b0;
   }
 }
+
+/// A re-decided block: its depth and rays, first pixel and side, the depth range.
+struct BlockPixels {
+  const cv::Mat* depth;
+  const RayTable* rays;
+  int x0, y0, s;
+  float lo, hi;
+};
+
+/// The block's points, once for all candidates (the padding of n pixels to np is points without
+/// depth), then each candidate claims the pixels near it; a pixel near two goes to the nearer
+/// one. Element by element only, so that the AVX2 copy below gives the same points, labels and
+/// distances to the bit (no sums: those keep the baseline's lanes, labelled_sums()).
+#define PGDVIO_GATHER_AND_CLAIM_PARAMS                                                                      \
+  const BlockPixels &b, int n, int np, const ClaimParams *claims, int nclaims, float *__restrict px,         \
+      float *__restrict py, float *__restrict pz, std::int32_t *__restrict lab, float *__restrict dist
+[[gnu::always_inline]] inline void gather_and_claim_any(PGDVIO_GATHER_AND_CLAIM_PARAMS) {
+  const bool sep = b.rays->separable();
+  for (int y = b.y0; y < b.y0 + b.s; ++y) {
+    const int i0 = (y - b.y0) * b.s;
+    gather_row(b.s, b.depth->ptr<float>(y) + b.x0, b.rays->row_x(y) + b.x0, b.rays->row_y(y) + (sep ? 0 : b.x0), sep,
+               b.lo, b.hi, px + i0, py + i0, pz + i0);
+  }
+  for (int i = n; i < np; ++i) px[i] = py[i] = pz[i] = 0.0f;
+  for (int i = 0; i < np; ++i) lab[i] = -1, dist[i] = std::numeric_limits<float>::infinity();
+  for (int c = 0; c < nclaims; ++c) claim(np, px, py, pz, claims[c], lab, dist);
+}
+
+[[gnu::noinline]] void gather_and_claim_baseline(PGDVIO_GATHER_AND_CLAIM_PARAMS) {
+  gather_and_claim_any(b, n, np, claims, nclaims, px, py, pz, lab, dist);
+}
+
+#if defined(__x86_64__)
+[[gnu::noinline, gnu::target("avx2")]] void gather_and_claim_avx2(PGDVIO_GATHER_AND_CLAIM_PARAMS) {
+  gather_and_claim_any(b, n, np, claims, nclaims, px, py, pz, lab, dist);
+}
+#endif
+#undef PGDVIO_GATHER_AND_CLAIM_PARAMS
 
 /// Float sums of q = p − o over the block's pixels labelled `k`, about a point o of the block;
 /// another pixel enters with weight 0 (its point is 0, never NaN). One loop over the whole
@@ -90,43 +130,42 @@ PlaneSums uncentred(const float* q, const Eigen::Vector3f& of) {
   return a;
 }
 
-template <class F>
-void for_neighbours(int b, int bw, int bh, bool diagonal, F&& f) {
-  const int bx = b % bw, by = b / bw;
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) {
-      if ((dx == 0 && dy == 0) || (!diagonal && dx != 0 && dy != 0)) continue;
-      const int x = bx + dx, y = by + dy;
-      if (x >= 0 && y >= 0 && x < bw && y < bh) f(y * bw + x);
-    }
-}
-
 }  // namespace
 
 void PlaneExtractor::mark_border_blocks() {
   // 1: a plane's block with a 4-neighbour outside it; 2: an unlabelled block 8-adjacent to one.
-  const int nb = bw_ * bh_;
   std::fill(block_redo_.begin(), block_redo_.end(), 0);
-  for (int b = 0; b < nb; ++b) {
-    const int k = block_label_[b];
-    if (k >= 0)
-      for_neighbours(b, bw_, bh_, false, [&](int j) { if (block_label_[j] != k) block_redo_[b] = 1; });
-  }
-  for (int b = 0; b < nb; ++b)
-    if (block_redo_[b] == 1)
-      for_neighbours(b, bw_, bh_, true, [&](int j) { if (block_label_[j] < 0) block_redo_[j] = 2; });
+  for (int by = 0; by < bh_; ++by)
+    for (int bx = 0; bx < bw_; ++bx) {
+      const int b = by * bw_ + bx, k = block_label_[b];
+      if (k < 0) continue;
+      if ((bx > 0 && block_label_[b - 1] != k) || (bx + 1 < bw_ && block_label_[b + 1] != k) ||
+          (by > 0 && block_label_[b - bw_] != k) || (by + 1 < bh_ && block_label_[b + bw_] != k))
+        block_redo_[b] = 1;
+    }
+  for (int by = 0; by < bh_; ++by)
+    for (int bx = 0; bx < bw_; ++bx) {
+      if (block_redo_[by * bw_ + bx] != 1) continue;
+      for (int y = std::max(by - 1, 0); y <= std::min(by + 1, bh_ - 1); ++y)
+        for (int x = std::max(bx - 1, 0); x <= std::min(bx + 1, bw_ - 1); ++x)
+          if (block_label_[y * bw_ + x] < 0) block_redo_[y * bw_ + x] = 2;
+    }
 }
 
 void PlaneExtractor::block_candidates(int b, std::vector<int>& out) const {
   // The planes that may claim pixels of re-decided block b: those with a border block at b or
   // 8-adjacent to it. Ascending, so that a pixel equally near two planes goes to the first.
   out.clear();
-  const auto add = [&](int j) {
-    if (block_redo_[j] == 1 && !std::count(out.begin(), out.end(), block_label_[j])) out.push_back(block_label_[j]);
-  };
-  add(b);
-  for_neighbours(b, bw_, bh_, true, add);
-  std::sort(out.begin(), out.end());
+  const int bx = b % bw_, by = b / bw_;
+  for (int y = std::max(by - 1, 0); y <= std::min(by + 1, bh_ - 1); ++y)
+    for (int x = std::max(bx - 1, 0); x <= std::min(bx + 1, bw_ - 1); ++x) {
+      const int j = y * bw_ + x;
+      if (block_redo_[j] != 1) continue;
+      const int k = block_label_[j];
+      auto it = out.begin();  // insert k in order, once
+      while (it != out.end() && *it < k) ++it;
+      if (it == out.end() || *it != k) out.insert(it, k);
+    }
 }
 
 void PlaneExtractor::redecide_block(const cv::Mat& depth, int b, const std::vector<int>& cand,
@@ -144,28 +183,23 @@ void PlaneExtractor::redecide_block(const cv::Mat& depth, int b, const std::vect
   float* __restrict py = ref_py_.data();
   float* __restrict pz = ref_pz_.data();
   std::int32_t* __restrict lab = ref_label_.data();
-  // The block's points, once for all candidates; the padding is points without depth.
-  const bool sep = rays_.separable();
-  const float lo = static_cast<float>(opt_.min_depth), hi = static_cast<float>(opt_.max_depth);
-  for (int y = y0; y < y0 + s; ++y) {
-    const int i0 = (y - y0) * s;
-    gather_row(s, depth.ptr<float>(y) + x0, rays_.row_x(y) + x0, rays_.row_y(y) + (sep ? 0 : x0), sep, lo, hi,
-               px + i0, py + i0, pz + i0);
-  }
-  std::fill(px + n, px + np, 0.0f);
-  std::fill(py + n, py + np, 0.0f);
-  std::fill(pz + n, pz + np, 0.0f);
-  std::fill_n(lab, np, -1);
-  std::fill_n(block_dist_.data(), np, std::numeric_limits<float>::infinity());
-  // Each candidate claims the pixels near it; a pixel near two goes to the nearer one.
+  ClaimParams claims[9];  // a block and its 8 neighbours hold at most 9 planes (block_candidates())
+  int nclaims = 0;
   for (int k : cand) {
     const PlaneFit& f = fits[k];
-    const ClaimParams c{static_cast<float>(f.normal.x()), static_cast<float>(f.normal.y()),
-                        static_cast<float>(f.normal.z()), static_cast<float>(f.d),
-                        static_cast<float>(opt_.refine_dist_scale), static_cast<float>(opt_.mse_sigma),
-                        static_cast<float>(opt_.mse_eps), k};
-    claim(np, px, py, pz, c, lab, block_dist_.data());
+    claims[nclaims++] = ClaimParams{static_cast<float>(f.normal.x()), static_cast<float>(f.normal.y()),
+                       static_cast<float>(f.normal.z()), static_cast<float>(f.d),
+                       static_cast<float>(opt_.refine_dist_scale), static_cast<float>(opt_.mse_sigma),
+                       static_cast<float>(opt_.mse_eps), k};
   }
+  const BlockPixels pixels{&depth, &rays_, x0, y0, s, static_cast<float>(opt_.min_depth),
+                           static_cast<float>(opt_.max_depth)};
+#if defined(__x86_64__)
+  if (avx2_ && cpu_has_avx2())
+    gather_and_claim_avx2(pixels, n, np, claims, nclaims, px, py, pz, lab, block_dist_.data());
+  else
+#endif
+    gather_and_claim_baseline(pixels, n, np, claims, nclaims, px, py, pz, lab, block_dist_.data());
   // The labels into the image (when asked for); per candidate its first and last pixel in each
   // row (hull candidates, see fill_hulls()).
   for (int y = y0; y < y0 + s; ++y) {

@@ -208,5 +208,44 @@ TEST_F(PlaneExtractorTum, BlockSweepGivesTheSameBitsAtEveryVectorWidth) {
   }
 }
 
+TEST_F(PlaneExtractorTum, AvxAndBaselineCopiesGiveTheSamePlanes) {
+  // The extractor's element-wise loops (the block sweep, the refinement's gather of a border
+  // block's points and the planes' claims of its pixels) have AVX2 copies chosen at run time;
+  // with them or without, every plane (fit, sums, covariance, blocks, hull) and every pixel label
+  // is the same to the bit. Real depth, the pinhole camera and a distorted one (per-pixel rays).
+  CameraModel distorted = tum3_camera();
+  distorted.k1 = 0.26, distorted.k2 = -0.83, distorted.p1 = -0.004, distorted.k3 = 1.16;
+  for (const bool distort : {false, true}) {
+    const CameraModel cam = distort ? distorted : tum3_camera();
+    PlaneExtractor with(cam, PlaneExtractorOptions{}), without(cam, PlaneExtractorOptions{});
+    without.set_avx2(false);
+    long planes = 0, labelled_pixels = 0;
+    for (int frame : {0, 17, 40}) {
+      const cv::Mat depth = load_depth(frame);
+      ASSERT_FALSE(depth.empty());
+      cv::Mat la, lb;
+      const std::vector<PlaneObservation> a = with.extract(depth, nullptr, &la);
+      const std::vector<PlaneObservation> b = without.extract(depth, nullptr, &lb);
+      ASSERT_EQ(a.size(), b.size()) << "frame " << frame << ", distorted " << distort;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        const PlaneObservation &p = a[i], &q = b[i];
+        const std::string at = "frame " + std::to_string(frame) + ", plane " + std::to_string(i);
+        EXPECT_EQ(std::memcmp(&p.sums, &q.sums, sizeof p.sums), 0) << at;
+        EXPECT_EQ(std::memcmp(p.n.data(), q.n.data(), sizeof(double) * 3), 0) << at;
+        EXPECT_EQ(std::memcmp(&p.d, &q.d, sizeof p.d), 0) << at;
+        EXPECT_EQ(std::memcmp(p.cov_nd.data(), q.cov_nd.data(), sizeof(double) * 16), 0) << at;
+        EXPECT_EQ(p.blocks, q.blocks) << at;
+        ASSERT_EQ(p.hull.size(), q.hull.size()) << at;
+        for (std::size_t c = 0; c < p.hull.size(); ++c) EXPECT_EQ(p.hull[c], q.hull[c]) << at << ", corner " << c;
+      }
+      EXPECT_EQ(cv::countNonZero(la != lb), 0) << "frame " << frame;
+      planes += static_cast<long>(a.size());
+      labelled_pixels += cv::countNonZero(la >= 0);
+    }
+    EXPECT_GE(planes, 9) << "distorted " << distort;  // the floor and two cabinet faces, three times
+    EXPECT_GT(labelled_pixels, 100000);
+  }
+}
+
 }  // namespace
 }  // namespace pgdvio

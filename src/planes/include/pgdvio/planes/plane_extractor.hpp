@@ -128,6 +128,11 @@ class PlaneExtractor {
 
   const PlaneExtractorOptions& options() const { return opt_; }
 
+  /// Whether the element-wise loops (block sweep, the refinement's claims) may use AVX2 where
+  /// the CPU has it (default) or keep to baseline x86-64: the same planes to the bit either way
+  /// (a test compares).
+  void set_avx2(bool on) { avx2_ = on, sweep_.set_vectors(8, on); }
+
   /// A node of the AHC graph: a set of blocks, its sums and fit, and its neighbour nodes. Node i
   /// starts as block i (alive when the block is planar).
   struct Node {
@@ -178,8 +183,13 @@ class PlaneExtractor {
   std::vector<int> block_label_;        ///< plane index per block, −1 = none
   std::vector<char> block_redo_;        ///< border block whose pixels are labelled one by one
   cv::Mat labels_;                      ///< CV_32SC1 cluster per pixel, in re-decided blocks only
+  bool avx2_ = true;                    ///< see set_avx2()
   bool keep_labels_ = false;            ///< labels_ is written (extract() was asked for labels)
   NodeHeap heap_;                       ///< the clustering's min-heap (its storage kept)
+  /// merge_nodes(): nbr_mark_[x] == mark_stamp_ for the neighbours x of node mark_owner_ (−1: none).
+  std::vector<unsigned> nbr_mark_;
+  unsigned mark_stamp_ = 0;
+  int mark_owner_ = -1;
   std::vector<std::pair<double, int>> absorb_scratch_;  ///< (distance², node) candidates
   std::vector<int> row_min_, row_max_;  ///< per cluster and image row: member column range (hulls)
   std::vector<float> block_dist_;       ///< distance to the labelled plane in one block (refinement)

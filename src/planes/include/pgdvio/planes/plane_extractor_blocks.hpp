@@ -74,6 +74,10 @@ inline auto depth_step(F z, F z_nbr, float lo, float hi, float ratio) {
 bool depth_step_on_slope(const float* z, std::ptrdiff_t stride, int s, float lo, float hi, float ratio,
                          float slope_scale, float sigma_const, float sigma_quad, std::vector<float>& scratch);
 
+/// Whether the CPU runs AVX2 (x86-64; false elsewhere): the extractor's AVX2 copies of its
+/// element-wise loops are chosen by it at run time.
+bool cpu_has_avx2();
+
 /// Sums of one block's points with depth, and whether a depth step (depth_step() between a pixel
 /// and its left or upper neighbour inside the block, then, with a slope scale, confirmed by
 /// depth_step_on_slope()) lies in it.

@@ -13,7 +13,7 @@ struct NodeHeapItem {
   int version;
 };
 
-/// A binary min-heap on `mse` in one vector kept from frame to frame. Which of several items of
+/// A binary min-heap on `mse`, its storage kept from frame to frame. Which of several items of
 /// equal MSE comes out first decides the clustering (the nodes that merge first), so the order of
 /// pops is fixed by the algorithm here and not left to a library: an item is pushed by moving it
 /// up past every parent of larger MSE; a pop moves the hole at the root down to a leaf, always into
@@ -23,50 +23,61 @@ struct NodeHeapItem {
 /// on: the MSEs of a frame's nodes make that branch unpredictable.
 class NodeHeap {
  public:
-  void clear() { v_.clear(); }
-  bool empty() const { return v_.empty(); }
-  std::size_t size() const { return v_.size(); }
-  const NodeHeapItem& top() const { return v_.front(); }
+  void clear() { key_.clear(), item_.clear(); }
+  bool empty() const { return key_.empty(); }
+  std::size_t size() const { return key_.size(); }
+  NodeHeapItem top() const { return {key_.front(), item_.front().node, item_.front().version}; }
 
   void push(const NodeHeapItem& x) {
-    v_.push_back(x);
-    sift_up(static_cast<std::ptrdiff_t>(v_.size()) - 1, x);
+    key_.push_back(x.mse);
+    item_.push_back({x.node, x.version});
+    sift_up(static_cast<std::ptrdiff_t>(key_.size()) - 1, x.mse, {x.node, x.version});
   }
 
   void pop() {
-    const NodeHeapItem last = v_.back();
-    v_.pop_back();
-    const std::ptrdiff_t len = static_cast<std::ptrdiff_t>(v_.size());
+    const double last_key = key_.back();
+    const Payload last = item_.back();
+    key_.pop_back(), item_.pop_back();
+    const std::ptrdiff_t len = static_cast<std::ptrdiff_t>(key_.size());
     if (len == 0) return;
-    NodeHeapItem* h = v_.data();
+    double* k = key_.data();
+    Payload* v = item_.data();
     std::ptrdiff_t hole = 0, child = 0;
     while (child < (len - 1) / 2) {  // both children exist
       child = 2 * (child + 1);
-      child -= h[child].mse > h[child - 1].mse;
-      h[hole] = h[child];
+      child -= k[child] > k[child - 1];
+      k[hole] = k[child], v[hole] = v[child];
       hole = child;
     }
     if ((len & 1) == 0 && child == (len - 2) / 2) {  // a last parent with a left child only
       child = 2 * (child + 1);
-      h[hole] = h[child - 1];
+      k[hole] = k[child - 1], v[hole] = v[child - 1];
       hole = child - 1;
     }
-    sift_up(hole, last);
+    sift_up(hole, last_key, last);
   }
 
  private:
-  void sift_up(std::ptrdiff_t hole, const NodeHeapItem& x) {
-    NodeHeapItem* h = v_.data();
+  struct Payload {
+    int node, version;
+  };
+
+  void sift_up(std::ptrdiff_t hole, double key, Payload x) {
+    double* k = key_.data();
+    Payload* v = item_.data();
     std::ptrdiff_t parent = (hole - 1) / 2;
-    while (hole > 0 && h[parent].mse > x.mse) {
-      h[hole] = h[parent];
+    while (hole > 0 && k[parent] > key) {
+      k[hole] = k[parent], v[hole] = v[parent];
       hole = parent;
       parent = (hole - 1) / 2;
     }
-    h[hole] = x;
+    k[hole] = key, v[hole] = x;
   }
 
-  std::vector<NodeHeapItem> v_;
+  // The MSEs apart from the rest: the sift's chain of dependent loads reads only these, half the
+  // bytes of whole items (more of them in the nearest cache).
+  std::vector<double> key_;
+  std::vector<Payload> item_;
 };
 
 }  // namespace pgdvio
