@@ -208,29 +208,33 @@ bool PointTracker::window_spans_a_crease(const cv::Mat& depth, const cv::Point2f
   PGDVIO_ASSERT(depth.type() == CV_32FC1);
   const int r = options_.klt_window / 2;
   const int u = static_cast<int>(std::lround(pixel.x)), v = static_cast<int>(std::lround(pixel.y));
+  // The inverse depth at step k of the window's middle row (or column); false: none there.
+  auto inverse_depth = [&](bool along_column, int k, double& w) {
+    const int x = along_column ? u : u + k, y = along_column ? v + k : v;
+    if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) return false;
+    const float z = depth.at<float>(y, x);
+    if (!(z > 0.0f) || !std::isfinite(z)) return false;
+    w = 1.0 / z;
+    return true;
+  };
   for (int along_column = 0; along_column < 2; ++along_column) {
-    std::vector<double> t, w;
+    // Least-squares line w = offset + slope · k, then its largest misfit.
+    int count = 0;
+    double st = 0.0, sw = 0.0, stt = 0.0, stw = 0.0, w = 0.0;
     for (int k = -r; k <= r; ++k) {
-      const int x = along_column ? u : u + k, y = along_column ? v + k : v;
-      if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
-      const float z = depth.at<float>(y, x);
-      if (!(z > 0.0f) || !std::isfinite(z)) continue;
-      t.push_back(k);
-      w.push_back(1.0 / z);
+      if (!inverse_depth(along_column, k, w)) continue;
+      ++count;
+      st += k;
+      sw += w;
+      stt += static_cast<double>(k) * k;
+      stw += k * w;
     }
-    if (t.size() < 5) continue;  // too little depth to tell
-    const double n = static_cast<double>(t.size());
-    double st = 0.0, sw = 0.0, stt = 0.0, stw = 0.0;
-    for (size_t i = 0; i < t.size(); ++i) {
-      st += t[i];
-      sw += w[i];
-      stt += t[i] * t[i];
-      stw += t[i] * w[i];
-    }
+    if (count < 5) continue;  // too little depth to tell
+    const double n = count;
     const double slope = (n * stw - st * sw) / (n * stt - st * st), offset = (sw - slope * st) / n;
     const double limit = options_.max_window_crease * sw / n;
-    for (size_t i = 0; i < t.size(); ++i)
-      if (std::abs(w[i] - offset - slope * t[i]) > limit) return true;
+    for (int k = -r; k <= r; ++k)
+      if (inverse_depth(along_column, k, w) && std::abs(w - offset - slope * k) > limit) return true;
   }
   return false;
 }
