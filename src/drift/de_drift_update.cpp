@@ -49,36 +49,6 @@ Eigen::Matrix<double, 3, 4> yaw_translation_jacobian(const Vec3& Pi, const Vec3&
 
 namespace {
 
-RigidMotion align_closest_points(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Vec3& up_G,
-                                 int max_iterations);
-
-/// The closest point Π = n d of a plane, taken about `pivot` instead of the origin.
-Vec3 closest_point_about(const Vec3& Pi, const Vec3& pivot) {
-  const double d = Pi.norm();
-  if (!(d > 0.0)) return Pi;
-  const Vec3 n = Pi / d;
-  return n * (d - n.dot(pivot));
-}
-
-}  // namespace
-
-RigidMotion align_planes(const std::vector<Vec3>& from_G, const std::vector<Vec3>& to_G, const Vec3& up_G,
-                         int max_iterations, const Vec3& pivot) {
-  PGDVIO_ASSERT(from_G.size() == to_G.size());
-  // About the pivot: x_p = x − pivot, and the motion found there, x_p' = R x_p + t_p, is
-  // x' = R x + (pivot + t_p − R pivot) in {G}.
-  std::vector<Vec3> from, to;
-  for (const Vec3& Pi : from_G) from.push_back(closest_point_about(Pi, pivot));
-  for (const Vec3& Pi : to_G) to.push_back(closest_point_about(Pi, pivot));
-  const RigidMotion Tp = align_closest_points(from, to, up_G, max_iterations);
-  RigidMotion T;
-  T.R = Tp.R;
-  T.t = pivot + Tp.t - Tp.R * pivot;
-  return T;
-}
-
-namespace {
-
 // align_planes about the origin of the given closest points.
 RigidMotion align_closest_points(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Vec3& up_G,
                                  int max_iterations) {
@@ -111,6 +81,33 @@ RigidMotion align_closest_points(const std::vector<Vec3>& from, const std::vecto
   }
   return T;
 }
+
+/// The closest point Π = n d of a plane, taken about `pivot` instead of the origin.
+Vec3 closest_point_about(const Vec3& Pi, const Vec3& pivot) {
+  const double d = Pi.norm();
+  if (!(d > 0.0)) return Pi;
+  const Vec3 n = Pi / d;
+  return n * (d - n.dot(pivot));
+}
+
+}  // namespace
+
+RigidMotion align_planes(const std::vector<Vec3>& from_G, const std::vector<Vec3>& to_G, const Vec3& up_G,
+                         int max_iterations, const Vec3& pivot) {
+  PGDVIO_ASSERT(from_G.size() == to_G.size());
+  // About the pivot: x_p = x − pivot, and the motion found there, x_p' = R x_p + t_p, is
+  // x' = R x + (pivot + t_p − R pivot) in {G}.
+  std::vector<Vec3> from, to;
+  for (const Vec3& Pi : from_G) from.push_back(closest_point_about(Pi, pivot));
+  for (const Vec3& Pi : to_G) to.push_back(closest_point_about(Pi, pivot));
+  const RigidMotion Tp = align_closest_points(from, to, up_G, max_iterations);
+  RigidMotion T;
+  T.R = Tp.R;
+  T.t = pivot + Tp.t - Tp.R * pivot;
+  return T;
+}
+
+namespace {
 
 /// The stacked pairs of Eq. (23) as they are now: r = 0 − (Π_d − Π_r), H = I on each Π_d.
 struct PairRows {
