@@ -83,9 +83,16 @@ void depth_check(const Args& a, const EstimatorOptions& opts, std::int64_t seed)
   std::map<FeatureId, std::pair<Vec2, Vec2>> prev_err;  // last error and true projection per track
   std::map<int, std::vector<double>> norms_by_age;      // |e| per age bucket, for the quantiles
   std::array<double, 8> step{};                          // n, Σdx, Σdy, Σfx, Σfy, Σfx², Σfx·dx, Σ|d|²
+  std::vector<std::pair<double, double>> steps_x;        // (true x motion, x step error) of every step
+  // Which steps carry the mean: by the texture under the track's first pixel, the depth range
+  // over its KLT window (max / min: a crease or depth edge) and how far off the track already
+  // is. Per class: steps, steps off by 0.25 px or more, Σ x step error.
+  std::map<FeatureId, sim::Texture> texture_of;
+  std::map<std::string, std::array<double, 3>> classes;
   double n = 0, sum = 0, sum2 = 0, sumz = 0, sumz2 = 0, lag = 0, lag_n = 0, lag_e2 = 0;
   for (std::size_t k = 0; k < simulation.frame_count(); ++k) {
-    const FrameObservations obs = tracker.track(source.render_frame(k));
+    const RgbdFrame fr = source.render_frame(k);
+    const FrameObservations obs = tracker.track(fr);
     const sim::CameraMotion c = simulation.camera_at_frame(k);
     std::map<FeatureId, double> now;
     for (const PointObservation& p : obs.points) {
@@ -112,12 +119,32 @@ void depth_check(const Args& a, const EstimatorOptions& opts, std::int64_t seed)
             step[5] += f.x() * f.x();
             step[6] += f.x() * d.x();
             step[7] += d.squaredNorm();
+            steps_x.emplace_back(f.x(), d.x());
+            const int half = opts.tracker.klt_window / 2;
+            const int u = static_cast<int>(std::lround(p.pixel.x())), v = static_cast<int>(std::lround(p.pixel.y()));
+            float zmin = 1e9f, zmax = 0.0f;
+            for (int yy = std::max(0, v - half); yy <= std::min(fr.depth.rows - 1, v + half); ++yy)
+              for (int xx = std::max(0, u - half); xx <= std::min(fr.depth.cols - 1, u + half); ++xx)
+                if (const float z = fr.depth.at<float>(yy, xx); z > 0.0f) zmin = std::min(zmin, z), zmax = std::max(zmax, z);
+            const double range = zmax / zmin;
+            const std::string window = range < 1.05 ? "window depth range < 5 %"
+                                       : range < 1.2 ? "window depth range 5-20 %" : "window depth range > 20 %";
+            const std::string off = e.norm() < 0.5 ? "track off < 0.5 px" : e.norm() < 2.0 ? "track off 0.5-2 px" : "track off > 2 px";
+            for (const std::string& key : {window, std::string("texture ") + sim::texture_name(texture_of[p.id]), off}) {
+              auto& c2 = classes[key];
+              c2[0] += 1;
+              c2[1] += std::abs(d.x()) >= 0.25;
+              c2[2] += d.x();
+            }
           }
           prev_err[p.id] = {e, *q};
         }
       } else {
         const Vec3 r0 = c.R_CtoG * Vec3(p.uv_norm.x(), p.uv_norm.y(), 1.0);
-        if (const auto hit = simulation.geometry().cast(c.p_CinG, r0)) first[p.id] = {hit->p, 0};
+        if (const auto hit = simulation.geometry().cast(c.p_CinG, r0)) {
+          first[p.id] = {hit->p, 0};
+          texture_of[p.id] = hit->texture;
+        }
       }
       if (!p.has_depth()) continue;
       const Vec3 ray = c.R_CtoG * Vec3(p.uv_norm.x(), p.uv_norm.y(), 1.0);
@@ -148,6 +175,42 @@ void depth_check(const Args& a, const EstimatorOptions& opts, std::int64_t seed)
               "true motion mean (%.3f, %.3f) px, slope of the x step on the x motion %.5f\n",
               sn, step[1] / sn, step[2] / sn, std::sqrt(step[7] / sn), fx, step[4] / sn,
               (step[6] / sn - fx * step[1] / sn) / (step[5] / sn - fx * fx));
+  // The same robustly. A shortfall proportional to the motion would show in the median step
+  // error growing with the motion; errors of a few steps that slip show apart from it.
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<double> all;
+  double small = 0.0, small_n = 0.0, big = 0.0;
+  for (const auto& [fx_k, dx_k] : steps_x) {
+    all.push_back(dx_k);
+    if (std::abs(dx_k) < 0.25) {
+      small += dx_k;
+      ++small_n;
+    } else {
+      big += dx_k;
+    }
+  }
+  std::printf("  x step error: median %.4f px; %.0f steps within 0.25 px, mean %.4f px; the %.0f beyond add %.4f px "
+              "to the mean\n",
+              median(all), small_n, small / small_n, sn - small_n, big / sn);
+  for (const auto& [key, c2] : classes)
+    std::printf("  %-26s %6.0f steps (%4.1f %%), %4.1f %% off by >= 0.25 px, mean x step error %.4f px, adding %.4f px "
+                "to the mean\n",
+                key.c_str(), c2[0], 100.0 * c2[0] / sn, 100.0 * c2[1] / c2[0], c2[2] / c2[0], c2[2] / sn);
+  const double edges[] = {-1e9, -2.0, -1.0, -0.5, -0.25, 0.25, 0.5, 1.0, 2.0, 1e9};
+  for (int bin = 0; bin + 1 < 10; ++bin) {
+    std::vector<double> e, f;
+    for (const auto& [fx_k, dx_k] : steps_x)
+      if (fx_k >= edges[bin] && fx_k < edges[bin + 1]) {
+        e.push_back(dx_k);
+        f.push_back(fx_k);
+      }
+    if (e.size() < 20) continue;
+    std::printf("  x motion in [%.2f, %.2f) px: %zu steps, median motion %.3f px, median x step error %.4f px\n",
+                std::max(edges[bin], -99.0), std::min(edges[bin + 1], 99.0), e.size(), median(f), median(e));
+  }
   for (auto& [age, b] : by_age) {
     std::vector<double>& v = norms_by_age[age];
     const auto quantile = [&](double q) {

@@ -191,5 +191,85 @@ TEST(PointTracker, ReferenceAnchorKeepsTheTracksItLosesAndMarksThem) {
   EXPECT_EQ(align.first_lost, 0);                       // reference_align never marks: it ends tracks
 }
 
+// KLT's frame-to-frame step on a pure sub-pixel translation: no shortfall. On rendered images
+// the mean step error is -0.018 px against 0.55 px of motion (`bench_nees_rendered
+// --depth-check 1`); this shows that it is not KLT's step falling short, by the attenuation of a
+// gradient-based estimate under image noise (a share of every step, growing with the noise) or
+// by pixel locking: the images here are a camera's view of a sharp-edged scene (each pixel the
+// mean over its area of an 8x finer image), moved by exact multiples of 1/8 px.
+constexpr int kSuper = 8;  // the scene's resolution over the camera's
+
+// Random sharp-edged rectangles, `width` x `height` camera pixels large, at kSuper x resolution.
+cv::Mat sharp_scene(int seed, int width, int height) {
+  cv::Mat img(height * kSuper, width * kSuper, CV_8UC1, cv::Scalar(128));
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> ux(0, width * kSuper - 1), uy(0, height * kSuper - 1),
+      ur(3 * kSuper, 12 * kSuper), ug(0, 255);
+  for (int i = 0; i < width * height / 200; ++i)
+    cv::rectangle(img, cv::Rect(ux(rng), uy(rng), ur(rng), ur(rng)), cv::Scalar(ug(rng)), cv::FILLED);
+  return img;
+}
+
+struct MeanStep {
+  Eigen::Vector2d error = Eigen::Vector2d::Zero();  ///< mean of tracked step − true step, px
+  int steps = 0;
+};
+
+/// Tracks 30 frames of the scene moving by `step_8ths` / 8 px a frame, with white noise of
+/// `noise_sigma` grey levels; the mean step error over every track and frame.
+MeanStep track_translation(const cv::Mat& scene, const Eigen::Vector2i& step_8ths, double noise_sigma) {
+  const CameraModel cam = camera_400x300();
+  TrackerOptions o;
+  o.use_ransac = false;  // a pure translation: every match fits
+  PointTracker tracker(cam, o);
+  std::mt19937 rng(1);
+  std::normal_distribution<float> noise(0.0f, static_cast<float>(noise_sigma));
+  const Eigen::Vector2d step = step_8ths.cast<double>() / kSuper;
+  std::map<FeatureId, Eigen::Vector2d> last;
+  MeanStep m;
+  for (int k = 0; k < 30; ++k) {
+    // The content moves by +step: the crop moves by −step.
+    const cv::Rect crop(70 * kSuper - k * step_8ths.x(), 50 * kSuper - k * step_8ths.y(), cam.width * kSuper,
+                        cam.height * kSuper);
+    cv::Mat img;
+    cv::resize(scene(crop), img, cv::Size(cam.width, cam.height), 0, 0, cv::INTER_AREA);
+    if (noise_sigma > 0.0) {
+      cv::Mat f;
+      img.convertTo(f, CV_32FC1);
+      for (int i = 0; i < f.rows * f.cols; ++i) f.at<float>(i) += noise(rng);
+      f.convertTo(img, CV_8UC1);
+    }
+    RgbdFrame frame;
+    frame.t = k * 33'333'333LL;
+    frame.color = img;
+    std::map<FeatureId, Eigen::Vector2d> now;
+    for (const PointObservation& p : tracker.track(frame).points) {
+      now[p.id] = p.pixel;
+      if (const auto it = last.find(p.id); it != last.end()) {
+        m.error += p.pixel - it->second - step;
+        ++m.steps;
+      }
+    }
+    last = std::move(now);
+  }
+  m.error /= m.steps;
+  return m;
+}
+
+TEST(PointTracker, StepHasNoShortfallOnASubPixelTranslation) {
+  const cv::Mat scene = sharp_scene(3, 500, 380);
+  for (const double noise : {0.0, 2.0, 6.0})  // 2: the simulator's pixel noise, grey levels
+    for (const Eigen::Vector2i& step8 : {Eigen::Vector2i(2, 0), Eigen::Vector2i(3, 0), Eigen::Vector2i(4, 0),
+                                        Eigen::Vector2i(6, 0), Eigen::Vector2i(12, 0), Eigen::Vector2i(6, 3)}) {
+      const MeanStep m = track_translation(scene, step8, noise);
+      const Eigen::Vector2d step = step8.cast<double>() / kSuper;
+      std::printf("noise %.0f grey levels, step (%.3f, %.3f) px: %d steps, mean step error (%.4f, %.4f) px\n", noise,
+                  step.x(), step.y(), m.steps, m.error.x(), m.error.y());
+      EXPECT_GT(m.steps, 4000);
+      // Under 0.005 px: a tenth of the shortfall measured on rendered images, 1 % of a 0.5 px step.
+      EXPECT_LT(m.error.norm(), 0.005) << "noise " << noise << ", step " << step.transpose();
+    }
+}
+
 }  // namespace
 }  // namespace pgdvio
