@@ -43,6 +43,7 @@
 #include "pgdvio/io/config.hpp"
 #include "pgdvio/io/dataset.hpp"
 #include "pgdvio/io/trajectory.hpp"
+#include "sim_truth.hpp"
 
 namespace fs = std::filesystem;
 using namespace pgdvio;
@@ -61,11 +62,8 @@ struct Args {
   std::string dump;            ///< --dump FILE: the accepted detections' patches and pose, as C++ (twin_rooms_run.hpp)
 };
 
-/// x_true = R x_est + t: the ground truth's correction of the estimate at one time.
-struct Correction {
-  Mat3 R = Mat3::Identity();
-  Vec3 t = Vec3::Zero();
-};
+using test::Correction;
+using test::nearest;
 
 /// What the filter's covariance says about an accepted detection's correction, before it is applied.
 struct CorrectionCheck {
@@ -144,15 +142,6 @@ CorrectionCheck check_correction(const State& st, const std::vector<MapPlane>& m
   c.plane_chi2 = res.innovation_chi2;
   c.plane_gate = res.gate;
   return c;
-}
-
-/// The pose of `traj` nearest to `t` (frames are the stamps of both).
-std::size_t nearest(const Trajectory& traj, Timestamp t) {
-  const auto it = std::lower_bound(traj.stamps.begin(), traj.stamps.end(), t);
-  if (it == traj.stamps.end()) return traj.size() - 1;
-  const std::size_t i = it - traj.stamps.begin();
-  if (i > 0 && t - traj.stamps[i - 1] < *it - t) return i - 1;
-  return i;
 }
 
 PlanePatch moved(const PlanePatch& p, const Correction& c) {
@@ -273,14 +262,11 @@ void dump_accepted(std::FILE* f, const Attempt& at, double s, const DriftDetecto
 }
 
 int run(const Args& a) {
-  const Config config = a.config.empty() ? Config{} : load_config(a.config);
-  EstimatorOptions opts;
-  load_estimator_options(config, opts);
-  opts.mode = "full";
-  const std::vector<TruePlane> truth = read_true_planes(fs::path(a.dataset) / "planes_gt.json");
-  TrajectoryReadOptions ro;
-  ro.keep_first_duplicate = true;
-  const Trajectory gt = read_trajectory(fs::path(a.dataset) / "groundtruth.txt", ro);
+  const test::SimRun sim = test::load_sim_run(a.dataset, a.config, "full");
+  const Config& config = sim.config;
+  const EstimatorOptions& opts = sim.opts;
+  const std::vector<TruePlane>& truth = sim.truth;
+  const Trajectory& gt = sim.gt;
 
   auto source = open_dataset(a.dataset, config);
   Estimator est(opts, source->calibration());
@@ -331,13 +317,7 @@ int run(const Args& a) {
     return 1;
   }
 
-  auto correction_at = [&](Timestamp t) {
-    const std::size_t i = nearest(est_traj, t), j = nearest(gt, t);
-    Correction c;
-    c.R = gt.q_BtoW[j].toRotationMatrix() * est_traj.q_BtoW[i].toRotationMatrix().transpose();
-    c.t = gt.p_BinW[j] - c.R * est_traj.p_BinW[i];
-    return c;
-  };
+  const auto correction_at = [&](Timestamp t) { return test::correction_at(est_traj, gt, t); };
   std::FILE* dump = a.dump.empty() ? nullptr : std::fopen(a.dump.c_str(), "w");
   // When each plane was last and first in a local map (the attempts see every observed plane).
   std::map<long, Timestamp> last_seen, first_seen;
@@ -437,13 +417,7 @@ int main(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << k << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    const auto value = [&] { return test::option_value(argc, argv, i); };
     if (k == "--dataset") a.dataset = value();
     else if (k == "--config") a.config = value();
     else if (k == "--from") a.from = std::stod(value());

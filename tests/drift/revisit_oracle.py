@@ -52,8 +52,9 @@ def wrap(angle):
     return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
-def main(gt_path, est_path, out_path):
-    gt, est = load(gt_path), load(est_path)
+def truth_in_estimate_frame(gt, est):
+    """The true position and orientation at each estimated pose's time, in the estimate's {G}: the
+    ground truth moved so that its first pose is the estimate's first pose."""
     gt_t = [g[0] for g in gt]
 
     def nearest(t):
@@ -68,6 +69,12 @@ def main(gt_path, est_path, out_path):
         p = apply(frame, [g[1] - g0[1], g[2] - g0[2], g[3] - g0[3]])
         true_p.append([p[i] + e0[1 + i] for i in range(3)])
         true_R.append(mul(frame, quat_to_matrix(*g[4:8])))
+    return true_p, true_R
+
+
+def main(gt_path, est_path, out_path):
+    gt, est = load(gt_path), load(est_path)
+    true_p, true_R = truth_in_estimate_frame(gt, est)
 
     R_c, t_c = rot_z(0.0), [0.0, 0.0, 0.0]  # the corrections so far: p' = R_c p + t_c
     out_p, out_yaw_err, revisits, first = [], [], 0, None
