@@ -37,8 +37,10 @@ struct PlaneExtractorOptions {
   double depth_jump_ratio = 0.04;   ///< neighbour depth step / depth that marks a discontinuity
   /// A block the ratio test cuts is re-tested against its own slope (depth_step_on_slope(): a
   /// floor at grazing incidence is no step); this many slopes of lateral jitter, –. 0: off, the
-  /// default: with 4, planes mode on long-floor (320×240, seeds 1-3) had more ghosts and a worse
-  /// median ATE, see README "Drift suppression".
+  /// default. With 4, planes mode (320×240, seeds 1-3) has a median ATE lower on long-floor,
+  /// figure-eight, figure-eight-handheld, office and apartment, 0.4 mm higher on twin-rooms, and
+  /// more ghosts on all but figure-eight-handheld; fr1/rpy is unchanged at 0.0153 m. Off until
+  /// the figures that depend on it are re-measured: README bullet "Slope test".
   double depth_jump_slope_scale = 0.0;
   double mse_sigma = 1.6e-3;        ///< Feng's tolerance √T_MSE = mse_sigma·z² + mse_eps: z² term, 1/m
   double mse_eps = 0.004;           ///< Feng's tolerance √T_MSE: constant term, m
