@@ -32,6 +32,7 @@ using Mat3 = Eigen::Matrix3d;
 
 constexpr float kNear = 0.05f;  // m: nothing nearer than this is rendered
 constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kBackground = 10.0f;  // grey level where nothing is in view (before the noise)
 constexpr int kGaussTable = 1 << 12;  // 16 KB: stays in L1 under random access
 constexpr std::uint32_t kGaussMask = kGaussTable - 1;
 constexpr int kCosBins = 1024;  // incidence table resolution over cos θ ∈ [0, 1]
@@ -88,6 +89,15 @@ struct RectView {
   float vx, vy, vz, cv;
   float lu, lv;
 };
+
+/// The RectView of rectangle r for a camera at o (in {G}) turned by R_GtoC.
+RectView rect_view(const Rect& r, const Mat3& R_GtoC, const Vec3& o) {
+  const Vec3 oc = R_GtoC * (r.o - o), eu = R_GtoC * r.eu, ev = R_GtoC * r.ev, n = R_GtoC * r.n;
+  // Plane n·X = d in {C}; a pixel's ray X = z (x, y, 1) meets it at z = d / (n·(x, y, 1)).
+  auto f = [](double x) { return static_cast<float>(x); };
+  return {f(n.x()), f(n.y()), f(n.z()), f(n.dot(oc)), f(eu.x()), f(eu.y()), f(eu.z()), f(eu.dot(oc)),
+          f(ev.x()), f(ev.y()), f(ev.z()), f(ev.dot(oc)), f(r.lu), f(r.lv)};
+}
 
 /// Per-pixel buffers of one frame.
 struct FrameBuffers {
@@ -208,12 +218,15 @@ struct Shading {
   struct Bgr {
     std::uint8_t b, g, r;
   };
-  [[gnu::always_inline]] Bgr lit(int i, const detail::Rgb& a, float px, float py, float pz,
-                                 const float* __restrict table) const {
+  [[gnu::always_inline]] float light_at(float px, float py, float pz) const {
     const float lx = px - (static_cast<float>(detail::ffloor(px * inv_spacing)) + 0.5f) * spacing;
     const float ly = py - (static_cast<float>(detail::ffloor(py * inv_spacing)) + 0.5f) * spacing;
     const float lz = ceiling - pz;
-    const float light = ambient + (1.0f - ambient) / (1.0f + (lx * lx + ly * ly + lz * lz) * 0.16f);
+    return ambient + (1.0f - ambient) / (1.0f + (lx * lx + ly * ly + lz * lz) * 0.16f);
+  }
+  [[gnu::always_inline]] Bgr lit(int i, const detail::Rgb& a, float px, float py, float pz,
+                                 const float* __restrict table) const {
+    const float light = light_at(px, py, pz);
     const float e = noise(i, table);
     return {to_u8(a.b * (gain_b * light) + e), to_u8(a.g * (gain_g * light) + e), to_u8(a.r * (gain_r * light) + e)};
   }
@@ -281,7 +294,7 @@ struct Shading {
                                       std::uint8_t* __restrict cg, std::uint8_t* __restrict cr,
                                       const float* __restrict gauss) {
   for (int x = 0; x < n; ++x) {
-    const std::uint8_t c = to_u8(s.noise(i0 + x, gauss) + 10.0f);
+    const std::uint8_t c = to_u8(s.noise(i0 + x, gauss) + kBackground);
     cb[x] = c;
     cg[x] = c;
     cr[x] = c;
@@ -378,6 +391,20 @@ template <bool kRect, class Albedo>
     cg[x] = o.g;
     cr[x] = o.r;
   }
+}
+
+/// The shading constants of frame k seen from a camera at o turned by R_CtoG.
+Shading frame_shading(const ColorOptions& c, const Eigen::Vector3d& gains, double ceiling_z, double fx,
+                      const Mat3& R_CtoG, const Vec3& o, std::uint32_t key, const float* rx, const float* ry,
+                      const float* rn, const float* gauss) {
+  const Eigen::Matrix3f R = R_CtoG.cast<float>();
+  return Shading{static_cast<float>(gains(0)), static_cast<float>(gains(1)), static_cast<float>(gains(2)),
+                 static_cast<float>(c.ambient),
+                 static_cast<float>(c.light_spacing), static_cast<float>(1.0 / c.light_spacing),
+                 static_cast<float>(ceiling_z) - 0.05f, static_cast<float>(1.0 / fx),
+                 static_cast<float>(c.pixel_noise), R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0),
+                 R(2, 1), R(2, 2), static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()),
+                 key, rx, ry, rn, gauss};
 }
 
 /// Marks depth edges: ze = −zd where a 4-neighbour's depth differs by more than edge·zd.
@@ -620,11 +647,8 @@ void Renderer::raster_rects(const Mat3& R_GtoC, const Vec3& o, int y0, int y1, B
   std::vector<Vec3> corners(4);
   for (std::size_t k = 0; k < rects.size(); ++k) {
     const Rect& r = rects[k];
-    const Vec3 oc = R_GtoC * (r.o - o), eu = R_GtoC * r.eu, ev = R_GtoC * r.ev, n = R_GtoC * r.n;
-    // Plane n·X = d in {C}; a pixel's ray X = z (x, y, 1) meets it at z = d / (n·(x, y, 1)).
-    auto f = [](double x) { return static_cast<float>(x); };
-    b.views[k] = {f(n.x()), f(n.y()), f(n.z()), f(n.dot(oc)), f(eu.x()), f(eu.y()), f(eu.z()), f(eu.dot(oc)),
-                  f(ev.x()), f(ev.y()), f(ev.z()), f(ev.dot(oc)), f(r.lu), f(r.lv)};
+    b.views[k] = rect_view(r, R_GtoC, o);
+    const Vec3 oc = R_GtoC * (r.o - o), eu = R_GtoC * r.eu, ev = R_GtoC * r.ev;
     corners = {oc, oc + eu * r.lu, oc + eu * r.lu + ev * r.lv, oc + ev * r.lv};
     int box[4];
     if (!screen_box(corners, box)) continue;
@@ -730,6 +754,14 @@ RenderedFrame Renderer::render_rows(const std::vector<CameraPose>& poses, int ro
     // dark-surface holes read the rendered brightness.
     shade(m.R_CtoG, m.p_CinG, k, y0, y1, b);
   }
+  // Area sampling over geometry edges, once every band's primitives are known (an edge pixel
+  // looks at the rows around it). The colour only: a depth pass keeps its point-sampled edges.
+  if (!area_a_.empty() && what != RenderOutput::kDepth)
+    for (int j = 0; j < bands; ++j) {
+      const int y0 = std::min(j * rows_per_band, cam_.height);
+      const int y1 = j + 1 == bands ? cam_.height : std::min((j + 1) * rows_per_band, cam_.height);
+      if (y0 < y1) shade_edges(poses[j].R_CtoG, poses[j].p_CinG, k, y0, y1, b);
+    }
   RenderedFrame out;
   if (what != RenderOutput::kDepth) {
     const cv::Mat planes[3] = {cv::Mat(cam_.height, cam_.width, CV_8UC1, b.cb.get()),
@@ -784,17 +816,9 @@ Eigen::Vector3d Renderer::color_gains(std::size_t k) const {
 }
 
 void Renderer::shade(const Mat3& R_CtoG, const Vec3& o, std::size_t k, int y0, int y1, Buffers& b) const {
-  const ColorOptions& c = opt_.color;
-  const Eigen::Matrix3f R = R_CtoG.cast<float>();
-  const Eigen::Vector3d gains = color_gains(k);
-  const Shading s{static_cast<float>(gains(0)), static_cast<float>(gains(1)), static_cast<float>(gains(2)),
-                  static_cast<float>(c.ambient),
-                  static_cast<float>(c.light_spacing), static_cast<float>(1.0 / c.light_spacing),
-                  static_cast<float>(geo_.ceiling_z()) - 0.05f, static_cast<float>(1.0 / cam_.fx),
-                  static_cast<float>(c.pixel_noise), R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0),
-                  R(2, 1), R(2, 2), static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()),
-                  frame_key(stream_seed(seed_, "render-color"), k), ray_x_.data(), ray_y_.data(), ray_norm_.data(),
-                  gauss_.data()};
+  const Shading s = frame_shading(opt_.color, color_gains(k), geo_.ceiling_z(), cam_.fx, R_CtoG, o,
+                                 frame_key(stream_seed(seed_, "render-color"), k), ray_x_.data(), ray_y_.data(),
+                                 ray_norm_.data(), gauss_.data());
   const auto& rects = geo_.rects();
   const int w = cam_.width, nr = static_cast<int>(rects.size());
   const bool area = !area_a_.empty();
@@ -825,6 +849,102 @@ void Renderer::shade(const Mat3& R_CtoG, const Vec3& o, std::size_t k, int y0, i
           else s.surface<false>(b, i0, i1, b.views.front(), a);
         });
       }
+    }
+}
+
+void Renderer::shade_edges(const Mat3& R_CtoG, const Vec3& o, std::size_t k, int y0, int y1, Buffers& b) const {
+  const Mat3 R_GtoC = R_CtoG.transpose();
+  const auto& rects = geo_.rects();
+  const int w = cam_.width, h = cam_.height, nr = static_cast<int>(rects.size());
+  for (int j = 0; j < nr; ++j) b.views[j] = rect_view(rects[j], R_GtoC, o);
+  const Shading s = frame_shading(opt_.color, color_gains(k), geo_.ceiling_z(), cam_.fx, R_CtoG, o,
+                                  frame_key(stream_seed(seed_, "render-color"), k), ray_x_.data(), ray_y_.data(),
+                                  ray_norm_.data(), gauss_.data());
+  const int ns = static_cast<int>(area_a_.size());
+  const float inv_k = 1.0f / std::sqrt(static_cast<float>(ns)), inv_n = 1.0f / static_cast<float>(ns);
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < w; ++x) {
+      // An edge pixel: a neighbour's centre shows another primitive (or nothing). A straight
+      // edge that crosses the pixel's square separates its centre from one of its 8 neighbours'.
+      const int i = y * w + x, id = b.id[i];
+      int cand[9], nc = 0;
+      bool other = false, background = id < 0, mirror = false;
+      if (id >= 0) cand[nc++] = id;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || xx >= w || yy < 0 || yy >= h) continue;
+          const int q = b.id[yy * w + xx];
+          if (q == id) continue;
+          other = true;
+          if (q < 0) background = true;
+          else if (std::find(cand, cand + nc, q) == cand + nc) cand[nc++] = q;
+        }
+      if (!other) continue;
+      for (int c = 0; c < nc; ++c) mirror = mirror || (cand[c] < nr && rects[cand[c]].mirror);
+      if (mirror) continue;  // mirrors keep the point-sampled edge
+      float sb = 0.0f, sg = 0.0f, sr = 0.0f;
+      for (int m = 0; m < ns && !mirror; ++m) {
+        const float qx = ray_x_[i] + area_a_[m] * ray_xx_[i] + area_b_[m] * ray_xy_[i];
+        const float qy = ray_y_[i] + area_a_[m] * ray_yx_[i] + area_b_[m] * ray_yy_[i];
+        const Vec3 dir = R_CtoG * Vec3(qx, qy, 1.0);  // t = z along this ray
+        // The nearest of the primitives seen around the pixel, as rasterization would pick it.
+        float best = kInf, hu = 0.0f, hv = 0.0f, hc = 1.0f;
+        int hit = -1;
+        for (int c = 0; c < nc; ++c) {
+          if (cand[c] < nr) {
+            const RectView& r = b.views[cand[c]];
+            const float z = r.d / (r.nx * qx + r.ny * qy + r.nz);
+            const float u = z * (r.ux * qx + r.uy * qy + r.uz) - r.cu, v = z * (r.vx * qx + r.vy * qy + r.vz) - r.cv;
+            if (!(z > kNear && z < best && u >= 0.0f && v >= 0.0f && u <= r.lu && v <= r.lv)) continue;
+            best = z;
+            hit = cand[c];
+            hu = u;
+            hv = v;
+            hc = std::abs(r.nx * qx + r.ny * qy + r.nz) / std::sqrt(qx * qx + qy * qy + 1.0f);
+          } else {
+            Hit hh;
+            if (!intersect_cylinder(geo_.cylinders()[cand[c] - nr], o, dir, kNear, best, hh)) continue;
+            best = static_cast<float>(hh.t);
+            hit = cand[c];
+            hu = static_cast<float>(hh.u);
+            hv = static_cast<float>(hh.v);
+            hc = static_cast<float>(std::abs(hh.n.dot(dir)) / dir.norm());
+          }
+        }
+        if (hit < 0 && !background) {
+          // None of the neighbours' primitives: one thinner than a pixel, found by casting.
+          if (const auto hh = geo_.cast(o, dir, kNear)) {
+            mirror = hh->mirror;
+            best = static_cast<float>(hh->t);
+            hit = hh->primitive;
+            hu = static_cast<float>(hh->u);
+            hv = static_cast<float>(hh->v);
+            hc = static_cast<float>(std::abs(hh->n.dot(dir)) / dir.norm());
+          }
+        }
+        if (hit < 0) {
+          sb += kBackground;
+          sg += kBackground;
+          sr += kBackground;
+          continue;
+        }
+        const Texture tex = hit < nr ? rects[hit].texture : geo_.cylinders()[hit - nr].texture;
+        const std::uint32_t seed = hit < nr ? rects[hit].seed : geo_.cylinders()[hit - nr].seed;
+        const float footprint = best * std::sqrt(qx * qx + qy * qy + 1.0f) * s.inv_f / vmax(hc, 0.25f) * inv_k;
+        const detail::Rgb a = detail::albedo(tex, hu, hv, seed, footprint);
+        const float light = s.light_at(s.ox + best * (s.r00 * qx + s.r01 * qy + s.r02),
+                                       s.oy + best * (s.r10 * qx + s.r11 * qy + s.r12),
+                                       s.oz + best * (s.r20 * qx + s.r21 * qy + s.r22));
+        sb += a.b * (s.gain_b * light);
+        sg += a.g * (s.gain_g * light);
+        sr += a.r * (s.gain_r * light);
+      }
+      if (mirror) continue;
+      const float e = s.noise(i, gauss_.data());
+      b.cb[i] = to_u8(sb * inv_n + e);
+      b.cg[i] = to_u8(sg * inv_n + e);
+      b.cr[i] = to_u8(sr * inv_n + e);
     }
 }
 

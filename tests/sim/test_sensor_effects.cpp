@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "pgdvio/sim/capture.hpp"
@@ -725,6 +726,73 @@ TEST(AreaSampling, CylinderMatchesTheMeanOfSubPixelShiftedRenders) {
   const double e_area = cv::norm(pillar(shifted_render(sim, area, 0, 0, at)), reference, cv::NORM_L1) / reference.total();
   std::printf("pillar: mean |error| against the box filter %.2f point sampled, %.2f with 16 samples\n", e_point, e_area);
   EXPECT_LT(e_area, 0.3 * e_point);
+}
+
+// Geometry edges: the crease where the plain wall (scene x = 0) meets the wood floor, and the
+// wall's corners, seen from 2.5 m, tilted down 20 deg and rolled 10 deg (so the crease runs
+// across the pixel grid). With area sampling a pixel that an edge crosses averages what its
+// samples' rays hit, as a sensor integrating light over its pixel does: its grey level must
+// match the box filter (the mean of 8 x 8 point-sampled renders moved by sub-pixel offsets),
+// and must move with it when the camera moves by a quarter of a pixel. Point sampled, an edge
+// pixel shows one surface or the other, so the edge moves a whole pixel at a time.
+TEST(AreaSampling, GeometryEdgeMovesSubPixelWithTheCamera) {
+  const Simulation sim = room(kQuiet);
+  const SensorOptions point = sim.scene().sensors;
+  SensorOptions area = point;
+  area.camera.area_samples = 16;
+  const double tilt = 20.0 * std::numbers::pi / 180.0, roll = 10.0 * std::numbers::pi / 180.0;
+  Eigen::Matrix3d facing;  // camera x = +y, y = −z (down), z = −x
+  facing << 0, 0, -1, 1, 0, 0, 0, -1, 0;
+  const Eigen::Matrix3d R = facing * Eigen::AngleAxisd(-tilt, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d p = Eigen::Vector3d(2.5, 3.0, 1.3) - sim.origin_shift();
+  auto render = [&](const SensorOptions& s, double dx, double dy, bool truth = false) {
+    CameraModel cam = sim.true_calibration().camera;
+    cam.cx += dx;
+    cam.cy += dy;
+    return Renderer(sim.geometry(), cam, s, 3).render(R, p, 0, truth);
+  };
+  auto grey = [](const cv::Mat& color) {
+    cv::Mat g, f;
+    cv::cvtColor(color, g, cv::COLOR_BGR2GRAY);
+    g.convertTo(f, CV_32F);
+    return f;
+  };
+  // Edge pixels: a neighbour shows another plane (the truth of the unshifted render).
+  const cv::Mat id = render(point, 0, 0, true).plane_id;
+  cv::Mat edge = cv::Mat::zeros(id.size(), CV_8U);
+  for (int y = 1; y + 1 < id.rows; ++y)
+    for (int x = 1; x + 1 < id.cols; ++x)
+      for (int d = 0; d < 9; ++d)
+        if (id.at<int>(y + d / 3 - 1, x + d % 3 - 1) != id.at<int>(y, x)) edge.at<std::uint8_t>(y, x) = 1;
+  const int n_edge = cv::countNonZero(edge);
+  ASSERT_GT(n_edge, 200);  // the crease crosses the view
+  const double shifts[2] = {0.0, 0.25};
+  cv::Mat ref[2], pt[2], ar[2];
+  for (int m = 0; m < 2; ++m) {
+    ref[m] = cv::Mat::zeros(id.size(), CV_32F);
+    const int k = 8;
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < k; ++j)
+        ref[m] += grey(render(point, (i + 0.5) / k - 0.5, shifts[m] + (j + 0.5) / k - 0.5).color) / (k * k);
+    pt[m] = grey(render(point, 0, shifts[m]).color);
+    ar[m] = grey(render(area, 0, shifts[m]).color);
+  }
+  cv::Mat mask;
+  edge.convertTo(mask, CV_32F);
+  auto on_edges = [&](const cv::Mat& a) { return cv::sum(cv::abs(a).mul(mask))[0] / n_edge; };
+  const double e_point = on_edges(pt[0] - ref[0]), e_area = on_edges(ar[0] - ref[0]);
+  // The image moving down by a quarter pixel: how the edge pixels' grey levels change.
+  const double moved = on_edges(ref[1] - ref[0]);
+  const double d_point = on_edges((pt[1] - pt[0]) - (ref[1] - ref[0]));
+  const double d_area = on_edges((ar[1] - ar[0]) - (ref[1] - ref[0]));
+  std::printf("%d edge pixels: mean |error| against the box filter %.2f point sampled, %.2f with 16 samples; "
+              "moved by 1/4 px: box filter changes by %.2f, error of the change %.2f point sampled, %.2f area\n",
+              n_edge, e_point, e_area, moved, d_point, d_area);
+  EXPECT_GT(moved, 2.0);  // the crease's contrast is measurable in the output
+  EXPECT_LT(e_area, 0.3 * e_point);
+  EXPECT_LT(d_area, 0.3 * d_point);
+  EXPECT_LT(d_area, 0.3 * moved);
 }
 
 // ---- presets end to end --------------------------------------------------------------------

@@ -61,6 +61,10 @@ class Renderer {
   void resolve_mirrors(const Eigen::Matrix3d& R_CtoG, const Eigen::Vector3d& o, int y0, int y1, Buffers& b) const;
   void shade(const Eigen::Matrix3d& R_CtoG, const Eigen::Vector3d& o, std::size_t frame_index, int y0, int y1,
              Buffers& b) const;
+  /// Area sampling over geometry edges: rows [y0, y1)' pixels whose neighbours show another
+  /// primitive average their samples' rays cast against the primitives around them.
+  void shade_edges(const Eigen::Matrix3d& R_CtoG, const Eigen::Vector3d& o, std::size_t frame_index, int y0, int y1,
+                   Buffers& b) const;
   void apply_depth_model(Buffers& b, std::size_t frame_index, cv::Mat& depth) const;
   void apply_sensor_artefacts(const Buffers& b, std::size_t frame_index, cv::Mat& depth) const;
   void write_truth(const std::vector<CameraPose>& band_poses, int rows_per_band, const Buffers& b,
