@@ -87,16 +87,22 @@ TEST(Faults, MovingPersonSizedBox) {
 }
 
 // NOT YET SURVIVED within 2x: the filter keeps running through the 2.6 s without features, but
-// ends at a median ATE of 0.042 m against 0.0089 m clean (4.8x; docs/robustness.md). Both runs
+// ends at a median ATE of 0.044 m against 0.0093 m clean (4.7x; docs/robustness.md). Both runs
 // render like a camera that integrates over its pixels (sensors.camera.area_samples 4, as the
-// real-camera presets): point-sampled, the brick wall's sub-pixel mortar aliased and its tracks
-// slid 2-4 px a frame on the return from the wall (0.057 m against 0.0135 m, 4.2x); area-sampled
-// they do not, and the return is consistent. The filter itself bridges the blank consistently on
-// exact tracks (test_plain_wall_filter.cpp). What is left is the approach, where the few floor
-// tracks that stay drift 0.9-1.3 px (4-5 a frame over 3 px) and take the velocity along the drive
-// 0.005-0.018 m/s off before the blank, and the motion along the wall after the return. `planes`
-// mode did not hold it either with point sampling (3.9x; one plane fixes only the distance to it
-// and two tilt angles). Disabled until the estimator bridges it; run it with
+// real-camera presets; over the texture and across geometry edges): point-sampled, the brick
+// wall's sub-pixel mortar aliased and its tracks slid 2-4 px a frame on the return from the wall
+// (0.057 m against 0.0135 m, 4.2x); area-sampled they do not, and the return is consistent. The
+// filter itself bridges the blank consistently on exact tracks (test_plain_wall_filter.cpp).
+// What is left is the approach: floor tracks whose KLT window reaches the corner where the floor
+// meets the blank wall follow the corner, which lies farther and moves slower than their points,
+// and take the velocity along the drive off before the blank; then the motion along the wall
+// after the return. Drawing the corner sub-pixel does not change that (4.73x against 4.78x),
+// and its tracks then last into the blank a frame longer (seed 1: 2.47 s without a visual
+// update, one frame under the 2.5 s checked below).
+// A depth check on the window (tracker.max_window_crease) ends those tracks, and with
+// tracker.reference_align in `planes` mode the ratio is 1.65x on seeds 1-3 but 2.1x on seeds
+// 1-5; both cost TUM fr1/rpy, and neither a noise-scaled nor a depth-edge-sparing form of the
+// check kept fr1/rpy's figures, so the defaults stay and the test stays disabled. Run it with
 // --gtest_also_run_disabled_tests. What the error is made of: docs/robustness.md and
 // plain_wall_diag.cpp.
 TEST(Faults, DISABLED_FacingAPlainWall) {
