@@ -393,6 +393,21 @@ template <bool kRect, class Albedo>
   }
 }
 
+/// flag[x] = whether pixel x of a row (ids mid, the rows above and below up and dn) has a
+/// neighbour of another primitive, for 0 < x < w − 1; the first and last pixels are flagged
+/// (the caller checks their neighbours one by one).
+[[PGDVIO_PIXEL_LOOP]] void edge_flags(const std::int32_t* __restrict up, const std::int32_t* __restrict mid,
+                                  const std::int32_t* __restrict dn, std::uint8_t* __restrict flag, int w) {
+  flag[0] = 1;
+  for (int x = 1; x < w - 1; ++x) {
+    const std::int32_t c = mid[x];
+    const bool same = (up[x - 1] == c) & (up[x] == c) & (up[x + 1] == c) & (mid[x - 1] == c) & (mid[x + 1] == c) &
+                      (dn[x - 1] == c) & (dn[x] == c) & (dn[x + 1] == c);
+    flag[x] = same ? 0 : 1;
+  }
+  flag[w - 1] = 1;
+}
+
 /// The shading constants of frame k seen from a camera at o turned by R_CtoG.
 Shading frame_shading(const ColorOptions& c, const Eigen::Vector3d& gains, double ceiling_z, double fx,
                       const Mat3& R_CtoG, const Vec3& o, std::uint32_t key, const float* rx, const float* ry,
@@ -862,8 +877,13 @@ void Renderer::shade_edges(const Mat3& R_CtoG, const Vec3& o, std::size_t k, int
                                   ray_norm_.data(), gauss_.data());
   const int ns = static_cast<int>(area_a_.size());
   const float inv_k = 1.0f / std::sqrt(static_cast<float>(ns)), inv_n = 1.0f / static_cast<float>(ns);
-  for (int y = y0; y < y1; ++y)
+  std::vector<std::uint8_t> flag(static_cast<std::size_t>(w));
+  for (int y = y0; y < y1; ++y) {
+    // Outside the image a row compares with itself.
+    const std::int32_t* mid = b.id.data() + y * w;
+    edge_flags(y > 0 ? mid - w : mid, mid, y < h - 1 ? mid + w : mid, flag.data(), w);
     for (int x = 0; x < w; ++x) {
+      if (!flag[x]) continue;
       // An edge pixel: a neighbour's centre shows another primitive (or nothing). A straight
       // edge that crosses the pixel's square separates its centre from one of its 8 neighbours'.
       const int i = y * w + x, id = b.id[i];
@@ -946,6 +966,7 @@ void Renderer::shade_edges(const Mat3& R_CtoG, const Vec3& o, std::size_t k, int
       b.cg[i] = to_u8(sg * inv_n + e);
       b.cr[i] = to_u8(sr * inv_n + e);
     }
+  }
 }
 
 void Renderer::apply_depth_model(Buffers& b, std::size_t k, cv::Mat& depth) const {
