@@ -112,6 +112,7 @@ struct FrameBuffers {
   std::unique_ptr<float[]> acc_b, acc_g, acc_r;     // area sampling: albedo sums of one run
   std::unique_ptr<std::uint8_t[]> cb, cg, cr; // colour planes
   std::vector<RectView> views;                // per rectangle
+  std::vector<std::uint8_t> edge_flag;        // area sampling over edges: one row's flags (kept per thread)
   std::vector<std::pair<int, Hit>> mirrored;  // pixels that show a reflection, in pixel order
   std::size_t next_mirror = 0;                // the first of `mirrored` not yet shaded
   explicit FrameBuffers(int count)
@@ -877,7 +878,8 @@ void Renderer::shade_edges(const Mat3& R_CtoG, const Vec3& o, std::size_t k, int
                                   ray_norm_.data(), gauss_.data());
   const int ns = static_cast<int>(area_a_.size());
   const float inv_k = 1.0f / std::sqrt(static_cast<float>(ns)), inv_n = 1.0f / static_cast<float>(ns);
-  std::vector<std::uint8_t> flag(static_cast<std::size_t>(w));
+  std::vector<std::uint8_t>& flag = b.edge_flag;
+  flag.resize(static_cast<std::size_t>(w));
   for (int y = y0; y < y1; ++y) {
     // Outside the image a row compares with itself.
     const std::int32_t* mid = b.id.data() + y * w;
