@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -660,11 +662,41 @@ TEST(AreaSampling, OffInTheExactPresetOnInTheRealCameraPresets) {
   EXPECT_GT(sensor_preset("realsense_d455")->camera.area_samples, 1);
   EXPECT_THROW(parse_scene(testing::room_yaml("wheeled", "sensors: {camera: {area_samples: 8}}\n"), "a.yaml"), InputError);
   EXPECT_THROW(parse_scene(testing::room_yaml("wheeled", "sensors: {camera: {area_samples: 81}}\n"), "a.yaml"), InputError);
-  // area_samples 1 is the point-sampled renderer, byte for byte.
-  const Simulation sim = room(kQuiet);
-  SensorOptions one = sim.scene().sensors;
-  one.camera.area_samples = 1;
-  EXPECT_EQ(cv::norm(shifted_render(sim, sim.scene().sensors, 0, 0), shifted_render(sim, one, 0, 0), cv::NORM_INF), 0.0);
+}
+
+/// 64-bit FNV-1a over the bytes of each image, rows in order (a Mat's padding left out).
+std::uint64_t image_bytes_fnv1a(std::initializer_list<const cv::Mat*> images) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const cv::Mat* m : images)
+    for (int y = 0; y < m->rows; ++y) {
+      const unsigned char* row = m->ptr<unsigned char>(y);
+      for (std::size_t i = 0; i < m->cols * m->elemSize(); ++i) h = (h ^ row[i]) * 1099511628211ull;
+    }
+  return h;
+}
+
+// The exact preset's frames, byte for byte: frames 0 (still) and 40 (driving, 0.33 s into the
+// first leg) of the test room at 320x240 with the exact preset's noise on, colour and depth (the
+// depth's float bytes), hashed. Every simulated figure in README and docs/ is measured on these
+// bytes, so any change to them must be deliberate: a change to the renderer, the capture or the
+// noise streams that is meant to change the exact preset's images fails here, and then the new
+// value (printed below) replaces kExactFrames, with the figures the change moves re-measured.
+// The value holds across build types on x86-64 (no -ffast-math, no FMA without -march, the
+// same libm and OpenCV at run time), Release and the sanitizer build alike.
+TEST(AreaSampling, ExactPresetFramesAreByteForByteTheStoredOnes) {
+  constexpr std::uint64_t kExactFrames = 0xd513cd86301d2dcbull;
+  SimulationOverrides o;
+  o.width = kW;
+  o.height = kH;
+  o.duration = 2.0;
+  const Simulation sim(parse_scene(testing::room_yaml(), "room.yaml"), o);
+  ASSERT_EQ(sim.scene().sensors.camera.area_samples, 1);
+  const SimulatedSource source(sim);
+  const RgbdFrame still = source.render_frame(0), driving = source.render_frame(40);
+  ASSERT_EQ(still.depth.type(), CV_32FC1);
+  const std::uint64_t h = image_bytes_fnv1a({&still.color, &still.depth, &driving.color, &driving.depth});
+  std::printf("exact preset frames 0 and 40: 0x%016llx\n", static_cast<unsigned long long>(h));
+  EXPECT_EQ(h, kExactFrames) << "the exact preset's images changed (see the comment above)";
 }
 
 // The box filter over the pixel, measured: the mean of 8 x 8 point-sampled renders whose image
