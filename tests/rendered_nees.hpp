@@ -39,6 +39,9 @@ struct OracleOptions {
   double depth = -1.0;
   /// Which tracks: "all", "slam" (SLAM points in the state) or "msckf" (the others).
   std::string tracks = "all";
+  /// Only the observations of frames stamped within [from, to] (s) are replaced; a track's point
+  /// is still the one under its first pixel, also when that came before `from`.
+  double from = -INFINITY, to = INFINITY;
 };
 
 struct RenderedNeesResult {
@@ -95,6 +98,7 @@ inline void install_oracle(const OracleOptions& a, const EstimatorOptions& opts,
         if (!hit) continue;
         f = point->emplace(o.id, hit->p).first;
       }
+      if (ns_to_seconds(obs.t) < a.from || ns_to_seconds(obs.t) > a.to) continue;
       const Vec3 p_C = c.R_CtoG.transpose() * (f->second - c.p_CinG);
       const auto q = cam.project(p_C);
       if (!q) continue;

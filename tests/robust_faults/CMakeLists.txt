@@ -6,3 +6,4 @@ pgdvio_add_test(test_health_monitor SOURCES test_health_monitor.cpp LIBS pgdvio:
 # The plain wall's measurements (docs/robustness.md): a tool, not a test.
 add_executable(plain_wall_diag plain_wall_diag.cpp)
 target_link_libraries(plain_wall_diag PRIVATE pgdvio::estimator pgdvio::sim pgdvio::eval)
+target_include_directories(plain_wall_diag PRIVATE ${PROJECT_SOURCE_DIR}/tests)

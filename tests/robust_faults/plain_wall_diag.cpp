@@ -9,12 +9,18 @@
 // state: errors (estimate − truth) of position, velocity, tilt and accelerometer bias in the
 // scene's axes (x towards the plain wall, y along it), after fixing position and yaw at 3.5 s
 // (in the still start); times are IMU-clock stamps, as in `pgdvio run --state-log`'s state.txt; the filter's 3σ of each; the NEES of orientation, position, velocity
-// and accelerometer bias (3 dof each, from the covariance's blocks); the last line the RMSE ATE
+// and accelerometer bias (3 dof each, from the covariance's blocks); whether the frame had a
+// visual update, the yaw error (deg), and the NEES of single components (1 dof, e²/σ²: position
+// and velocity along the wall, tilt about the wall's normal x, accelerometer bias along the
+// wall, yaw); then the `# blank` lines (decompose_blank below); the last line the RMSE ATE
 // (se3, camera positions, as test_faults). OPTIONs change one estimator default each:
 // reference_align, no_fej, no_slam, gate_0.99, fixed_calibration, max_reprojection_2.5,
 // no_depth_rows, slam_drift_0.5, planes (estimator.mode), or KEY=VALUE for any bool, int or
 // double estimator option by its dotted path (e.g. tracker.klt_window=21, tracker.reference_align=true);
 // area_samples=N renders both walls with N texture samples per pixel (sensors.camera.area_samples).
+// oracle_pixel=S, oracle_depth=F (with oracle_from=T0, oracle_to=T1, oracle_tracks=all|slam|msckf):
+// the true pixel (plus white noise of S px) or depth (plus F x the depth model's sigma) of each
+// track's first surface point in place of the tracker's, on the frames within [T0, T1] s.
 //
 // tracks: the same tracker the estimator runs (its options as given; the true motion for its
 // rolling-shutter and depth-time compensation, which are off or unused on these images). Each track's first pixel is cast into the scene from the true camera;
@@ -34,6 +40,7 @@
 #include "pgdvio/sim/simulation.hpp"
 #include "pgdvio/sim/source.hpp"
 #include "plain_wall_scene.hpp"
+#include "rendered_nees.hpp"
 #include "track_drift.hpp"
 
 namespace pgdvio {
@@ -45,6 +52,88 @@ Vec3 log_so3(const Mat3& R) {
 }
 
 double nees(const Vec3& e, const Mat3& P) { return e.dot(P.ldlt().solve(e)); }
+/// The NEES of one component (1 dof: a consistent filter averages 1).
+double nees1(const Vec3& e, const Mat3& P, int i) { return e(i) * e(i) / P(i, i); }
+
+/// One frame's state error in the scene's axes (orientation as the global-frame rotation
+/// error φ, R̂_ItoG = Exp(φ) R_ItoG; biases in {I}) and the covariance blocks.
+struct FrameError {
+  double t = 0.0;
+  Timestamp t_ns = 0;
+  bool visual = false;
+  Vec3 e_p, e_v, e_th, e_ba, e_ba_I, e_bg_I;  // e_ba in the scene's axes, e_ba_I, e_bg_I in {I}
+  Mat3 P_p, P_v, P_th, P_ba;
+};
+
+/// The longest stretch without a visual update, and what the state error at its start makes of
+/// the position error along the wall (y) by the end of it and later, term by term: from the
+/// linearized error dynamics along the true motion, δp̈ = φ × f_G − R δb_a, φ̇ = −R δb_g (f_G
+/// the true specific force in the scene's axes), starting from the errors of the last frame
+/// with a visual update. Terms: the velocity error × time; the accelerometer-bias error; the
+/// tilt (φ_x, φ_y) × f_G (mostly −φ_x·g along y); the yaw φ_z × f_G (the horizontal specific
+/// force of the turn); the gyroscope-bias error's growth of φ. After the first update the
+/// actual error is split into its propagation (∫ e_v dt, trapezoidal between frames) and the
+/// updates' jumps (the rest).
+void decompose_blank(const sim::Simulation& simulation, const std::vector<FrameError>& frames) {
+  std::size_t best0 = 0, best1 = 0;
+  for (std::size_t i = 0, last = 0; i < frames.size(); ++i) {
+    if (!frames[i].visual) continue;
+    if (i > last + 1 && frames[i].t - frames[last].t > frames[best1].t - frames[best0].t) {
+      best0 = last;
+      best1 = i;
+    }
+    last = i;
+  }
+  if (best1 == 0) return;
+  const FrameError& f0 = frames[best0];
+  const SensorCalibration& c = simulation.true_calibration();
+  std::printf("# blank: last visual update %.3f s, next %.3f s (%.2f s); at its start e_p y %+.4f, e_v y %+.4f m/s, "
+              "tilt x %+.5f rad, yaw %+.5f rad, e_ba(scene) y %+.4f m/s^2\n",
+              f0.t, frames[best1].t, frames[best1].t - f0.t, f0.e_p.y(), f0.e_v.y(), f0.e_th.x(), f0.e_th.z(),
+              (simulation.imu_state_at(f0.t_ns).R_ItoG * f0.e_ba_I).y());
+  std::printf("# blank t | y actual-since-start | v0*dt ba tilt yaw bg sum | v_y actual, model | NEES1 p_y v_y tilt_x ba_y yaw"
+              " | after the return: y propagated, update jumps (since the first update)\n");
+  // Integrate the model on a 1 ms grid, reporting at every frame time after the start.
+  const double h = 1e-3;
+  Vec3 phi_bg = Vec3::Zero();  // φ's growth from the gyroscope bias error
+  Vec3 v_ba = Vec3::Zero(), p_ba = Vec3::Zero(), v_tilt = Vec3::Zero(), p_tilt = Vec3::Zero();
+  Vec3 v_yaw = Vec3::Zero(), p_yaw = Vec3::Zero(), v_bg = Vec3::Zero(), p_bg = Vec3::Zero();
+  const Vec3 tilt0(f0.e_th.x(), f0.e_th.y(), 0.0), yaw0(0.0, 0.0, f0.e_th.z());
+  double t = f0.t, prop = 0.0, jumps = 0.0;
+  for (std::size_t k = best0 + 1; k < frames.size(); ++k) {
+    const FrameError& f = frames[k];
+    while (t + h <= f.t + 1e-9) {
+      const double tm = t + 0.5 * h;  // midpoint rule
+      const sim::ImuKinematics m = simulation.trajectory().imu_at(f0.t_ns + seconds_to_ns(tm - f0.t), c.R_ItoC, c.p_IinC, c.gravity);
+      const Vec3 f_G = m.R_ItoG * m.accel;
+      const Vec3 a_ba = -m.R_ItoG * f0.e_ba_I, a_tilt = tilt0.cross(f_G), a_yaw = yaw0.cross(f_G);
+      const Vec3 phi_bg_mid = phi_bg - 0.5 * h * m.R_ItoG * f0.e_bg_I, a_bg = phi_bg_mid.cross(f_G);
+      phi_bg -= h * m.R_ItoG * f0.e_bg_I;
+      p_ba += h * v_ba + 0.5 * h * h * a_ba;
+      v_ba += h * a_ba;
+      p_tilt += h * v_tilt + 0.5 * h * h * a_tilt;
+      v_tilt += h * a_tilt;
+      p_yaw += h * v_yaw + 0.5 * h * h * a_yaw;
+      v_yaw += h * a_yaw;
+      p_bg += h * v_bg + 0.5 * h * h * a_bg;
+      v_bg += h * a_bg;
+      t += h;
+    }
+    const double dt = f.t - f0.t;
+    const double v0 = f0.e_v.y() * dt;
+    const double sum = v0 + p_ba.y() + p_tilt.y() + p_yaw.y() + p_bg.y();
+    const double v_model = f0.e_v.y() + v_ba.y() + v_tilt.y() + v_yaw.y() + v_bg.y();
+    if (k >= best1) {
+      const double step = 0.5 * (f.e_v.y() + frames[k - 1].e_v.y()) * (f.t - frames[k - 1].t);
+      prop += step;
+      jumps += f.e_p.y() - frames[k - 1].e_p.y() - step;
+    }
+    std::printf("## %.3f | %+.4f | %+.4f %+.4f %+.4f %+.4f %+.4f %+.4f | %+.4f %+.4f | %.1f %.1f %.1f %.1f %.1f | %+.4f %+.4f\n",
+                f.t, f.e_p.y() - f0.e_p.y(), v0, p_ba.y(), p_tilt.y(), p_yaw.y(), p_bg.y(), sum, f.e_v.y(), v_model,
+                nees1(f.e_p, f.P_p, 1), nees1(f.e_v, f.P_v, 1), nees1(f.e_th, f.P_th, 0), nees1(f.e_ba, f.P_ba, 1),
+                nees1(f.e_th, f.P_th, 2), prop, jumps);
+  }
+}
 
 /// Sets the option at dotted path `key` (of an EstimatorOptions) from `value` (bool, int or double).
 struct KeySetter {
@@ -93,9 +182,10 @@ bool set_option(EstimatorOptions& o, const std::string& name) {
   return true;
 }
 
-int run_state(const sim::Simulation& simulation, const EstimatorOptions& options) {
+int run_state(const sim::Simulation& simulation, const EstimatorOptions& options, const testing::OracleOptions& oracle) {
   sim::SimulatedSource source(simulation);
   Estimator est(options, source.calibration());
+  testing::install_oracle(oracle, options, simulation, static_cast<std::int64_t>(simulation.seed()), est);
   std::map<Timestamp, Vec3> truth;
   for (std::size_t k = 0; k < simulation.frame_count(); ++k)
     truth[simulation.frame_stamp(k)] = simulation.camera_at_frame(k).p_CinG;
@@ -104,9 +194,13 @@ int run_state(const sim::Simulation& simulation, const EstimatorOptions& options
   Mat3 R_a = Mat3::Identity();  // estimate {G} = R_a · true {G} + t_a
   Vec3 t_a = Vec3::Zero();
   std::printf("# t slam_points | err_p x y z (3sigma x y) | err_v x y z (3sigma x y) | err_tilt x y (3sigma) | "
-              "err_ba x y z (3sigma x y) | NEES theta p v ba\n");
+              "err_ba x y z (3sigma x y) | NEES theta p v ba | visual yaw_deg | NEES1 p_y v_y tilt_x ba_y yaw\n");
+  std::vector<FrameError> frames;
+  long visual_frames = 0;
   while (auto ev = source.next()) {
     for (const PoseEstimate& pose : est.process(*ev)) {
+      const bool visual = est.health().frames_with_visual_update > visual_frames;
+      visual_frames = est.health().frames_with_visual_update;
       e_cam.push_back(pose.p_CinG);
       g_cam.push_back(truth.at(pose.t));
       const State* st = est.state();
@@ -133,14 +227,31 @@ int run_state(const sim::Simulation& simulation, const EstimatorOptions& options
       const Vec3 e_v = R_s * (x.v_IinG - R_a * gt.v_IinG);
       const Vec3 e_ba = R_i * (x.ba - gt.ba);
       auto s3 = [](const Mat3& C, int i) { return 3.0 * std::sqrt(C(i, i)); };
+      FrameError f;
+      f.t = ns_to_seconds(x.t);
+      f.t_ns = x.t;
+      f.visual = visual;
+      f.e_p = e_p;
+      f.e_v = e_v;
+      f.e_th = e_th;
+      f.e_ba = e_ba;
+      f.e_ba_I = x.ba - gt.ba;
+      f.e_bg_I = x.bg - gt.bg;
+      f.P_p = P_p;
+      f.P_v = P_v;
+      f.P_th = P_th;
+      f.P_ba = P_ba;
+      frames.push_back(f);
       std::printf("%.3f %zu | %+.3f %+.3f %+.3f (%.3f %.3f) | %+.4f %+.4f %+.4f (%.4f %.4f) | %+.4f %+.4f (%.4f %.4f) | "
-                  "%+.4f %+.4f %+.4f (%.4f %.4f) | %.1f %.1f %.1f %.1f\n",
+                  "%+.4f %+.4f %+.4f (%.4f %.4f) | %.1f %.1f %.1f %.1f | %d %+.3f | %.1f %.1f %.1f %.1f %.1f\n",
                   ns_to_seconds(x.t), st->points().size(), e_p.x(), e_p.y(), e_p.z(), s3(P_p, 0),
                   s3(P_p, 1), e_v.x(), e_v.y(), e_v.z(), s3(P_v, 0), s3(P_v, 1), e_th.x(), e_th.y(), s3(P_th, 0),
                   s3(P_th, 1), e_ba.x(), e_ba.y(), e_ba.z(), s3(P_ba, 0), s3(P_ba, 1), nees(e_th, P_th), nees(e_p, P_p),
-                  nees(e_v, P_v), nees(e_ba, P_ba));
+                  nees(e_v, P_v), nees(e_ba, P_ba), visual ? 1 : 0, e_th.z() * 180.0 / M_PI, nees1(e_p, P_p, 1),
+                  nees1(e_v, P_v, 1), nees1(e_th, P_th, 0), nees1(e_ba, P_ba, 1), nees1(e_th, P_th, 2));
     }
   }
+  decompose_blank(simulation, frames);
   const auto a = umeyama_alignment(e_cam, g_cam, false);
   if (!a) return 1;
   double s = 0.0;
@@ -210,7 +321,22 @@ int main(int argc, char** argv) {
   sim::Scene scene = testing::wall_room(wall);
   EstimatorOptions options;
   DumpWindow dump;
+  testing::OracleOptions oracle;
   for (int i = 4; i < argc; ++i) {
+    // The truth in place of the tracker's pixels or depths (tests/rendered_nees.hpp), `state` only.
+    if (const std::string arg = argv[i]; arg.rfind("oracle_", 0) == 0 && arg.find('=') != std::string::npos) {
+      const std::string key = arg.substr(7, arg.find('=') - 7), value = arg.substr(arg.find('=') + 1);
+      if (key == "pixel") oracle.pixel = std::stod(value);
+      else if (key == "depth") oracle.depth = std::stod(value);
+      else if (key == "tracks") oracle.tracks = value;
+      else if (key == "from") oracle.from = std::stod(value);
+      else if (key == "to") oracle.to = std::stod(value);
+      else {
+        std::fprintf(stderr, "unknown option '%s'\n", argv[i]);
+        return 2;
+      }
+      continue;
+    }
     // The renderer's texture filtering (docs/simulator.md), for both walls alike.
     const std::string arg = argv[i], area = "area_samples=";
     if (arg.rfind(area, 0) == 0) {
@@ -229,5 +355,5 @@ int main(int argc, char** argv) {
     }
   }
   const sim::Simulation simulation(scene, o);
-  return mode == "state" ? run_state(simulation, options) : run_tracks(simulation, options, dump);
+  return mode == "state" ? run_state(simulation, options, oracle) : run_tracks(simulation, options, dump);
 }
