@@ -677,12 +677,16 @@ std::uint64_t image_bytes_fnv1a(std::initializer_list<const cv::Mat*> images) {
 
 // The exact preset's frames, byte for byte: frames 0 (still) and 40 (driving, 0.33 s into the
 // first leg) of the test room at 320x240 with the exact preset's noise on, colour and depth (the
-// depth's float bytes), hashed. Every simulated figure in README and docs/ is measured on these
-// bytes, so any change to them must be deliberate: a change to the renderer, the capture or the
-// noise streams that is meant to change the exact preset's images fails here, and then the new
-// value (printed below) replaces kExactFrames, with the figures the change moves re-measured.
-// The value holds across build types on x86-64 (no -ffast-math, no FMA without -march, the
-// same libm and OpenCV at run time), Release and the sanitizer build alike.
+// depth's float bytes), hashed. The README's and docs' simulated figures are measured with the
+// exact preset, so a change of its images must be deliberate: any change to the renderer, the
+// capture or the noise streams that alters a byte of them fails here. When the change is
+// intended, the new value (the test prints it) replaces kExactFrames, in the same commit as the
+// figures the change moves, re-measured.
+// The value holds across build types: nothing is built with -ffast-math; renderer.cpp is built
+// with -O3 -ffp-contract=off in every build type, and its AVX2 clone does the same IEEE
+// operations as the baseline one (docs/simulator.md, "Rendering"); the rest is plain IEEE code
+// without FMA (no -march), and OpenCV only merges channels here. Release and the sanitizer
+// build (RelWithDebInfo, ASan + UBSan) give the same value.
 TEST(AreaSampling, ExactPresetFramesAreByteForByteTheStoredOnes) {
   constexpr std::uint64_t kExactFrames = 0xd513cd86301d2dcbull;
   SimulationOverrides o;
