@@ -16,6 +16,13 @@ namespace {
 /// Gravity is (0, 0, −g) in {G} (docs/conventions.md): up is +z.
 const Vec3 kUpG = Vec3::UnitZ();
 
+/// The mean of a patch's corners (a point on it), or the origin of {G} for a patch without any.
+Vec3 corner_mean(const PlanePatch& p) {
+  Vec3 x = Vec3::Zero();
+  for (const Vec3& c : p.hull) x += c;
+  return p.hull.empty() ? x : Vec3(x / static_cast<double>(p.hull.size()));
+}
+
 }  // namespace
 
 PlanePatch to_patch(const MapPlane& m) {
@@ -106,8 +113,15 @@ int DriftStage::merge_duplicates(State& state, PlaneUpdater& planes) {
       if (used[b] || patch[a].hull.size() < 3 || patch[b].hull.size() < 3) continue;
       // The closest-point form's normal is signed (it points away from the origin of {G}): one
       // plane gives one sign, the two faces of a wall between which the origin lies give two.
-      if (recent[a].n.dot(recent[b].n) < cos_max || std::abs(recent[a].d - recent[b].d) > options_.duplicate_distance)
-        continue;
+      if (recent[a].n.dot(recent[b].n) < cos_max) continue;
+      // The offsets compared where the two views lie (about the origin of {G} they differ by
+      // |x|·sin of the normals' angle far from where the run began), or about that origin.
+      const Vec3 Pi_a = recent[a].n * recent[a].d, Pi_b = recent[b].n * recent[b].d;
+      const double offset_gap =
+          options_.duplicate_distance_at_patches
+              ? std::max(plane_gap_at(Pi_a, Pi_b, corner_mean(patch[a])), plane_gap_at(Pi_a, Pi_b, corner_mean(patch[b])))
+              : std::abs(recent[a].d - recent[b].d);
+      if (offset_gap > options_.duplicate_distance) continue;
       const double theta = normal_angle(patch[a].n, patch[b].n);
       const double gap = patch_distance(patch[a], patch[b]);
       // The views must overlap on the plane (b projected onto a meets a), not only lie side by side.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
+#include <limits>
 
 #include "pgdvio/core/assert.hpp"
 #include "pgdvio/core/camera_pose.hpp"
@@ -35,7 +36,30 @@ void patch_in_global(const State& s, const Clone& c, const Vec3& Pi_C, const std
   for (const Vec3& x_C : hull_C) hull_G.push_back(cam.R_GtoC.transpose() * x_C + cam.p_CinG);
 }
 
+/// Where an observation lies, in {C}: the extractor's centroid of its points, else its hull's mean,
+/// else (an observation with neither) its closest point to the camera; moved onto its plane.
+Vec3 patch_point_in_camera(const PlaneObservation& p) {
+  Vec3 x = p.Pi_C;
+  if (p.num_points > 0) {
+    x = p.centroid;
+  } else if (!p.hull.empty()) {
+    x.setZero();
+    for (std::size_t i = 0; i < p.hull.size(); ++i) x += p.hull_point(i);
+    x /= static_cast<double>(p.hull.size());
+  }
+  const double d = p.Pi_C.norm();
+  if (d <= 0.0) return x;
+  const Vec3 n = p.Pi_C / d;
+  return x - (n.dot(x) - d) * n;
+}
+
 }  // namespace
+
+double plane_gap_at(const Vec3& Pi_a, const Vec3& Pi_b, const Vec3& x) {
+  const double d_a = Pi_a.norm(), d_b = Pi_b.norm();
+  if (d_a <= 0.0 || d_b <= 0.0) return std::numeric_limits<double>::infinity();
+  return std::abs((Pi_a.dot(x) / d_a - d_a) - (Pi_b.dot(x) / d_b - d_b));
+}
 
 PlaneUpdater::PlaneUpdater(const PlaneUpdaterOptions& options) : options_(options) {
   PGDVIO_ASSERT(options_.min_observations >= 1 && options_.sigma_scale > 0.0);
@@ -61,15 +85,17 @@ std::optional<PlaneUpdater::Observation> PlaneUpdater::prepare(const PlaneObserv
   return o;
 }
 
-std::optional<long> PlaneUpdater::associate(const std::map<long, Vec3>& planes_G, const Vec3& Pi_G) const {
+std::optional<long> PlaneUpdater::associate(const std::map<long, Vec3>& planes_G, const Vec3& Pi_G,
+                                            const Vec3& at_G) const {
   const Vec3 n = Pi_G.normalized();
-  const double d = Pi_G.norm();
+  const Vec3 origin = Vec3::Zero();
+  const Vec3& x = options_.distance_at_patch ? at_G : origin;
   const double max_angle = options_.max_normal_angle_deg * kDegToRad;
   std::optional<long> best;
   double best_cost = 0.0;
   for (const auto& [id, P] : planes_G) {
     const double angle = std::acos(std::clamp(n.dot(P.normalized()), -1.0, 1.0));
-    const double dd = std::abs(d - P.norm());
+    const double dd = plane_gap_at(Pi_G, P, x);
     if (angle > max_angle || dd > options_.max_distance) continue;
     const double cost = angle / max_angle + dd / options_.max_distance;
     if (!best || cost < best_cost) {
@@ -211,10 +237,12 @@ PlaneUpdateStats PlaneUpdater::update(State& state, const std::vector<PlaneObser
       ++s.degenerate;
       continue;
     }
+    const CameraPose cam = camera_pose(clone->R_GtoI, clone->p_IinG, state.R_ItoC(), state.p_IinC());
+    const Vec3 at_G = cam.R_GtoC.transpose() * patch_point_in_camera(p) + cam.p_CinG;
     const auto taken_already = [](const std::vector<long>& ids, long id) {
       return std::find(ids.begin(), ids.end(), id) != ids.end();
     };
-    if (const auto id = associate(landmarks_G, *Pi_G)) {
+    if (const auto id = associate(landmarks_G, *Pi_G, at_G)) {
       // A second patch of the same plane in one frame (split by an occluder, or two coplanar
       // surfaces) is not a new plane: only the largest is used.
       if (taken_already(taken, *id)) {
@@ -231,7 +259,7 @@ PlaneUpdateStats PlaneUpdater::update(State& state, const std::vector<PlaneObser
       record(state, *id, state.plane(*id)->Pi_G, *o, p.area);
       continue;
     }
-    const auto cid = associate(candidates_G, *Pi_G);
+    const auto cid = associate(candidates_G, *Pi_G, at_G);
     if (cid && taken_already(candidates_taken, *cid)) {
       ++s.coplanar;
       continue;

@@ -41,15 +41,19 @@ struct DriftSuppressionOptions {
   double max_normal_spread_deg = 2.0;
   /// Duplicates: two landmarks in the state, both observed in the last `revisit_frames` frames,
   /// whose latest views overlap on one plane (normals within `duplicate_angle_deg`, offsets within
-  /// `duplicate_distance`, and Π_a − Π_b within the χ² gate `duplicate_chi2` of its joint
-  /// covariance) are one plane entered twice: a plane update that failed the association gate
+  /// `duplicate_distance` where they are seen, and Π_a − Π_b within the χ² gate `duplicate_chi2`
+  /// of its joint covariance) are one plane entered twice: a plane update that failed the association gate
   /// while the pose drifted starts a second landmark beside the first. The detector never sees
   /// them (neither is in the global map). They are fused by the update Π_a − Π_b = 0 (σ
   /// `duplicate_sigma` per axis), which moves the pose by what the two disagree on, and the newer
   /// is merged into the older. `merge_duplicates` false: left alone.
   bool merge_duplicates = true;
   double duplicate_angle_deg = 10.0;  ///< degrees (the plane stage's association gate)
-  double duplicate_distance = 0.3;    ///< |d_a − d_b| and the gap between the views, m
+  double duplicate_distance = 0.3;    ///< the offsets' gap and the gap between the views, m
+  /// The offsets' gap that `duplicate_distance` bounds: true, the planes' distance apart at each
+  /// view (plane_gap_at at the mean of its corners, the larger); false, |d_a − d_b| about the
+  /// origin of {G}, which grows by |x|·sin of the normals' angle away from it.
+  bool duplicate_distance_at_patches = false;
   double duplicate_chi2 = 16.27;      ///< χ²(3) at 99.9 %
   double duplicate_sigma = 0.02;      ///< m per axis, as drift.update.sigma
   /// Algorithm 1's checks and the graph matcher; its `min_local_planes` (the paper's 3) is the
@@ -66,6 +70,7 @@ struct DriftSuppressionOptions {
     v("merge_duplicates", merge_duplicates, "fuse two landmarks of one plane that are both seen recently");
     v("duplicate_angle_deg", duplicate_angle_deg, "duplicates: largest angle between the normals, deg");
     v("duplicate_distance", duplicate_distance, "duplicates: largest offset difference and gap between the views, m");
+    v("duplicate_distance_at_patches", duplicate_distance_at_patches, "duplicates: offsets compared at the views (false: about the origin of {G})");
     v("duplicate_chi2", duplicate_chi2, "duplicates: chi^2 gate (3 dof) of the difference of the two planes");
     v("duplicate_sigma", duplicate_sigma, "duplicates: sigma per axis of the fusing update, m");
     v.section("detector", detector);

@@ -1,10 +1,10 @@
 #pragma once
 // Plane landmarks in the filter (Sec. III-E): planes extracted from the depth image of the newest
-// clone are associated with the state's planes by the angle between their normals and the
-// difference of their distances in {G}, and update the state directly with the closest-point
-// measurement (Eq. 15). A plane the state does not hold yet is a candidate until it has been seen
-// in `min_observations` frames of the window; then all those observations initialize it as a
-// landmark (planes are always SLAM features, never MSCKF ones). Planes lost for more than
+// clone are associated with the state's planes by the angle between their normals and how far
+// apart the two planes are where the observed patch lies (plane_gap_at), and update the state
+// directly with the closest-point measurement (Eq. 15). A plane the state does not hold yet is a
+// candidate until it has been seen in `min_observations` frames of the window; then all those
+// observations initialize it as a landmark (planes are always SLAM features, never MSCKF ones). Planes lost for more than
 // `marginalize_after_frames` frames are marginalized if they were small or seen in few frames
 // (a spurious plane, e.g. a tilted fragment at the end of the depth range, can report a large
 // area once); large, long-tracked planes stay as permanent landmarks.
@@ -23,7 +23,13 @@ namespace pgdvio {
 
 struct PlaneUpdaterOptions {
   double max_normal_angle_deg = 10.0;  ///< association: normals in {G} within this angle, degrees
-  double max_distance = 0.15;          ///< association: distances in {G} within this, m
+  double max_distance = 0.15;          ///< association: the planes' gap within this, m
+  /// The gap that `max_distance` bounds: true, the two planes' distance apart at the observed
+  /// patch (plane_gap_at, at the extractor's centroid of the patch, moved to {G} with the clone's
+  /// estimate); false, the difference of their distances from the origin of {G}, |d − d'|. The
+  /// latter grows with the distance from that origin: a normal 1° off moves d by |p|·0.017, 0.5 m
+  /// at 30 m from where the run began, and the same wall is entered again and again.
+  bool distance_at_patch = false;
   double min_area = 0.2;               ///< observations of a smaller area are not used, m²
   /// Added in quadrature to every axis of Π's σ, m. The extractor's σ, from thousands of points
   /// with independent noise, is far below the error of a plane fitted to a partial view of a
@@ -41,7 +47,8 @@ struct PlaneUpdaterOptions {
   template <class V>
   void visit(V& v) {
     v("max_normal_angle_deg", max_normal_angle_deg, "association: angle between normals in {G}, degrees");
-    v("max_distance", max_distance, "association: difference of distances in {G}, m");
+    v("max_distance", max_distance, "association: largest gap between the two planes, m");
+    v("distance_at_patch", distance_at_patch, "association gap at the observed patch (false: |d - d'| about the origin of {G})");
     v("min_area", min_area, "smaller plane observations are not used, m^2");
     v("sigma_floor", sigma_floor, "added in quadrature to each axis of the plane's sigma, m");
     v("sigma_scale", sigma_scale, "multiplies the extractor's plane sigma");
@@ -68,6 +75,13 @@ struct PlaneUpdateStats {
   int marginalized = 0;  ///< planes removed as small and long unseen
   int merged = 0;        ///< ghosts merged into an older landmark and marginalized (drift suppression)
 };
+
+/// How far apart planes ^G Π_a and ^G Π_b (closest-point form, n·y = d on the plane) are at point
+/// `x` of {G}, m: the difference of x's signed distances from them, |(n_a·x − d_a) − (n_b·x − d_b)|,
+/// which is |d − d'| with the origin moved to x. For x on plane a it is x's distance to plane b;
+/// for x the origin of {G}, |d_a − d_b|. Where both are seen it does not grow with the distance
+/// from the origin, as |d_a − d_b| does (by |x|·sin of the angle between the normals).
+double plane_gap_at(const Vec3& Pi_a, const Vec3& Pi_b, const Vec3& x);
 
 class PlaneUpdater {
  public:
@@ -100,6 +114,11 @@ class PlaneUpdater {
   /// over by the ghost (its outline joins the ghost's), so it is matched only once. Either way
   /// the map then lists one plane, the other with `merged_into`.
   void merge(long drifting, long reference);
+
+  /// The plane of `planes_G` (id → ^G Π) within both association gates of an observation Pi_G
+  /// whose patch lies at `at_G` (on it, in {G}), the closest by angle / max_normal_angle + gap /
+  /// max_distance. The gap is plane_gap_at(Pi_G, ., at_G), or |d − d'| without distance_at_patch.
+  std::optional<long> associate(const std::map<long, Vec3>& planes_G, const Vec3& Pi_G, const Vec3& at_G) const;
 
  private:
   struct Observation {
@@ -141,8 +160,6 @@ class PlaneUpdater {
     double max_area = 0.0;  ///< m²
   };
   std::optional<Observation> prepare(const PlaneObservation& p, Timestamp t) const;
-  /// The plane of `planes_G` (id → ^G Π) within both association gates of Pi_G, the closest.
-  std::optional<long> associate(const std::map<long, Vec3>& planes_G, const Vec3& Pi_G) const;
   /// The whitened rows of one observation at plane value Pi_G (of `plane` when it is a landmark):
   /// H_x over the clone and the estimated extrinsics (`vars`), H_f over ^G Π.
   bool linearize(const State& state, const PlaneLandmark* plane, const Vec3& Pi_G, const Observation& o,
