@@ -76,6 +76,23 @@ struct Rig {
   explicit Rig(const PlaneUpdaterOptions& po = plane_options(), DriftDetectFn detect = stand_in)
       : state(state_options(), SensorCalibration{}), planes(po), drift(drift_options(), std::move(detect)) {}
   double half_width = 0.5;  ///< half the side of each observed patch (a square about Π_C), m
+  /// The room is moved by this in {G} (the true pose with it: `place_room`), m.
+  Vec3 room_offset = Vec3::Zero();
+  std::set<std::size_t> hidden;  ///< planes of room(), by index, that frames do not see
+  void place_room(const Vec3& offset) {
+    p_IinG_true += offset - room_offset;
+    room_offset = offset;
+  }
+  /// A plane of room(), moved by room_offset (closest-point form, d ≥ 0).
+  Vec3 placed(const Vec3& Pi) const {
+    Vec3 n = Pi.normalized();
+    double d = Pi.norm() + n.dot(room_offset);
+    if (d < 0.0) {
+      n = -n;
+      d = -d;
+    }
+    return n * d;
+  }
 
   /// A frame at the IMU estimate `x` (a new clone); the room seen from the true pose when `see`.
   PlaneUpdateStats frame(bool see, bool* detected = nullptr) {
@@ -84,8 +101,11 @@ struct Rig {
     std::normal_distribution<double> n01(0.0, 1.0);
     std::vector<PlaneObservation> obs;
     const SensorCalibration calib;
-    for (const Vec3& Pi : room()) {
+    const std::vector<Vec3> planes_in_room = room();
+    for (std::size_t i = 0; i < planes_in_room.size(); ++i) {
       if (!see) break;
+      if (hidden.count(i)) continue;
+      const Vec3 Pi = placed(planes_in_room[i]);
       PlaneObservation p;
       p.Pi_C = predict_plane(R_GtoI_true, p_IinG_true, calib.R_ItoC, calib.p_IinC, Pi) +
                kSigma * Vec3(n01(rng), n01(rng), n01(rng));
@@ -306,6 +326,39 @@ TEST(DriftStage, ADuplicateOfAPlaneSeenAMomentAgoIsFusedWithIt) {
       EXPECT_FALSE(old_ids.count(m.id)) << m.id;
     }
   EXPECT_EQ(merged, 2);
+}
+
+TEST(DriftStage, ARoomThirtyMetresOutIsNotEnteredAgainWhenTheYawIsOneDegreeOff) {
+  // The room 30 m along x from the origin of {G}, mapped from the true pose; then the estimate is
+  // turned 1° about the IMU (σ 2°) and only the floor, the ceiling and the walls facing ±y are in
+  // view. At the views those walls are where their landmarks are (the turn moves a patch 3 m away
+  // by 5 cm along it): they associate and their updates take the yaw back. About the origin of
+  // {G} they are 30·sin 1° = 0.52 m from their landmarks, past the 0.15 m gate: the old
+  // association (`distance_at_patch: false`) entered them again.
+  for (const bool at_patch : {true, false}) {
+    PlaneUpdaterOptions po = Rig::plane_options();
+    po.distance_at_patch = at_patch;
+    Rig rig(po);
+    rig.place_room(Vec3(30.0, 0.0, 0.0));
+    rig.set_pose(rig.R_GtoI_true, rig.p_IinG_true, 1e-3, 1e-3);
+    for (int k = 0; k < 6; ++k) rig.frame(true);
+    ASSERT_EQ(rig.state.planes().size(), 6u);
+    rig.hidden = {2, 3};  // the walls facing ±x
+    const Mat3 R_T = exp_so3(Vec3(0, 0, 1 * kDeg));
+    rig.set_pose(rig.R_GtoI_true * R_T.transpose(), rig.p_IinG_true, 2 * kDeg, 1e-3);
+    long added = 0;
+    for (int k = 0; k < 8; ++k) added += rig.frame(true).added;
+    const double yaw_deg = log_so3(rig.state.imu().R_GtoI * rig.R_GtoI_true.transpose()).norm() / kDeg;
+    std::printf("%s: %ld landmarks added, yaw error %.3f deg (1 before)\n",
+                at_patch ? "gap at the patch" : "gap about the origin", added, yaw_deg);
+    if (at_patch) {
+      EXPECT_EQ(added, 0);
+      EXPECT_EQ(rig.state.planes().size(), 6u);
+      EXPECT_LT(yaw_deg, 0.3);
+    } else {
+      EXPECT_GE(added, 2);  // both walls at least (6 here: copies of copies as the yaw moves)
+    }
+  }
 }
 
 TEST(DriftStage, DuplicatesAreLeftAloneWhenTurnedOff) {
