@@ -275,10 +275,10 @@ TEST(DriftStage, APlaneSeenAMomentAgoIsNoReference) {
   for (int k = 0; k < 12; ++k) rig.frame(false);
   EXPECT_EQ(rig.planes.global_map(rig.state, 10).size(), 6u);  // the paper's global map holds them
   EXPECT_TRUE(rig.planes.global_map(rig.state, kRevisit).empty());
-  // The old walls are recent, so a ghost within the duplicate fusion's gates (0.3 m where both
-  // are seen) would be fused with its wall at once: the drift puts every ghost 0.44-0.52 m from
-  // its wall at the view (the 0.5 m shift of the other tests leaves the walls facing ±y 0.29 and
-  // 0.31 m off there, and two of them were fused).
+  // The old walls are recent, so a ghost within the duplicate fusion's gates (0.3 m) would be
+  // fused with its wall at once: the drift puts every ghost 0.44-0.52 m from its wall at the view
+  // (the 0.5 m shift of the other tests leaves the walls facing ±y 0.29 and 0.31 m off there, and
+  // with `duplicate_distance_at_patches` two of them were fused).
   const Mat3 R_T = exp_so3(Vec3(0, 0, 5 * kDeg));
   const Vec3 t_T = (Mat3::Identity() - R_T) * rig.p_IinG_true + Vec3(0.5, -0.45, 0.0);
   rig.set_pose(rig.R_GtoI_true * R_T.transpose(), R_T * rig.p_IinG_true + t_T, 6 * kDeg, 0.4);

@@ -53,7 +53,7 @@ struct DriftSuppressionOptions {
   /// The offsets' gap that `duplicate_distance` bounds: true, the planes' distance apart at each
   /// view (plane_gap_at at the mean of its corners, the larger); false, |d_a − d_b| about the
   /// origin of {G}, which grows by |x|·sin of the normals' angle away from it.
-  bool duplicate_distance_at_patches = true;
+  bool duplicate_distance_at_patches = false;
   double duplicate_chi2 = 16.27;      ///< χ²(3) at 99.9 %
   double duplicate_sigma = 0.02;      ///< m per axis, as drift.update.sigma
   /// Algorithm 1's checks and the graph matcher; its `min_local_planes` (the paper's 3) is the

@@ -29,7 +29,7 @@ struct PlaneUpdaterOptions {
   /// estimate); false, the difference of their distances from the origin of {G}, |d − d'|. The
   /// latter grows with the distance from that origin: a normal 1° off moves d by |p|·0.017, 0.5 m
   /// at 30 m from where the run began, and the same wall is entered again and again.
-  bool distance_at_patch = true;
+  bool distance_at_patch = false;
   double min_area = 0.2;               ///< observations of a smaller area are not used, m²
   /// Added in quadrature to every axis of Π's σ, m. The extractor's σ, from thousands of points
   /// with independent noise, is far below the error of a plane fitted to a partial view of a
