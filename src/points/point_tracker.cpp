@@ -133,7 +133,7 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
       ++stats.anchor_lost;
     }
     kept_prev.push_back(prev_pts[i]);
-    kept.push_back({live_[i].id, cur_pts[i], std::move(live_[i].reference), anchor_lost});
+    kept.push_back({live_[i].id, cur_pts[i], std::move(live_[i].reference), anchor_lost, live_[i].warp});
   }
   if (options_.use_ransac) {
     const ScopedCpuTimer timer(stats.ransac_ms);
@@ -157,14 +157,18 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
   live_ = std::move(kept);
 }
 
-bool PointTracker::align_to_reference(const cv::Mat& gray, const Live& live, cv::Point2f& pixel) const {
+bool PointTracker::align_to_reference(const cv::Mat& gray, Live& live, cv::Point2f& pixel) const {
   if (!live.reference.valid()) return true;  // no texture to align on: KLT's pixel as it is
-  const ReferenceAlignOptions o{options_.klt_iterations, options_.klt_epsilon};
-  const std::optional<ReferenceAlignment> a = live.reference.align(gray, to_eigen(pixel), o);
+  const ReferenceAlignOptions o{options_.klt_iterations, options_.klt_epsilon, options_.reference_scale};
+  const bool similarity = options_.reference_similarity && live.reference.similarity_valid();
+  const std::optional<ReferenceAlignment> a =
+      similarity ? live.reference.align_similarity(gray, {to_eigen(pixel), live.warp}, o)
+                 : live.reference.align(gray, to_eigen(pixel), o);
   if (!a || a->ncc < options_.reference_min_ncc || (a->pixel - to_eigen(pixel)).norm() > options_.reference_max_shift ||
       !camera_.in_image(a->pixel))
     return false;
   pixel = cv::Point2f(static_cast<float>(a->pixel.x()), static_cast<float>(a->pixel.y()));
+  live.warp = a->A;
   return true;
 }
 

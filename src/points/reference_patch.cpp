@@ -1,5 +1,7 @@
 #include "pgdvio/points/reference_patch.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
 
@@ -28,7 +30,47 @@ bool sample_window(const cv::Mat& gray, const Eigen::Vector2d& c, int half, int 
   return true;
 }
 
+/// Bilinear sample of `gray` at (x, y); false when it (with its interpolation neighbours) leaves
+/// the image.
+inline bool sample_at(const cv::Mat& gray, double x, double y, float& out) {
+  const double fx0 = std::floor(x), fy0 = std::floor(y);
+  const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+  if (!(x0 >= 0 && y0 >= 0 && x0 + 1 < gray.cols && y0 + 1 < gray.rows)) return false;
+  const float ax = static_cast<float>(x - fx0), ay = static_cast<float>(y - fy0);
+  const std::uint8_t* a = gray.ptr<std::uint8_t>(y0) + x0;
+  const std::uint8_t* b = gray.ptr<std::uint8_t>(y0 + 1) + x0;
+  out = (1 - ay) * ((1 - ax) * a[0] + ax * a[1]) + ay * ((1 - ax) * b[0] + ax * b[1]);
+  return true;
+}
+
 }  // namespace
+
+SimilarityWarp SimilarityWarp::from_params(const Eigen::Vector4d& p) {
+  SimilarityWarp w;
+  w.c = p.head<2>();
+  w.A << 1.0 + p(2), -p(3), p(3), 1.0 + p(2);
+  return w;
+}
+
+SimilarityWarp SimilarityWarp::from(const Eigen::Vector2d& c, double angle, double scale) {
+  SimilarityWarp w;
+  w.c = c;
+  w.A << scale * std::cos(angle), -scale * std::sin(angle), scale * std::sin(angle), scale * std::cos(angle);
+  return w;
+}
+
+Eigen::Matrix<double, 2, 4> SimilarityWarp::jacobian(const Eigen::Vector2d& x) {
+  Eigen::Matrix<double, 2, 4> J;
+  J << 1.0, 0.0, x.x(), -x.y(),
+       0.0, 1.0, x.y(), x.x();
+  return J;
+}
+
+SimilarityWarp SimilarityWarp::inverse() const {
+  // A = s R: A⁻¹ = Aᵀ / s².
+  const Eigen::Matrix2d Ai = A.transpose() / (A(0, 0) * A(0, 0) + A(1, 0) * A(1, 0));
+  return {-Ai * c, Ai};
+}
 
 ReferencePatch::ReferencePatch(const cv::Mat& gray, const Eigen::Vector2d& pixel, int half) : half_(half) {
   std::vector<float> w;
@@ -60,11 +102,48 @@ ReferencePatch::ReferencePatch(const cv::Mat& gray, const Eigen::Vector2d& pixel
   if (norm2 <= 0.0 || H.determinant() <= 0.0 ||
       0.5 * (H.trace() - std::sqrt(std::pow(H(0, 0) - H(1, 1), 2) + 4 * H(0, 1) * H(0, 1))) < kMinEigenPerPixel * n)
     return;
+  // The similarity's steepest-descent images ∇T ∂W/∂p at p = 0, and their Hessian.
+  Eigen::Matrix4d H4 = Eigen::Matrix4d::Zero();
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      const int i = y * side + x;
+      const Eigen::Vector2d g(gx[i], gy[i]);
+      const Eigen::Vector4d sd = SimilarityWarp::jacobian(Eigen::Vector2d(x - half, y - half)).transpose() * g;
+      H4 += sd * sd.transpose();
+    }
+  // Rotation and scale need texture away from the centre as well; judged as the translation is,
+  // on the Hessian with the rotation and scale columns scaled to pixels at the window's edge.
+  const Eigen::Vector4d edge(1.0, 1.0, half, half);
+  const Eigen::Matrix4d H4n = (1.0 / edge.array()).matrix().asDiagonal() * H4 * (1.0 / edge.array()).matrix().asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(H4n, Eigen::EigenvaluesOnly);
+  if (eig.info() == Eigen::Success && eig.eigenvalues()(0) >= kMinEigenPerPixel * n) {
+    similarity_ok_ = true;
+    H4_ = H4;
+    H4_inv_ = H4.inverse();
+  }
   values_ = std::move(v);
   gx_ = std::move(gx);
   gy_ = std::move(gy);
   norm_ = static_cast<float>(std::sqrt(norm2));
   H_inv_ = H.inverse();
+}
+
+bool ReferencePatch::photometric(const std::vector<float>& w, double& mean, double& gain, double& ncc) const {
+  const int n = static_cast<int>(values_.size());
+  mean = 0.0;
+  for (float x : w) mean += x;
+  mean /= n;
+  double norm2 = 0.0, dot = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double d = w[i] - mean;
+    norm2 += d * d;
+    dot += d * values_[i];
+  }
+  if (norm2 <= 0.0) return false;
+  // Gain and offset: the current window scaled to the template's contrast, both zero-mean.
+  gain = norm_ / std::sqrt(norm2);
+  ncc = dot / (std::sqrt(norm2) * norm_);
+  return true;
 }
 
 std::optional<ReferenceAlignment> ReferencePatch::align(const cv::Mat& gray, const Eigen::Vector2d& guess,
@@ -76,19 +155,8 @@ std::optional<ReferenceAlignment> ReferencePatch::align(const cv::Mat& gray, con
   double ncc = 0.0;
   for (int it = 0; it < options.iterations; ++it) {
     if (!sample_window(gray, p, half_, 0, w)) return std::nullopt;
-    double mean = 0.0;
-    for (float x : w) mean += x;
-    mean /= n;
-    double norm2 = 0.0, dot = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double d = w[i] - mean;
-      norm2 += d * d;
-      dot += d * values_[i];
-    }
-    if (norm2 <= 0.0) return std::nullopt;
-    // Gain and offset: the current window scaled to the template's contrast, both zero-mean.
-    const double gain = norm_ / std::sqrt(norm2);
-    ncc = dot / (std::sqrt(norm2) * norm_);
+    double mean = 0.0, gain = 0.0;
+    if (!photometric(w, mean, gain, ncc)) return std::nullopt;
     Eigen::Vector2d b = Eigen::Vector2d::Zero();
     for (int i = 0; i < n; ++i) {
       const double r = gain * (w[i] - mean) - values_[i];
@@ -101,6 +169,69 @@ std::optional<ReferenceAlignment> ReferencePatch::align(const cv::Mat& gray, con
     if (step.norm() < options.epsilon) break;
   }
   return ReferenceAlignment{p, ncc};
+}
+
+std::optional<ReferenceAlignment> ReferencePatch::align_similarity(const cv::Mat& gray, const SimilarityWarp& guess,
+                                                                   const ReferenceAlignOptions& options) const {
+  if (!valid() || !similarity_ok_) return std::nullopt;
+  const int side = 2 * half_ + 1, n = side * side;
+  SimilarityWarp W = guess;
+  std::vector<float> w(static_cast<size_t>(n));
+  double ncc = 0.0;
+  for (int it = 0; it < options.iterations; ++it) {
+    const double s = W.scale();
+    if (!(s >= 0.5 && s <= 2.0)) return std::nullopt;
+    // The window under the current warp: offset (x, y) of the template at W(x, y).
+    for (int y = 0; y < side; ++y) {
+      const double oy = y - half_;
+      for (int x = 0; x < side; ++x) {
+        const Eigen::Vector2d q = W(Eigen::Vector2d(x - half_, oy));
+        float& o = w[static_cast<size_t>(y * side + x)];
+        if (!sample_at(gray, q.x(), q.y(), o)) return std::nullopt;
+      }
+    }
+    double mean = 0.0, gain = 0.0;
+    if (!photometric(w, mean, gain, ncc)) return std::nullopt;
+    Eigen::Vector4d b = Eigen::Vector4d::Zero();
+    for (int y = 0; y < side; ++y) {
+      const double oy = y - half_;
+      for (int x = 0; x < side; ++x) {
+        const int i = y * side + x;
+        const double r = gain * (w[i] - mean) - values_[i];
+        const double ox = x - half_, gxr = gx_[i] * r, gyr = gy_[i] * r;
+        b(0) += gxr;
+        b(1) += gyr;
+        b(2) += gxr * ox + gyr * oy;
+        b(3) += gyr * ox - gxr * oy;
+      }
+    }
+    // Inverse compositional: Δp warps the template onto the window, so the window's warp takes
+    // its inverse: W ← W ∘ W(Δp)⁻¹.
+    Eigen::Vector4d dp = H4_inv_ * b;
+    SimilarityWarp step = SimilarityWarp::from_params(dp);
+    if (!options.estimate_scale) {
+      // Shift and rotation alone: the 3 x 3 normal equations without the scale's row, and the
+      // step made a pure rotation.
+      Eigen::Matrix3d H3;
+      Eigen::Vector3d b3(b(0), b(1), b(3));
+      for (int r = 0, i = 0; i < 4; ++i) {
+        if (i == 2) continue;
+        for (int c = 0, j = 0; j < 4; ++j) {
+          if (j == 2) continue;
+          H3(r, c++) = H4_(i, j);
+        }
+        ++r;
+      }
+      const Eigen::Vector3d d3 = H3.ldlt().solve(b3);
+      dp = Eigen::Vector4d(d3(0), d3(1), 0.0, d3(2));
+      step = SimilarityWarp::from(dp.head<2>(), std::atan(d3(2)), 1.0);
+    }
+    W = W.compose(step.inverse());
+    // The step's largest move of a window sample, pixels.
+    const double moved = dp.head<2>().norm() + half_ * dp.tail<2>().norm();
+    if (moved < options.epsilon) break;
+  }
+  return ReferenceAlignment{W.c, ncc, W.A};
 }
 
 }  // namespace pgdvio

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -136,6 +137,160 @@ TEST(PointTracker, ReferenceAlignmentKeepsTheErrorOfLongTracksBounded) {
   EXPECT_LT(ref, 0.5 * klt);
 }
 
+/// `img` (8 bit) plus a draw of `noise` per pixel, in row-major order.
+void add_noise(cv::Mat& img, std::mt19937& rng, std::normal_distribution<float>& noise) {
+  cv::Mat f;
+  img.convertTo(f, CV_32FC1);
+  for (int i = 0; i < f.rows * f.cols; ++i) f.at<float>(i) += noise(rng);
+  f.convertTo(img, CV_8UC1);
+}
+
+/// `p` moved by the 2 x 3 affine map M (as cv::warpAffine moves image content).
+Eigen::Vector2d affine(const cv::Mat& M, const Eigen::Vector2d& p) {
+  return {M.at<double>(0, 0) * p.x() + M.at<double>(0, 1) * p.y() + M.at<double>(0, 2),
+          M.at<double>(1, 0) * p.x() + M.at<double>(1, 1) * p.y() + M.at<double>(1, 2)};
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// The similarity warp: ∂W/∂p against central differences at a general p, and the group
+// operations the inverse-compositional update relies on.
+TEST(SimilarityWarp, JacobianMatchesNumericalDifferentiation) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Vector4d p(5 * u(rng), 5 * u(rng), 0.3 * u(rng), 0.3 * u(rng));
+    const Eigen::Vector2d x(7 * u(rng), 7 * u(rng));
+    const Eigen::Matrix<double, 2, 4> J = SimilarityWarp::jacobian(x);
+    constexpr double h = 1e-6;
+    for (int k = 0; k < 4; ++k) {
+      Eigen::Vector4d dp = Eigen::Vector4d::Zero();
+      dp(k) = h;
+      const Eigen::Vector2d numeric =
+          (SimilarityWarp::from_params(p + dp)(x) - SimilarityWarp::from_params(p - dp)(x)) / (2 * h);
+      EXPECT_LT((J.col(k) - numeric).norm(), 1e-8) << "parameter " << k;
+    }
+    const SimilarityWarp W = SimilarityWarp::from_params(p);
+    EXPECT_LT((W.compose(W.inverse())(x) - x).norm(), 1e-12);
+    EXPECT_LT((W.inverse().compose(W)(x) - x).norm(), 1e-12);
+    EXPECT_LT((SimilarityWarp::from_params(W.params()).A - W.A).norm(), 1e-15);
+  }
+  const SimilarityWarp r = SimilarityWarp::from({3.0, -2.0}, 0.26, 1.25);
+  EXPECT_NEAR(r.angle(), 0.26, 1e-12);
+  EXPECT_NEAR(r.scale(), 1.25, 1e-12);
+  EXPECT_LT((r(Eigen::Vector2d(1.0, 0.0)) - Eigen::Vector2d(3.0 + 1.25 * std::cos(0.26), -2.0 + 1.25 * std::sin(0.26))).norm(),
+            1e-12);
+}
+
+// A camera that rolls by 15° and approaches the surface by a fifth turns and enlarges the
+// patch against its first look. The second image is the first rotated by 15° and scaled by 1.25
+// about a point off the image centre, under an exposure change; at FAST corners the similarity
+// alignment, started 0.8 px off with no rotation or scale, finds the true pixel, where the
+// translational one cannot. With the scale held (estimate_scale false) on a turn alone, the
+// same.
+TEST(ReferencePatch, SimilarityAlignsAPatchRotated15DegAndScaled125) {
+  for (const bool estimate_scale : {true, false}) {
+    SCOPED_TRACE(estimate_scale ? "rotation and scale" : "rotation alone");
+    const cv::Mat a = blobs(3, 320, 240);
+    const double angle_deg = 15.0, scale = estimate_scale ? 1.25 : 1.0;
+    ReferenceAlignOptions options;
+    options.estimate_scale = estimate_scale;
+    // OpenCV's positive angle turns the image counter-clockwise on screen (y down): the template's
+    // offset x appears at M x, whose angle in pixel coordinates is −15°.
+    const cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(150.0f, 110.0f), angle_deg, scale);
+    cv::Mat b;
+    cv::warpAffine(a, b, M, a.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    b.convertTo(b, CV_8UC1, 0.8, 25.0);
+    std::vector<cv::KeyPoint> corners;
+    cv::FAST(a, corners, 20, true);
+    int checked = 0, translational_ok = 0;
+    double sum2 = 0.0, sum2_translational = 0.0, worst = 0.0;
+    std::vector<double> angles, scales;
+    for (const cv::KeyPoint& c : corners) {
+      const Eigen::Vector2d p(std::round(c.pt.x), std::round(c.pt.y));
+      const Eigen::Vector2d q = affine(M, p);
+      if ((p - Eigen::Vector2d(150, 110)).norm() > 70 || q.x() < 30 || q.y() < 30 || q.x() > a.cols - 30 ||
+          q.y() > a.rows - 30)
+        continue;
+      const ReferencePatch ref(a, p, 7);
+      if (!ref.valid() || !ref.similarity_valid()) continue;
+      const Eigen::Vector2d start = q + Eigen::Vector2d(0.6, -0.5);
+      const auto r = ref.align_similarity(b, {start, Eigen::Matrix2d::Identity()}, options);
+      ASSERT_TRUE(r) << p.transpose();
+      const double e = (r->pixel - q).norm();
+      sum2 += e * e;
+      worst = std::max(worst, e);
+      angles.push_back(std::atan2(r->A(1, 0), r->A(0, 0)) * 180.0 / M_PI);
+      scales.push_back(std::hypot(r->A(0, 0), r->A(1, 0)));
+      EXPECT_GT(r->ncc, 0.98);
+      // The tracker's translational check: within 1 px of the start and correlating by 0.7.
+      const auto t = ref.align(b, start);
+      if (t && t->ncc >= 0.7 && (t->pixel - start).norm() <= 1.0) ++translational_ok;
+      sum2_translational += t ? (t->pixel - q).squaredNorm() : 100.0;
+      ++checked;
+    }
+    const double rms = std::sqrt(sum2 / checked), rms_t = std::sqrt(sum2_translational / checked);
+    const double angle = median(angles), found_scale = median(scales);
+    std::printf("15 deg, x%.2f: %d corners, similarity RMS %.4f px (worst %.4f), median angle %.2f deg, scale %.4f; "
+                "translational RMS %.3f px, %d of them pass its checks\n",
+                scale, checked, rms, worst, angle, found_scale, rms_t, translational_ok);
+    EXPECT_GT(checked, 30);
+    EXPECT_LT(rms, 0.05);
+    // Rotation and scale rest on the window's outer pixels: a corner whose texture is all near
+    // the centre pins them loosely (up to 0.08 in scale here) while its centre is still right.
+    EXPECT_NEAR(angle, -angle_deg, 0.3);
+    EXPECT_NEAR(found_scale, scale, 0.005);
+    EXPECT_GT(rms_t, 0.2);  // far off where it converges at all
+  }
+}
+
+// Nothing to rotate or scale: the similarity alignment finds no rotation or scale and the pixel
+// the translational alignment finds (the shifted, re-exposed image of the first test).
+TEST(ReferencePatch, SimilarityWithoutRotationOrScaleGivesTheTranslationalResult) {
+  const cv::Mat a = blobs(3, 320, 240);
+  const Eigen::Vector2d shift(2.3, -1.7);
+  const cv::Mat b = moved(a, shift, 0.8, 25.0);
+  std::vector<cv::KeyPoint> corners;
+  cv::FAST(a, corners, 20, true);
+  int checked = 0;
+  double worst = 0.0;
+  std::vector<double> angles, scales;
+  for (const cv::KeyPoint& c : corners) {
+    const Eigen::Vector2d p(std::round(c.pt.x), std::round(c.pt.y));
+    if (p.x() < 30 || p.y() < 30 || p.x() > a.cols - 30 || p.y() > a.rows - 30) continue;
+    const ReferencePatch ref(a, p, 7);
+    if (!ref.valid() || !ref.similarity_valid()) continue;
+    const Eigen::Vector2d start = p + shift + Eigen::Vector2d(0.6, -0.5);
+    const auto t = ref.align(b, start);
+    const auto s = ref.align_similarity(b, {start, Eigen::Matrix2d::Identity()});
+    ASSERT_TRUE(t && s);
+    angles.push_back(std::atan2(s->A(1, 0), s->A(0, 0)) * 180.0 / M_PI);
+    scales.push_back(std::hypot(s->A(0, 0), s->A(1, 0)));
+    worst = std::max(worst, (s->pixel - t->pixel).norm());
+    EXPECT_LT((s->pixel - t->pixel).norm(), 0.05) << p.transpose();
+    EXPECT_NEAR(s->ncc, t->ncc, 0.01);
+    ++checked;
+  }
+  const double angle = median(angles), scale = median(scales);
+  std::printf("pure shift: %d corners, similarity against translation at most %.4f px apart, median angle %.3f deg, "
+              "scale %.4f\n", checked, worst, angle, scale);
+  EXPECT_GT(checked, 50);
+  EXPECT_LT(std::abs(angle), 0.1);
+  // 1.0021 measured: the bilinear samples of the new image blur it a little, and a blurred blob
+  // looks a little larger (0.015 px at the window's edge).
+  EXPECT_NEAR(scale, 1.0, 0.005);
+  // Started at identity, the warp has no rotation or scale to find: the very same pixel.
+  const ReferencePatch ref(a, {160, 120}, 7);
+  ASSERT_TRUE(ref.valid() && ref.similarity_valid());
+  const auto self = ref.align_similarity(a, {{160, 120}, Eigen::Matrix2d::Identity()});
+  ASSERT_TRUE(self);
+  EXPECT_LT((self->pixel - Eigen::Vector2d(160, 120)).norm(), 1e-6);
+  EXPECT_LT((self->A - Eigen::Matrix2d::Identity()).norm(), 1e-6);
+}
+
 // reference_anchor: the same alignment, but a track it loses goes on with KLT's pixel, marked
 // anchor_lost, where reference_align ends it. The image turns 1.5° a frame about its centre:
 // frame-to-frame KLT follows that, the translational first window does not once it has turned
@@ -191,6 +346,64 @@ TEST(PointTracker, ReferenceAnchorKeepsTheTracksItLosesAndMarksThem) {
   EXPECT_EQ(align.first_lost, 0);                       // reference_align never marks: it ends tracks
 }
 
+// reference_similarity on the same turning image: the window turns with the track (started
+// each frame from its last warp), so the tracks the translational alignment ends at 36° live
+// on, each at its true pixel, where frame-to-frame KLT's pixel has wandered.
+TEST(PointTracker, ReferenceSimilarityKeepsTracksThroughARoll) {
+  const cv::Mat texture = blobs(13, 400, 300);
+  const CameraModel cam = camera_400x300();
+  constexpr int kFrames = 25;
+  struct Result {
+    int alive = 0;       // tracks from frame 0 in the last frame (within 130 px of the centre)
+    double rms = 0.0;    // their pixel error there, px
+  };
+  const auto run = [&](bool align, bool similarity) {
+    TrackerOptions o;
+    o.reference_align = align;
+    o.reference_similarity = similarity;
+    o.use_ransac = false;
+    PointTracker tracker(cam, o);
+    std::map<FeatureId, Eigen::Vector2d> first;
+    Result r;
+    double sum2 = 0.0;
+    std::mt19937 rng(2);
+    std::normal_distribution<float> noise(0.0f, 2.0f);
+    for (int k = 0; k < kFrames; ++k) {
+      const cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(199.5f, 149.5f), 1.5 * k, 1.0);
+      cv::Mat img;
+      cv::warpAffine(texture, img, M, texture.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+      add_noise(img, rng, noise);
+      RgbdFrame fr;
+      fr.t = k * 33'333'333LL;
+      fr.color = img;
+      for (const PointObservation& p : tracker.track(fr).points) {
+        if (k == 0) first[p.id] = p.pixel;
+        if (k != kFrames - 1) continue;
+        const auto it = first.find(p.id);
+        if (it == first.end()) continue;
+        const Eigen::Vector2d& q0 = it->second;
+        // Within the disc that stays in the texture as it turns: outside it the reflected
+        // border, which does not turn with the rest, enters the window.
+        if ((q0 - Eigen::Vector2d(199.5, 149.5)).norm() > 130.0) continue;
+        const Eigen::Vector2d q = affine(M, q0);
+        sum2 += (p.pixel - q).squaredNorm();
+        ++r.alive;
+      }
+    }
+    r.rms = std::sqrt(sum2 / std::max(1, r.alive));
+    return r;
+  };
+  const Result klt = run(false, false), translation = run(true, false), similarity = run(true, true);
+  std::printf("after %d frames (36 deg) the first frame's tracks: KLT %d (RMS %.3f px), translational alignment "
+              "%d (%.3f px), similarity %d (%.3f px)\n",
+              kFrames - 1, klt.alive, klt.rms, translation.alive, translation.rms, similarity.alive, similarity.rms);
+  // Measured: KLT 95 (1.79 px), translational 84 (2.24 px), similarity 95 (0.064 px).
+  EXPECT_GE(similarity.alive, klt.alive * 95 / 100);
+  EXPECT_GE(similarity.alive, translation.alive + 8);
+  EXPECT_LT(similarity.rms, 0.15);
+  EXPECT_LT(similarity.rms, 0.1 * klt.rms);
+}
+
 // KLT's frame-to-frame step on a pure sub-pixel translation: no shortfall. On rendered images
 // the mean step error is -0.018 px against 0.55 px of motion (`bench_nees_rendered
 // --depth-check 1`); this shows that it is not KLT's step falling short, by the attenuation of a
@@ -234,10 +447,7 @@ MeanStep track_translation(const cv::Mat& scene, const Eigen::Vector2i& step_8th
     cv::Mat img;
     cv::resize(scene(crop), img, cv::Size(cam.width, cam.height), 0, 0, cv::INTER_AREA);
     if (noise_sigma > 0.0) {
-      cv::Mat f;
-      img.convertTo(f, CV_32FC1);
-      for (int i = 0; i < f.rows * f.cols; ++i) f.at<float>(i) += noise(rng);
-      f.convertTo(img, CV_8UC1);
+      add_noise(img, rng, noise);
     }
     RgbdFrame frame;
     frame.t = k * 33'333'333LL;

@@ -91,6 +91,15 @@ struct TrackerOptions {
   bool reference_align = false;
   double reference_max_shift = 1.0;  ///< the alignment may move KLT's pixel this far, else the track ends, pixels
   double reference_min_ncc = 0.7;    ///< the windows' correlation needed there, else the track ends, [-1, 1]
+  /// Align with the first window rotated and scaled as well (a similarity warp,
+  /// ReferencePatch::align_similarity), started from the track's warp of the previous frame: a
+  /// camera that rolls turns the patch against its first look, one that approaches scales it.
+  /// Used by reference_align and reference_anchor; a window whose texture cannot pin the
+  /// rotation down is aligned by translation. README, filter core "Consistency".
+  bool reference_similarity = false;
+  /// With reference_similarity: estimate the window's scale as well (approach and retreat);
+  /// false turns and shifts it only.
+  bool reference_scale = true;
   /// The same alignment without ending tracks: a track it loses (the bounds above) goes on with
   /// KLT's pixel and is marked `anchor_lost` from then on, and only anchored tracks are SLAM
   /// points; the MSCKF keeps every track as long as KLT does (README, "Consistency").
@@ -130,6 +139,8 @@ struct TrackerOptions {
     v("reference_align", reference_align, "align tracks against the window of their first sighting");
     v("reference_max_shift", reference_max_shift, "largest move of KLT's pixel by that alignment, pixels");
     v("reference_min_ncc", reference_min_ncc, "correlation with the first window needed to keep a track, [-1, 1]");
+    v("reference_similarity", reference_similarity, "align to the first window with its in-plane rotation and scale as well");
+    v("reference_scale", reference_scale, "reference_similarity: estimate the window's scale too (false: rotation and shift)");
     v("reference_anchor", reference_anchor, "align tracks to their first window; one it loses goes on unanchored, no SLAM point");
     v("max_window_crease", max_window_crease,
       "largest relative misfit of inverse depth to a line across the KLT window (0 = off), unitless");
@@ -181,13 +192,15 @@ class PointTracker {
     cv::Point2f pixel;
     ReferencePatch reference;  ///< the window at its first sighting
     bool anchor_lost = false;  ///< reference_anchor: no longer held to that window
+    Eigen::Matrix2d warp = Eigen::Matrix2d::Identity();  ///< reference_similarity: the window's last A
   };
   void track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, const cv::Mat& depth,
                       TrackerStats& stats);
   /// Whether the KLT window at `pixel` spans two surfaces of `depth` (max_window_crease).
   bool window_spans_a_crease(const cv::Mat& depth, const cv::Point2f& pixel) const;
-  /// Moves `pixel` onto the best match of the track's first window; false: the track ends.
-  bool align_to_reference(const cv::Mat& gray, const Live& live, cv::Point2f& pixel) const;
+  /// Moves `pixel` onto the best match of the track's first window (and `live.warp` to the
+  /// window's new warp, started from the last one); false: the track ends.
+  bool align_to_reference(const cv::Mat& gray, Live& live, cv::Point2f& pixel) const;
   /// `corners`: FAST's corners of `gray` sorted strongest first, or nullptr to find them here.
   void detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoint>* corners, const cv::Mat& depth,
                   TrackerStats& stats);
