@@ -95,7 +95,10 @@ struct TrackerOptions {
   /// ReferencePatch::align_similarity), started from the track's warp of the previous frame: a
   /// camera that rolls turns the patch against its first look, one that approaches scales it.
   /// Used by reference_align and reference_anchor; a window whose texture cannot pin the
-  /// rotation down is aligned by translation. README, filter core "Consistency".
+  /// rotation down is aligned by translation. Off: with reference_align it brings the rendered
+  /// NEES to 7.0 / 2.2 (17.0 / 6.2 translational), but on TUM fr1/rpy it costs ATE (0.0214 m
+  /// against 0.0195 m translational, 0.0154 m without alignment) and on the kinect_v1 office
+  /// too (README, filter core "Consistency").
   bool reference_similarity = false;
   /// With reference_similarity: estimate the window's scale as well (approach and retreat);
   /// false turns and shifts it only.
