@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <array>
 #include <cmath>
 
 namespace pgdvio {
@@ -207,22 +208,17 @@ std::optional<ReferenceAlignment> ReferencePatch::align_similarity(const cv::Mat
     }
     // Inverse compositional: Δp warps the template onto the window, so the window's warp takes
     // its inverse: W ← W ∘ W(Δp)⁻¹.
-    Eigen::Vector4d dp = H4_inv_ * b;
-    SimilarityWarp step = SimilarityWarp::from_params(dp);
-    if (!options.estimate_scale) {
-      // Shift and rotation alone: the 3 x 3 normal equations without the scale's row, and the
-      // step made a pure rotation.
-      Eigen::Matrix3d H3;
-      Eigen::Vector3d b3(b(0), b(1), b(3));
-      for (int r = 0, i = 0; i < 4; ++i) {
-        if (i == 2) continue;
-        for (int c = 0, j = 0; j < 4; ++j) {
-          if (j == 2) continue;
-          H3(r, c++) = H4_(i, j);
-        }
-        ++r;
-      }
-      const Eigen::Vector3d d3 = H3.ldlt().solve(b3);
+    Eigen::Vector4d dp;
+    SimilarityWarp step;
+    if (options.estimate_scale) {
+      dp = H4_inv_ * b;
+      step = SimilarityWarp::from_params(dp);
+    } else {
+      // Shift and rotation alone: the 3 x 3 normal equations without the scale's row and column,
+      // and the step made a pure rotation.
+      constexpr std::array<int, 3> kNoScale{0, 1, 3};
+      const Eigen::Matrix3d H3 = H4_(kNoScale, kNoScale);
+      const Eigen::Vector3d d3 = H3.ldlt().solve(Eigen::Vector3d(b(0), b(1), b(3)));
       dp = Eigen::Vector4d(d3(0), d3(1), 0.0, d3(2));
       step = SimilarityWarp::from(dp.head<2>(), std::atan(d3(2)), 1.0);
     }

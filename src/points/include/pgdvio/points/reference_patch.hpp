@@ -95,7 +95,7 @@ class ReferencePatch {
   Eigen::Matrix2d H_inv_ = Eigen::Matrix2d::Zero();
   bool similarity_ok_ = false;
   Eigen::Matrix4d H4_ = Eigen::Matrix4d::Zero();      ///< Hessian of the similarity's parameters
-  Eigen::Matrix4d H4_inv_ = Eigen::Matrix4d::Zero();  ///< its inverse  ///< inverse Hessian of the similarity's parameters
+  Eigen::Matrix4d H4_inv_ = Eigen::Matrix4d::Zero();  ///< its inverse
 };
 
 }  // namespace pgdvio
