@@ -64,6 +64,7 @@ double plane_gap_at(const Vec3& Pi_a, const Vec3& Pi_b, const Vec3& x) {
 PlaneUpdater::PlaneUpdater(const PlaneUpdaterOptions& options) : options_(options) {
   PGDVIO_ASSERT(options_.min_observations >= 1 && options_.sigma_scale > 0.0);
   PGDVIO_ASSERT(options_.chi2_confidence > 0.0 && options_.chi2_confidence < 1.0);
+  PGDVIO_ASSERT(options_.max_unseen_frames >= 0);
 }
 
 Mat3 PlaneUpdater::measurement_covariance(const PlaneObservation& p) const {
@@ -217,7 +218,13 @@ PlaneUpdateStats PlaneUpdater::update(State& state, const std::vector<PlaneObser
   PGDVIO_ASSERT(clone != nullptr);
   marginalize_merged(state, s);
   std::map<long, Vec3> landmarks_G, candidates_G;
-  for (const auto& [id, p] : state.planes()) landmarks_G[id] = p.Pi_G;
+  for (const auto& [id, p] : state.planes()) {
+    const auto l = landmarks_.find(id);
+    if (options_.max_unseen_frames > 0 && l != landmarks_.end() &&
+        frame_ - l->second.last_seen > options_.max_unseen_frames)
+      continue;
+    landmarks_G[id] = p.Pi_G;
+  }
   for (const auto& [id, c] : candidates_) candidates_G[id] = c.Pi_G;
   std::vector<long> taken, candidates_taken;
   // Largest first: when two patches of one plane are seen, the larger one is used.

@@ -9,6 +9,7 @@
 
 #include "pgdvio/core/so3.hpp"
 #include "pgdvio/planes/plane_updater.hpp"
+#include "pgdvio/state/state.hpp"
 
 namespace pgdvio {
 namespace {
@@ -133,6 +134,52 @@ TEST(PlaneAssociation, NearTheOriginTheResultIsTheOneAboutTheOrigin) {
   }
   EXPECT_EQ(associated, 300);
   EXPECT_EQ(cases, 400);
+}
+
+/// How a wall 2 m in front of a still camera is associated when it is seen in frames 0-2, then
+/// not for `gap` frames, then once more: that last frame's counters.
+PlaneUpdateStats seen_again_after(int gap, const PlaneUpdaterOptions& po) {
+  StateOptions so;
+  so.estimate_extrinsics = so.estimate_time_offset = false;
+  State state(so, SensorCalibration{});
+  state.set_imu(ImuState{});
+  state.set_imu_covariance(Mat15::Identity() * 1e-6);
+  PlaneUpdater planes(po);
+  PlaneObservation wall;
+  wall.n = Vec3::UnitZ();
+  wall.d = 2.0;
+  wall.Pi_C = wall.n * wall.d;
+  wall.cov_Pi = 1e-4 * Mat3::Identity();
+  wall.area = 3.0;
+  PlaneUpdateStats last;
+  const int frames = 3 + gap + 1;
+  for (int k = 0; k < frames; ++k) {
+    const Timestamp t = seconds_to_ns(0.1 * (k + 1));
+    state.clone(t);
+    const bool seen = k < 3 || k == frames - 1;
+    last = planes.update(state, seen ? std::vector<PlaneObservation>{wall} : std::vector<PlaneObservation>{}, t);
+    if (state.clones().size() > 5) state.marginalize_clone(*state.oldest_clone());
+  }
+  return last;
+}
+
+// A landmark unseen for longer than max_unseen_frames takes no association: the plane seen again
+// starts a new landmark (the drift stage's to match with the old one, which its global map
+// holds). Seen again within the limit, or with no limit, it is the same landmark.
+TEST(PlaneAssociation, ALandmarkUnseenForLongerThanTheLimitIsNotAssociated) {
+  PlaneUpdaterOptions po = at_patch();
+  po.min_observations = 1;
+  const PlaneUpdateStats no_limit = seen_again_after(30, po);
+  EXPECT_EQ(no_limit.associated, 1);
+  EXPECT_EQ(no_limit.updated, 1);
+  EXPECT_EQ(no_limit.added, 0);
+  po.max_unseen_frames = 20;
+  const PlaneUpdateStats past_limit = seen_again_after(30, po);
+  EXPECT_EQ(past_limit.associated, 0);
+  EXPECT_EQ(past_limit.added, 1);
+  const PlaneUpdateStats within_limit = seen_again_after(15, po);
+  EXPECT_EQ(within_limit.associated, 1);
+  EXPECT_EQ(within_limit.added, 0);
 }
 
 }  // namespace

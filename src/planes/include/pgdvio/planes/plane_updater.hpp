@@ -30,6 +30,10 @@ struct PlaneUpdaterOptions {
   /// latter grows with the distance from that origin: a normal 1° off moves d by |p|·0.017, 0.5 m
   /// at 30 m from where the run began, and the same wall is entered again and again.
   bool distance_at_patch = false;
+  /// Landmarks not updated in more than this many frames take no association: a plane seen again
+  /// after that starts a new landmark, left to the drift stage to match with the old one (its
+  /// global map holds the landmarks unseen for `drift.revisit_frames`). 0: no limit.
+  int max_unseen_frames = 0;
   double min_area = 0.2;               ///< observations of a smaller area are not used, m²
   /// Added in quadrature to every axis of Π's σ, m. The extractor's σ, from thousands of points
   /// with independent noise, is far below the error of a plane fitted to a partial view of a
@@ -49,6 +53,7 @@ struct PlaneUpdaterOptions {
     v("max_normal_angle_deg", max_normal_angle_deg, "association: angle between normals in {G}, degrees");
     v("max_distance", max_distance, "association: largest gap between the two planes, m");
     v("distance_at_patch", distance_at_patch, "association gap at the observed patch (false: |d - d'| about the origin of {G})");
+    v("max_unseen_frames", max_unseen_frames, "landmarks unseen for more frames than this take no association (0: no limit)");
     v("min_area", min_area, "smaller plane observations are not used, m^2");
     v("sigma_floor", sigma_floor, "added in quadrature to each axis of the plane's sigma, m");
     v("sigma_scale", sigma_scale, "multiplies the extractor's plane sigma");
