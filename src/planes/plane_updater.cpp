@@ -221,7 +221,7 @@ PlaneUpdateStats PlaneUpdater::update(State& state, const std::vector<PlaneObser
   for (const auto& [id, p] : state.planes()) {
     const auto l = landmarks_.find(id);
     if (options_.max_unseen_frames > 0 && l != landmarks_.end() &&
-        frame_ - l->second.last_seen > options_.max_unseen_frames)
+        frame_ - std::max(l->second.last_seen, l->second.last_absorbed) > options_.max_unseen_frames)
       continue;
     landmarks_G[id] = p.Pi_G;
   }
@@ -420,8 +420,9 @@ std::vector<MapPlane> PlaneUpdater::global_map(const State& state, int frames) c
 void PlaneUpdater::merge(long drifting, long reference) {
   const auto d = landmarks_.find(drifting);
   PGDVIO_ASSERT(d != landmarks_.end());
-  if (landmarks_.count(reference)) {
+  if (const auto r = landmarks_.find(reference); r != landmarks_.end()) {
     d->second.merge_into = reference;
+    r->second.last_absorbed = frame_;
     return;
   }
   for (MapPlane& m : retired_)

@@ -137,8 +137,10 @@ TEST(PlaneAssociation, NearTheOriginTheResultIsTheOneAboutTheOrigin) {
 }
 
 /// How a wall 2 m in front of a still camera is associated when it is seen in frames 0-2, then
-/// not for `gap` frames, then once more: that last frame's counters.
-PlaneUpdateStats seen_again_after(int gap, const PlaneUpdaterOptions& po) {
+/// not for `gap` frames, then once more: that last frame's counters. With `merge_and_see_again`,
+/// a landmark the last frame started is then merged into the first one (as the drift stage does
+/// at a detection) and the wall is seen in one more frame, whose counters are returned.
+PlaneUpdateStats seen_again_after(int gap, const PlaneUpdaterOptions& po, bool merge_and_see_again = false) {
   StateOptions so;
   so.estimate_extrinsics = so.estimate_time_offset = false;
   State state(so, SensorCalibration{});
@@ -160,7 +162,13 @@ PlaneUpdateStats seen_again_after(int gap, const PlaneUpdaterOptions& po) {
     last = planes.update(state, seen ? std::vector<PlaneObservation>{wall} : std::vector<PlaneObservation>{}, t);
     if (state.clones().size() > 5) state.marginalize_clone(*state.oldest_clone());
   }
-  return last;
+  if (!merge_and_see_again) return last;
+  EXPECT_EQ(state.planes().size(), 2u);
+  if (state.planes().size() != 2u) return last;
+  planes.merge(state.planes().rbegin()->first, state.planes().begin()->first);  // newer into older
+  const Timestamp t = seconds_to_ns(0.1 * (frames + 1));
+  state.clone(t);
+  return planes.update(state, {wall}, t);
 }
 
 // A landmark unseen for longer than max_unseen_frames takes no association: the plane seen again
@@ -180,6 +188,13 @@ TEST(PlaneAssociation, ALandmarkUnseenForLongerThanTheLimitIsNotAssociated) {
   const PlaneUpdateStats within_limit = seen_again_after(15, po);
   EXPECT_EQ(within_limit.associated, 1);
   EXPECT_EQ(within_limit.added, 0);
+  // The new landmark matched to the old one and merged into it: the old one takes the wall again
+  // (it is not entered a third time).
+  const PlaneUpdateStats after_merge = seen_again_after(30, po, true);
+  EXPECT_EQ(after_merge.merged, 1);
+  EXPECT_EQ(after_merge.associated, 1);
+  EXPECT_EQ(after_merge.updated, 1);
+  EXPECT_EQ(after_merge.added, 0);
 }
 
 }  // namespace

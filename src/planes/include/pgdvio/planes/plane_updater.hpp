@@ -135,6 +135,9 @@ class PlaneUpdater {
   /// What the updater keeps of a landmark besides the state.
   struct Landmark {
     long last_seen = 0;     ///< frame count of its last update
+    /// Frame count of its last absorption of a ghost (merge): from then on it is seen again for
+    /// max_unseen_frames, so that the wall of a matched revisit does not start ghosts anew.
+    long last_absorbed = -1;
     double max_area = 0.0;  ///< largest observed area, m²
     int observations = 0;   ///< frames whose planes updated or initialized it
     /// Its outline: convex, counter-clockwise in (u, v) of a basis fixed at its first estimate.
