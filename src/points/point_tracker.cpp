@@ -118,6 +118,14 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
       ++stats.lost_fb;
       continue;
     }
+    if (separate_anchor()) {  // every track goes on; only its anchor is checked
+      Live l = std::move(live_[i]);
+      l.pixel = cur_pts[i];
+      follow_anchor(gray, depth, l, cur_pts[i] - prev_pts[i], stats);
+      kept_prev.push_back(prev_pts[i]);
+      kept.push_back(std::move(l));
+      continue;
+    }
     if (window_spans_a_crease(depth, cur_pts[i])) {
       ++stats.lost_crease;
       continue;
@@ -133,7 +141,10 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
       ++stats.anchor_lost;
     }
     kept_prev.push_back(prev_pts[i]);
-    kept.push_back({live_[i].id, cur_pts[i], std::move(live_[i].reference), anchor_lost, live_[i].warp});
+    Live l = std::move(live_[i]);
+    l.pixel = cur_pts[i];
+    l.anchor_lost = anchor_lost;
+    kept.push_back(std::move(l));
   }
   if (options_.use_ransac) {
     const ScopedCpuTimer timer(stats.ransac_ms);
@@ -155,6 +166,43 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
     kept = std::move(survivors);
   }
   live_ = std::move(kept);
+}
+
+void PointTracker::follow_anchor(const cv::Mat& gray, const cv::Mat& depth, Live& l, const cv::Point2f& step,
+                                 TrackerStats& stats) const {
+  l.anchor_aligned = false;
+  if (!l.anchor_lost) {
+    cv::Point2f a = l.anchor_pixel + step;  // where KLT's step puts the anchor
+    ++l.anchor_age;
+    const bool usable = camera_.in_image(to_eigen(a)) &&
+                        (options_.anchor_max_age <= 0 || l.anchor_age < options_.anchor_max_age);
+    if (usable && !window_spans_a_crease(depth, a) && align_to_reference(gray, l, a)) {
+      l.anchor_aligned = true;
+      l.anchor_misses = 0;
+    } else if (usable && ++l.anchor_misses <= options_.anchor_misses) {
+      ++stats.anchor_missed;
+    } else {
+      // Lost. A new anchor waits for the next frame, so the updater sees this one without any
+      // and ends the SLAM point held to the old one.
+      l.anchor_lost = true;
+      ++stats.anchor_lost;
+      return;
+    }
+    l.anchor_pixel = a;
+    return;
+  }
+  if (!options_.reanchor || window_spans_a_crease(depth, l.pixel)) return;
+  ReferencePatch reference(gray, to_eigen(l.pixel), options_.klt_window / 2);
+  if (!reference.valid()) return;
+  l.reference = std::move(reference);
+  l.anchor_lost = false;
+  l.anchor_pixel = l.pixel;
+  l.anchor_aligned = true;  // the new window's own sighting
+  l.anchor_misses = 0;
+  l.anchor_age = 0;
+  l.warp = Eigen::Matrix2d::Identity();
+  ++l.anchor_epoch;
+  ++stats.reanchored;
 }
 
 bool PointTracker::align_to_reference(const cv::Mat& gray, Live& live, cv::Point2f& pixel) const {
@@ -275,7 +323,9 @@ void PointTracker::detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoin
       if (added >= wanted) break;
       const int u = static_cast<int>(k.pt.x), v = static_cast<int>(k.pt.y);
       if (free.at<uchar>(v, u) == 0) continue;
-      if (window_spans_a_crease(depth, k.pt)) continue;
+      // With anchor_klt_pixel such a corner is taken, unanchored: the MSCKF may use it.
+      const bool crease = window_spans_a_crease(depth, k.pt);
+      if (crease && !separate_anchor()) continue;
       int& in_cell = per_cell[static_cast<size_t>(cell_of(k.pt))];
       if (pass == 0 && in_cell >= cap) continue;
       ++in_cell;
@@ -283,8 +333,14 @@ void PointTracker::detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoin
       const bool aligned = options_.reference_align || options_.reference_anchor;
       ReferencePatch reference = aligned ? ReferencePatch(gray, to_eigen(k.pt), options_.klt_window / 2) : ReferencePatch();
       // A window without texture to align on cannot hold the track (reference_anchor).
-      const bool anchor_lost = options_.reference_anchor && !reference.valid();
-      live_.push_back({next_id_++, k.pt, std::move(reference), anchor_lost});
+      const bool anchor_lost = options_.reference_anchor && (!reference.valid() || crease);
+      Live l;
+      l.id = next_id_++;
+      l.pixel = l.anchor_pixel = k.pt;
+      l.reference = std::move(reference);
+      l.anchor_lost = anchor_lost;
+      l.anchor_aligned = !anchor_lost;
+      live_.push_back(std::move(l));
       cv::circle(free, k.pt, radius, cv::Scalar(0), cv::FILLED);
     }
   }
@@ -340,6 +396,20 @@ void PointTracker::read_depth(const RgbdFrame& frame, const FrameMotion* motion,
       case DepthStatus::kOutOfRange: ++out.stats.depth_out_of_range; break;
       case DepthStatus::kDiscontinuous: ++out.stats.depth_discontinuous; break;
       default: ++out.stats.depth_missing; break;
+    }
+    if (separate_anchor()) {
+      PointObservation::Anchor a;
+      a.epoch = l.anchor_epoch;
+      if (!l.anchor_lost && l.anchor_aligned) {
+        a.pixel = rolling ? to_reference_time(to_eigen(l.anchor_pixel), *motion) : to_eigen(l.anchor_pixel);
+        if (const std::optional<Eigen::Vector2d> an = camera_.try_undistort(a.pixel)) {
+          a.valid = true;
+          a.uv_norm = *an;
+          const DepthSample ad = depth_at(frame.depth, a.pixel, a.uv_norm, motion, depth_dt);
+          if (ad.status == DepthStatus::kValid) a.depth = ad.depth;
+        }
+      }
+      o.anchor = a;
     }
     out.points.push_back(o);
   }

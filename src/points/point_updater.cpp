@@ -315,7 +315,40 @@ int clones_seen(const State& state, const FeatureTrack& track) {
   return n;
 }
 
+/// Clones of the window over which `track` has held its current anchor (anchor carried apart).
+int clones_anchored(const State& state, const FeatureTrack& track) {
+  const PointObservation& last = track.observations.back();
+  if (!last.anchor || last.anchor_lost) return 0;
+  int n = 0;
+  for (size_t i = 0; i < track.size(); ++i) {
+    const PointObservation& o = track.observations[i];
+    n += o.anchor && !o.anchor_lost && o.anchor->epoch == last.anchor->epoch && state.clone_at(track.times[i]) != nullptr;
+  }
+  return n;
+}
+
 }  // namespace
+
+FeatureTrack PointUpdater::slam_view(const FeatureTrack& track) {
+  if (track.observations.empty() || !track.observations.back().anchor) return track;
+  // The tracker carries the anchor apart from KLT's pixel (TrackerOptions::anchor_klt_pixel):
+  // the SLAM point is the current anchor's, seen where that anchor was aligned.
+  FeatureTrack out;
+  out.id = track.id;
+  const std::uint32_t epoch = track.observations.back().anchor->epoch;
+  if (track.observations.back().anchor_lost) return out;
+  for (size_t i = 0; i < track.size(); ++i) {
+    const PointObservation& o = track.observations[i];
+    if (!o.anchor || !o.anchor->valid || o.anchor->epoch != epoch || o.anchor_lost) continue;
+    PointObservation a = o;
+    a.pixel = o.anchor->pixel;
+    a.uv_norm = o.anchor->uv_norm;
+    a.depth = o.anchor->depth;
+    out.times.push_back(track.times[i]);
+    out.observations.push_back(a);
+  }
+  return out;
+}
 
 PointUpdateStats PointUpdater::update(State& state, const FrameObservations& frame,
                                       std::optional<Timestamp> marginalizing) {
@@ -367,7 +400,12 @@ void PointUpdater::choose_tracks(const State& state, const FrameObservations& fr
       continue;
     }
     const int n = clones_seen(state, track);
-    if (options_.use_slam && n >= options_.slam_track_length && !unanchored.count(id)) promotable.emplace_back(n, id);
+    // Anchors carried apart: what counts is how many clones the current anchor spans (the frames
+    // its alignment missed included).
+    const bool separate = track.observations.back().anchor.has_value();
+    const int n_slam = separate ? clones_anchored(state, track) : n;
+    if (options_.use_slam && n_slam >= options_.slam_track_length && !unanchored.count(id))
+      promotable.emplace_back(n_slam, id);
     else if (marginalizing && track.times.front() <= *marginalizing) msckf.push_back(id);
   }
   // Longest tracks first (id breaks ties, so the choice is deterministic).
@@ -378,7 +416,7 @@ void PointUpdater::choose_tracks(const State& state, const FrameObservations& fr
   const int free_slots = options_.max_slam_points - static_cast<int>(slam_.size());
   for (const auto& [n, id] : promotable) {
     const FeatureTrack& track = *db_.find(id);
-    if (static_cast<int>(promote_ids.size()) < free_slots && well_constrained(state, track)) {
+    if (static_cast<int>(promote_ids.size()) < free_slots && well_constrained(state, slam_view(track))) {
       promote_ids.push_back(id);
     } else {
       if (static_cast<int>(promote_ids.size()) < free_slots) ++s.slam_not_constrained;
@@ -393,9 +431,15 @@ void PointUpdater::marginalize_lost_slam(State& state, const FrameObservations& 
   // point too: its pixel error adds up from frame to frame, which the SLAM update, using every
   // frame's pixel as if its error were new, would take for information. Its track starts over
   // as an MSCKF track.
+  // With the anchor carried apart from KLT's pixel, a SLAM point is its anchor's: it ends with
+  // that anchor, and its track goes on as an MSCKF track from this frame.
   std::set<FeatureId> seen;
-  for (const PointObservation& o : frame.points)
-    if (!o.anchor_lost) seen.insert(o.id);
+  for (const PointObservation& o : frame.points) {
+    if (o.anchor_lost) continue;
+    const auto e = slam_epoch_.find(o.id);
+    if (o.anchor && e != slam_epoch_.end() && e->second != o.anchor->epoch) continue;
+    seen.insert(o.id);
+  }
   for (auto it = slam_.begin(); it != slam_.end();) {
     if (seen.count(*it)) {
       ++it;
@@ -403,6 +447,7 @@ void PointUpdater::marginalize_lost_slam(State& state, const FrameObservations& 
     }
     if (state.point(static_cast<long>(*it))) state.marginalize_point(static_cast<long>(*it));
     db_.erase(*it);
+    slam_epoch_.erase(*it);
     ++s.slam_lost;
     it = slam_.erase(it);
   }
@@ -451,8 +496,17 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
   // pixel noise alone: a prediction that far beyond the border may still be a feature at the border.
   std::vector<FeatureId> out_of_view;
   const double reach = -std::sqrt(chi2_threshold(2)) * pixel_sigma();
-  for (const PointObservation& o : frame.points) {
-    if (!slam_.count(o.id)) continue;
+  for (const PointObservation& frame_o : frame.points) {
+    if (!slam_.count(frame_o.id)) continue;
+    // Anchor carried apart: the SLAM point is seen at its anchor's pixel, and not at all in a
+    // frame where the alignment missed it.
+    PointObservation o = frame_o;
+    if (frame_o.anchor) {
+      if (!frame_o.anchor->valid) continue;
+      o.pixel = frame_o.anchor->pixel;
+      o.uv_norm = frame_o.anchor->uv_norm;
+      o.depth = frame_o.anchor->depth;
+    }
     const SlamPoint* p = state.point(static_cast<long>(o.id));
     if (!p) continue;
     System sys;
@@ -498,6 +552,7 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
     state.marginalize_point(static_cast<long>(id));
     db_.erase(id);
     slam_.erase(id);
+    slam_epoch_.erase(id);
     ++s.slam_out_of_view;
   }
 }
@@ -556,7 +611,8 @@ void PointUpdater::promote(State& state, const std::vector<FeatureId>& ids, Poin
   for (FeatureId id : ids) {
     System sys;
     PointUpdateStats scratch;  // a failed promotion is not an MSCKF failure
-    if (!linearize_track(state, *db_.find(id), sys, scratch)) {
+    const FeatureTrack track = slam_view(*db_.find(id));
+    if (!linearize_track(state, track, sys, scratch)) {
       ++s.slam_add_failed;
       continue;
     }
@@ -571,6 +627,7 @@ void PointUpdater::promote(State& state, const std::vector<FeatureId>& ids, Poin
       continue;
     }
     slam_.insert(id);
+    if (const auto& a = track.observations.back().anchor) slam_epoch_[id] = a->epoch;
     ++s.slam_added;
   }
 }

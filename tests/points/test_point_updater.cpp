@@ -120,10 +120,26 @@ struct RunResult {
   double final_pose_trace = 0.0;  // trace of the last frame's 6-dof pose covariance
 };
 
+/// The tracker carries each track's anchor apart from KLT's pixel (TrackerOptions::
+/// anchor_klt_pixel): the observations' anchor is the simulated pixel, KLT's pixel that plus
+/// `klt_jitter_px` of noise per axis and frame; from `lost_from` on no track has an anchor, from
+/// `reanchor_at` on each has a second one (the next epoch); every `miss_every`-th frame the
+/// alignment misses.
+struct AnchorPlan {
+  bool on = false;
+  double klt_jitter_px = 0.0;
+  int lost_from = -1;
+  int reanchor_at = -1;
+  int miss_every = 0;
+};
+
 /// `anchor_lost_from` >= 0: every observation from that frame on is marked as no longer held to
 /// its track's first window (PointObservation::anchor_lost).
 void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, RunResult& out,
-         double slam_drift_px = 0.0, int anchor_lost_from = -1) {
+         double slam_drift_px = 0.0, int anchor_lost_from = -1, const AnchorPlan& plan = {}) {
+  if (plan.on) anchor_lost_from = plan.lost_from >= 0 ? plan.lost_from : plan.reanchor_at;
+  std::normal_distribution<double> jitter(0.0, plan.klt_jitter_px > 0.0 ? plan.klt_jitter_px : 1.0);
+  std::mt19937 jitter_rng(seed + 1000);  // apart, so the other noise is the same with and without
   std::mt19937 rng(seed);
   const Scene s = make_scene(rng);
   StateOptions so;
@@ -153,8 +169,27 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
       state.propagate(pr->x, pr->Phi, pr->Q);
     }
     FrameObservations obs = observe(s, k, rng, with_depth);
-    if (anchor_lost_from >= 0 && k >= anchor_lost_from)
+    if (plan.on) {
+      for (PointObservation& o : obs.points) {
+        PointObservation::Anchor a;
+        a.valid = !(plan.miss_every > 0 && k % plan.miss_every == plan.miss_every - 1);
+        a.pixel = o.pixel;
+        a.uv_norm = o.uv_norm;
+        a.depth = o.depth;
+        a.epoch = plan.reanchor_at >= 0 && k >= plan.reanchor_at ? 1 : 0;
+        if (plan.lost_from >= 0 && k >= plan.lost_from) {
+          a.valid = false;
+          o.anchor_lost = true;
+        }
+        o.anchor = a;
+        if (plan.klt_jitter_px > 0.0) {
+          o.pixel += Vec2(jitter(jitter_rng), jitter(jitter_rng));
+          o.uv_norm = s.calib.camera.undistort(o.pixel);
+        }
+      }
+    } else if (anchor_lost_from >= 0 && k >= anchor_lost_from) {
       for (PointObservation& o : obs.points) o.anchor_lost = true;
+    }
     state.clone(obs.t);
     std::optional<Timestamp> marg;
     if (static_cast<int>(state.clones().size()) > kWindow) marg = state.oldest_clone();
@@ -247,6 +282,44 @@ TEST(PointUpdater, TracksThatLoseTheirAnchorAreNoSlamPoints) {
     EXPECT_EQ(lost.slam_at_end, 0u) << "seed " << seed;
     EXPECT_GT(lost.msckf_used_late, 100) << "seed " << seed;
     EXPECT_LT(lost.rms_pos, 0.5 * none.rms_pos) << "seed " << seed;
+  }
+}
+
+TEST(PointUpdater, SlamPointsAreSeenAtTheirAnchorAndEndWithIt) {
+  // anchor_klt_pixel: the SLAM points are made of the anchor's pixels. With KLT's pixels 3 px off
+  // at random (per axis and frame), the SLAM points still fit the anchors: as many promoted, and
+  // as accurate, as with KLT at the anchor's pixel.
+  for (int seed = 0; seed < 3; ++seed) {
+    RunResult exact, jittered, lost, reanchored, missing, none;
+    run(seed, true, true, false, exact, 0.0, -1, {true});
+    run(seed, true, true, false, jittered, 0.0, -1, {true, 3.0});
+    run(seed, false, true, false, none);
+    EXPECT_GT(jittered.slam_added, 20) << "seed " << seed;
+    EXPECT_GT(jittered.slam_at_end, 10u) << "seed " << seed;
+    EXPECT_GE(jittered.slam_added, exact.slam_added - 5) << "seed " << seed;
+    EXPECT_LT(jittered.rms_pos, 0.5 * none.rms_pos) << "seed " << seed;
+    // Anchors lost half-way: the SLAM points end, none is promoted again, the tracks go on for
+    // the MSCKF (at KLT's pixels).
+    run(seed, true, true, false, lost, 0.0, -1, {true, 0.0, kFrames / 2});
+    EXPECT_GT(lost.slam_added, 20) << "seed " << seed;
+    EXPECT_GE(lost.slam_lost, 10) << "seed " << seed;
+    EXPECT_EQ(lost.slam_added_late, 0) << "seed " << seed;
+    EXPECT_EQ(lost.slam_at_end, 0u) << "seed " << seed;
+    EXPECT_GT(lost.msckf_used_late, 100) << "seed " << seed;
+    // A new anchor half-way (reanchor): the old SLAM points end with their anchors, and the
+    // tracks become SLAM points again once the new anchor spans slam_track_length clones.
+    run(seed, true, true, false, reanchored, 0.0, -1, {true, 0.0, -1, kFrames / 2});
+    EXPECT_GE(reanchored.slam_lost, 10) << "seed " << seed;
+    EXPECT_GT(reanchored.slam_added_late, 10) << "seed " << seed;
+    EXPECT_GT(reanchored.slam_at_end, 10u) << "seed " << seed;
+    // A frame the alignment misses (every third here) leaves its SLAM points in the state.
+    run(seed, true, true, false, missing, 0.0, -1, {true, 0.0, -1, -1, 3});
+    EXPECT_GT(missing.slam_at_end, 10u) << "seed " << seed;
+    EXPECT_LT(missing.rms_pos, 0.5 * none.rms_pos) << "seed " << seed;
+    std::printf("seed %d: SLAM points added exact %d, KLT jittered %d (rms %.4f / %.4f m, IMU only %.4f); "
+                "lost %d, re-anchored: %d lost, %d added late; misses: %zu at the end\n",
+                seed, exact.slam_added, jittered.slam_added, exact.rms_pos, jittered.rms_pos, none.rms_pos,
+                lost.slam_lost, reanchored.slam_lost, reanchored.slam_added_late, missing.slam_at_end);
   }
 }
 

@@ -404,6 +404,79 @@ TEST(PointTracker, ReferenceSimilarityKeepsTracksThroughARoll) {
   EXPECT_LT(similarity.rms, 0.1 * klt.rms);
 }
 
+// anchor_klt_pixel: the same alignment carried apart from KLT's pixel. On the turning image the
+// tracker keeps exactly KLT's tracks at KLT's very pixels (what the MSCKF sees), and each
+// anchored track's anchor pixel sits at the true pixel of its first window; a translational
+// anchor the roll loses is taken anew (reanchor) on the same track.
+TEST(PointTracker, AnchorKeptApartFromKltsPixel) {
+  const cv::Mat texture = blobs(13, 400, 300);
+  const CameraModel cam = camera_400x300();
+  constexpr int kFrames = 25;
+  struct Result {
+    std::map<FeatureId, Eigen::Vector2d> last;  // KLT's pixel in the last frame, by id
+    int anchored = 0;                           // first-frame tracks anchored there (within the disc)
+    double anchor_rms = 0.0, klt_rms = 0.0;     // their anchor's and KLT's pixel error, px
+    int reanchored = 0;                         // first-frame tracks on a later anchor at the end
+    int lost_events = 0;
+  };
+  const auto run = [&](bool anchor, bool similarity, bool reanchor) {
+    TrackerOptions o;
+    o.reference_anchor = o.anchor_klt_pixel = anchor;
+    o.reference_similarity = similarity;
+    o.reanchor = reanchor;
+    o.use_ransac = false;
+    PointTracker tracker(cam, o);
+    std::map<FeatureId, Eigen::Vector2d> first;
+    Result r;
+    double a2 = 0.0, k2 = 0.0;
+    std::mt19937 rng(2);
+    std::normal_distribution<float> noise(0.0f, 2.0f);
+    for (int k = 0; k < kFrames; ++k) {
+      const cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(199.5f, 149.5f), 1.5 * k, 1.0);
+      cv::Mat img;
+      cv::warpAffine(texture, img, M, texture.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+      add_noise(img, rng, noise);
+      RgbdFrame fr;
+      fr.t = k * 33'333'333LL;
+      fr.color = img;
+      const FrameObservations obs = tracker.track(fr);
+      r.lost_events += obs.stats.anchor_lost;
+      for (const PointObservation& p : obs.points) {
+        EXPECT_EQ(p.anchor.has_value(), anchor);
+        if (k == 0) first[p.id] = p.pixel;
+        if (k != kFrames - 1) continue;
+        r.last[p.id] = p.pixel;
+        const auto it = first.find(p.id);
+        if (it == first.end() || !p.anchor) continue;
+        if (p.anchor->epoch > 0) ++r.reanchored;
+        if (!p.anchor->valid || p.anchor->epoch > 0) continue;
+        if ((it->second - Eigen::Vector2d(199.5, 149.5)).norm() > 130.0) continue;  // see above
+        const Eigen::Vector2d q = affine(M, it->second);
+        a2 += (p.anchor->pixel - q).squaredNorm();
+        k2 += (p.pixel - q).squaredNorm();
+        ++r.anchored;
+      }
+    }
+    r.anchor_rms = std::sqrt(a2 / std::max(1, r.anchored));
+    r.klt_rms = std::sqrt(k2 / std::max(1, r.anchored));
+    return r;
+  };
+  const Result klt = run(false, true, false), similarity = run(true, true, false), translation = run(true, false, true);
+  std::printf("after %d frames (36 deg): KLT %zu tracks; similarity anchors: %zu tracks, %d anchored from frame 0 "
+              "(anchor %.3f px, KLT %.3f px off); translational with reanchor: %zu tracks, %d anchors lost, %d of the "
+              "first frame's tracks on a new anchor\n",
+              kFrames - 1, klt.last.size(), similarity.last.size(), similarity.anchored, similarity.anchor_rms,
+              similarity.klt_rms, translation.last.size(), translation.lost_events, translation.reanchored);
+  // Every track and pixel as without any alignment.
+  EXPECT_EQ(similarity.last, klt.last);
+  EXPECT_EQ(translation.last, klt.last);
+  EXPECT_GE(similarity.anchored, 80);
+  EXPECT_LT(similarity.anchor_rms, 0.15);
+  EXPECT_LT(similarity.anchor_rms, 0.1 * similarity.klt_rms);
+  EXPECT_GE(translation.lost_events, 20);
+  EXPECT_GE(translation.reanchored, 20);
+}
+
 // KLT's frame-to-frame step on a pure sub-pixel translation: no shortfall. On rendered images
 // the mean step error is -0.018 px against 0.55 px of motion (`bench_nees_rendered
 // --depth-check 1`); this shows that it is not KLT's step falling short, by the attenuation of a

@@ -7,6 +7,7 @@
 //   FrameObservations obs = tracker.track(frame);   // one call per RGB-D frame, in time order
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <opencv2/core/types.hpp>
 #include <opencv2/core/mat.hpp>
 #include <vector>
@@ -31,6 +32,19 @@ struct PointObservation {
   /// one no longer matches it: its pixel follows frame-to-frame KLT, whose error adds up along
   /// the track, so it is not kept as a SLAM point (PointUpdater).
   bool anchor_lost = false;
+  /// Where the track's first window (its anchor) is seen this frame, when the tracker carries it
+  /// apart from KLT's pixel (TrackerOptions::anchor_klt_pixel): the SLAM point is observed here,
+  /// the MSCKF at `pixel`.
+  struct Anchor {
+    bool valid = false;  ///< aligned this frame (false: a missed frame, or no anchor)
+    Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+    Eigen::Vector2d uv_norm = Eigen::Vector2d::Zero();
+    double depth = 0.0;      ///< read at the anchor's pixel; 0 = none
+    std::uint32_t epoch = 0; ///< which anchor of the track (the next one after a re-anchoring)
+  };
+  /// Set only with anchor_klt_pixel (and reference_anchor); `anchor_lost` then means the track
+  /// has no anchor at this frame.
+  std::optional<Anchor> anchor;
   bool has_depth() const { return depth > 0.0; }
 };
 
@@ -43,6 +57,8 @@ struct TrackerStats {
   int lost_reference = 0;   ///< no longer matching the patch of their first sighting
   int anchor_lost = 0;      ///< tracks that stopped matching it this frame and go on unanchored (reference_anchor)
   int lost_crease = 0;      ///< their window came to span two surfaces (max_window_crease)
+  int anchor_missed = 0;    ///< anchor_klt_pixel: anchored tracks the alignment (or crease check) missed this frame
+  int reanchored = 0;       ///< anchor_klt_pixel: tracks that took a new anchor (reanchor)
   int detected = 0;         ///< new corners added
   int depth_valid = 0;      ///< observations with a valid depth
   int depth_missing = 0;    ///< no depth (0 / NaN / outside the image)
@@ -107,6 +123,23 @@ struct TrackerOptions {
   /// KLT's pixel and is marked `anchor_lost` from then on, and only anchored tracks are SLAM
   /// points; the MSCKF keeps every track as long as KLT does (README, "Consistency").
   bool reference_anchor = false;
+  /// With reference_anchor: every track goes on from KLT's own pixel, which is what the MSCKF
+  /// sees, and the aligned pixel is carried apart (PointObservation::anchor) for the SLAM points:
+  /// each frame it moves by KLT's step and is aligned to the first window there. A track may
+  /// become a SLAM point only while anchored, is promoted from its aligned pixels, and its SLAM
+  /// point is observed at them; with max_window_crease, a window across a crease loses the
+  /// anchor instead of ending the track (and a corner there starts unanchored).
+  bool anchor_klt_pixel = false;
+  /// With anchor_klt_pixel: frames in a row the alignment (or the crease check) may miss before
+  /// the anchor is lost; in a missed frame the anchor moves by KLT's step, unaligned, and its
+  /// SLAM point is not updated. 0 = lost at the first miss. Count.
+  int anchor_misses = 0;
+  /// With anchor_klt_pixel: a track without an anchor takes a new one, the window at its KLT
+  /// pixel (off a crease), the frame after it lost the last, so it may become a SLAM point again.
+  bool reanchor = false;
+  /// With anchor_klt_pixel: an anchor this many frames old is given up (its SLAM point
+  /// marginalized; with reanchor a new one is taken). 0 = no limit. Frames.
+  int anchor_max_age = 0;
   /// Refuse a corner, and end a track, whose KLT window spans two surfaces: along the window's
   /// middle row and column the inverse depth of one plane is a straight line (pinhole), and the
   /// largest departure from the line fitted to it, over the mean inverse depth, is above this
@@ -145,6 +178,10 @@ struct TrackerOptions {
     v("reference_similarity", reference_similarity, "align to the first window with its in-plane rotation and scale as well");
     v("reference_scale", reference_scale, "reference_similarity: estimate the window's scale too (false: rotation and shift)");
     v("reference_anchor", reference_anchor, "align tracks to their first window; one it loses goes on unanchored, no SLAM point");
+    v("anchor_klt_pixel", anchor_klt_pixel, "reference_anchor: tracks keep KLT's pixel, the aligned pixel serves the SLAM points only");
+    v("anchor_misses", anchor_misses, "anchor_klt_pixel: alignment misses in a row before the anchor is lost, count");
+    v("reanchor", reanchor, "anchor_klt_pixel: a track without an anchor takes a new one at its pixel");
+    v("anchor_max_age", anchor_max_age, "anchor_klt_pixel: an anchor this old is given up (0 = no limit), frames");
     v("max_window_crease", max_window_crease,
       "largest relative misfit of inverse depth to a line across the KLT window (0 = off), unitless");
     v.section("depth", depth);
@@ -191,12 +228,24 @@ class PointTracker {
 
  private:
   struct Live {
-    FeatureId id;
+    FeatureId id = 0;
     cv::Point2f pixel;
     ReferencePatch reference;  ///< the window at its first sighting
     bool anchor_lost = false;  ///< reference_anchor: no longer held to that window
     Eigen::Matrix2d warp = Eigen::Matrix2d::Identity();  ///< reference_similarity: the window's last A
+    // anchor_klt_pixel: the anchor's own pixel, whether it was aligned this frame, the misses in a
+    // row, its age in frames, and which anchor of the track it is.
+    cv::Point2f anchor_pixel;
+    bool anchor_aligned = false;
+    int anchor_misses = 0;
+    int anchor_age = 0;
+    std::uint32_t anchor_epoch = 0;
   };
+  bool separate_anchor() const { return options_.reference_anchor && options_.anchor_klt_pixel; }
+  /// anchor_klt_pixel: moves the track's anchor by KLT's step `step`, aligns it, loses it after
+  /// too many misses, or takes a new one (reanchor).
+  void follow_anchor(const cv::Mat& gray, const cv::Mat& depth, Live& live, const cv::Point2f& step,
+                     TrackerStats& stats) const;
   void track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, const cv::Mat& depth,
                       TrackerStats& stats);
   /// Whether the KLT window at `pixel` spans two surfaces of `depth` (max_window_crease).
