@@ -118,6 +118,10 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
       ++stats.lost_fb;
       continue;
     }
+    if (crease_ends_track() && window_spans_a_crease(depth, cur_pts[i])) {
+      ++stats.lost_crease;
+      continue;
+    }
     if (separate_anchor()) {  // every track goes on; only its anchor is checked
       Live l = std::move(live_[i]);
       l.pixel = cur_pts[i];
@@ -126,11 +130,8 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
       kept.push_back(std::move(l));
       continue;
     }
-    if (window_spans_a_crease(depth, cur_pts[i])) {
-      ++stats.lost_crease;
-      continue;
-    }
-    bool anchor_lost = live_[i].anchor_lost;
+    const bool was_lost = live_[i].anchor_lost;
+    bool anchor_lost = was_lost;
     if ((options_.reference_align || (options_.reference_anchor && !anchor_lost)) &&
         !align_to_reference(gray, live_[i], cur_pts[i])) {
       if (options_.reference_align) {
@@ -142,8 +143,11 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
     }
     kept_prev.push_back(prev_pts[i]);
     Live l = std::move(live_[i]);
-    l.pixel = cur_pts[i];
+    l.pixel = l.anchor_pixel = cur_pts[i];
     l.anchor_lost = anchor_lost;
+    l.anchor_aligned = !anchor_lost;
+    // reanchor: one lost before this frame (the updater has seen it without) takes a new window.
+    if (options_.reference_anchor && was_lost) take_new_anchor(gray, depth, l, stats);
     kept.push_back(std::move(l));
   }
   if (options_.use_ransac) {
@@ -191,6 +195,10 @@ void PointTracker::follow_anchor(const cv::Mat& gray, const cv::Mat& depth, Live
     l.anchor_pixel = a;
     return;
   }
+  take_new_anchor(gray, depth, l, stats);
+}
+
+void PointTracker::take_new_anchor(const cv::Mat& gray, const cv::Mat& depth, Live& l, TrackerStats& stats) const {
   if (!options_.reanchor || window_spans_a_crease(depth, l.pixel)) return;
   ReferencePatch reference(gray, to_eigen(l.pixel), options_.klt_window / 2);
   if (!reference.valid()) return;
@@ -325,7 +333,7 @@ void PointTracker::detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoin
       if (free.at<uchar>(v, u) == 0) continue;
       // With anchor_klt_pixel such a corner is taken, unanchored: the MSCKF may use it.
       const bool crease = window_spans_a_crease(depth, k.pt);
-      if (crease && !separate_anchor()) continue;
+      if (crease && crease_ends_track()) continue;
       int& in_cell = per_cell[static_cast<size_t>(cell_of(k.pt))];
       if (pass == 0 && in_cell >= cap) continue;
       ++in_cell;
@@ -397,7 +405,16 @@ void PointTracker::read_depth(const RgbdFrame& frame, const FrameMotion* motion,
       case DepthStatus::kDiscontinuous: ++out.stats.depth_discontinuous; break;
       default: ++out.stats.depth_missing; break;
     }
-    if (separate_anchor()) {
+    if (options_.reference_anchor && !separate_anchor()) {
+      // The anchor is the track's pixel while it holds (what the SLAM point is seen at).
+      PointObservation::Anchor a;
+      a.epoch = l.anchor_epoch;
+      a.valid = !l.anchor_lost;
+      a.pixel = o.pixel;
+      a.uv_norm = o.uv_norm;
+      a.depth = o.depth;
+      o.anchor = a;
+    } else if (separate_anchor()) {
       PointObservation::Anchor a;
       a.epoch = l.anchor_epoch;
       if (!l.anchor_lost && l.anchor_aligned) {

@@ -42,8 +42,8 @@ struct PointObservation {
     double depth = 0.0;      ///< read at the anchor's pixel; 0 = none
     std::uint32_t epoch = 0; ///< which anchor of the track (the next one after a re-anchoring)
   };
-  /// Set only with anchor_klt_pixel (and reference_anchor); `anchor_lost` then means the track
-  /// has no anchor at this frame.
+  /// Set with reference_anchor (with anchor_klt_pixel the anchor's own pixel, else the track's
+  /// while it holds); `anchor_lost` then means the track has no anchor at this frame.
   std::optional<Anchor> anchor;
   bool has_depth() const { return depth > 0.0; }
 };
@@ -134,12 +134,17 @@ struct TrackerOptions {
   /// the anchor is lost; in a missed frame the anchor moves by KLT's step, unaligned, and its
   /// SLAM point is not updated. 0 = lost at the first miss. Count.
   int anchor_misses = 0;
-  /// With anchor_klt_pixel: a track without an anchor takes a new one, the window at its KLT
-  /// pixel (off a crease), the frame after it lost the last, so it may become a SLAM point again.
+  /// With reference_anchor: a track without an anchor takes a new one, the window at its KLT
+  /// pixel (off a crease), the frame after it lost the last, so it may become a SLAM point again
+  /// (from its sightings since; the unanchored ones keep no detection slot from SLAM points).
   bool reanchor = false;
   /// With anchor_klt_pixel: an anchor this many frames old is given up (its SLAM point
   /// marginalized; with reanchor a new one is taken). 0 = no limit. Frames.
   int anchor_max_age = 0;
+  /// With anchor_klt_pixel and max_window_crease: true, a window across a crease loses the
+  /// anchor only (the track goes on for the MSCKF, and such a corner is taken unanchored); false,
+  /// it ends the track and refuses the corner as without anchor_klt_pixel.
+  bool crease_anchor_only = true;
   /// Refuse a corner, and end a track, whose KLT window spans two surfaces: along the window's
   /// middle row and column the inverse depth of one plane is a straight line (pinhole), and the
   /// largest departure from the line fitted to it, over the mean inverse depth, is above this
@@ -180,8 +185,9 @@ struct TrackerOptions {
     v("reference_anchor", reference_anchor, "align tracks to their first window; one it loses goes on unanchored, no SLAM point");
     v("anchor_klt_pixel", anchor_klt_pixel, "reference_anchor: tracks keep KLT's pixel, the aligned pixel serves the SLAM points only");
     v("anchor_misses", anchor_misses, "anchor_klt_pixel: alignment misses in a row before the anchor is lost, count");
-    v("reanchor", reanchor, "anchor_klt_pixel: a track without an anchor takes a new one at its pixel");
+    v("reanchor", reanchor, "reference_anchor: a track without an anchor takes a new one at its pixel");
     v("anchor_max_age", anchor_max_age, "anchor_klt_pixel: an anchor this old is given up (0 = no limit), frames");
+    v("crease_anchor_only", crease_anchor_only, "anchor_klt_pixel: a crease loses the anchor only (false: ends the track)");
     v("max_window_crease", max_window_crease,
       "largest relative misfit of inverse depth to a line across the KLT window (0 = off), unitless");
     v.section("depth", depth);
@@ -242,6 +248,10 @@ class PointTracker {
     std::uint32_t anchor_epoch = 0;
   };
   bool separate_anchor() const { return options_.reference_anchor && options_.anchor_klt_pixel; }
+  /// reanchor: gives a track without an anchor a new one, the window at its pixel (off a crease).
+  void take_new_anchor(const cv::Mat& gray, const cv::Mat& depth, Live& live, TrackerStats& stats) const;
+  /// Whether a window across a crease ends the track (else, with separate_anchor, its anchor).
+  bool crease_ends_track() const { return !separate_anchor() || !options_.crease_anchor_only; }
   /// anchor_klt_pixel: moves the track's anchor by KLT's step `step`, aligns it, loses it after
   /// too many misses, or takes a new one (reanchor).
   void follow_anchor(const cv::Mat& gray, const cv::Mat& depth, Live& live, const cv::Point2f& step,
