@@ -128,7 +128,11 @@ struct TrackerOptions {
   /// each frame it moves by KLT's step and is aligned to the first window there. A track may
   /// become a SLAM point only while anchored, is promoted from its aligned pixels, and its SLAM
   /// point is observed at them; with max_window_crease, a window across a crease loses the
-  /// anchor instead of ending the track (and a corner there starts unanchored).
+  /// anchor instead of ending the track (and a corner there starts unanchored; see
+  /// crease_anchor_only). Off: with reference_similarity, max_window_crease 0.03 ending tracks,
+  /// reanchor and 3 misses TUM fr1/rpy holds (0.0171 m, IMU pose 0.97 deg, medians of IMU seeds
+  /// 5-7) but the rendered NEES stays 11.0 / 2.1, the MSCKF's tracks drifting still (README,
+  /// "Consistency").
   bool anchor_klt_pixel = false;
   /// With anchor_klt_pixel: frames in a row the alignment (or the crease check) may miss before
   /// the anchor is lost; in a missed frame the anchor moves by KLT's step, unaligned, and its
