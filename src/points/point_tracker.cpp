@@ -131,21 +131,28 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
       continue;
     }
     const bool was_lost = live_[i].anchor_lost;
-    bool anchor_lost = was_lost;
+    bool anchor_lost = was_lost, missed = false;
     if ((options_.reference_align || (options_.reference_anchor && !anchor_lost)) &&
         !align_to_reference(gray, live_[i], cur_pts[i])) {
       if (options_.reference_align) {
         ++stats.lost_reference;
         continue;
       }
-      anchor_lost = true;  // KLT's pixel from here on
-      ++stats.anchor_lost;
+      if (++live_[i].anchor_misses <= options_.anchor_misses) {
+        missed = true;  // KLT's pixel this frame, and no SLAM observation
+        ++stats.anchor_missed;
+      } else {
+        anchor_lost = true;  // KLT's pixel from here on
+        ++stats.anchor_lost;
+      }
+    } else if (options_.reference_anchor && !anchor_lost) {
+      live_[i].anchor_misses = 0;
     }
     kept_prev.push_back(prev_pts[i]);
     Live l = std::move(live_[i]);
     l.pixel = l.anchor_pixel = cur_pts[i];
     l.anchor_lost = anchor_lost;
-    l.anchor_aligned = !anchor_lost;
+    l.anchor_aligned = !anchor_lost && !missed;
     // reanchor: one lost before this frame (the updater has seen it without) takes a new window.
     if (options_.reference_anchor && was_lost) take_new_anchor(gray, depth, l, stats);
     kept.push_back(std::move(l));
@@ -409,7 +416,7 @@ void PointTracker::read_depth(const RgbdFrame& frame, const FrameMotion* motion,
       // The anchor is the track's pixel while it holds (what the SLAM point is seen at).
       PointObservation::Anchor a;
       a.epoch = l.anchor_epoch;
-      a.valid = !l.anchor_lost;
+      a.valid = !l.anchor_lost && l.anchor_aligned;
       a.pixel = o.pixel;
       a.uv_norm = o.uv_norm;
       a.depth = o.depth;

@@ -477,6 +477,62 @@ TEST(PointTracker, AnchorKeptApartFromKltsPixel) {
   EXPECT_GE(translation.reanchored, 20);
 }
 
+// reference_anchor's own mode with reanchor and anchor_misses on the same turning image: the
+// anchor is the track's pixel while it holds; a track whose anchor the roll loses takes a new one
+// (the next epoch), and letting the alignment miss 3 frames in a row loses fewer anchors.
+TEST(PointTracker, ReferenceAnchorTakesANewAnchorAndToleratesMisses) {
+  const cv::Mat texture = blobs(13, 400, 300);
+  const CameraModel cam = camera_400x300();
+  constexpr int kFrames = 25;
+  struct Result {
+    int lost = 0, missed = 0, reanchored = 0, later_epoch = 0, valid = 0;
+  };
+  const auto run = [&](bool reanchor, int misses) {
+    TrackerOptions o;
+    o.reference_anchor = true;
+    o.reanchor = reanchor;
+    o.anchor_misses = misses;
+    o.use_ransac = false;
+    PointTracker tracker(cam, o);
+    Result r;
+    std::mt19937 rng(2);
+    std::normal_distribution<float> noise(0.0f, 2.0f);
+    for (int k = 0; k < kFrames; ++k) {
+      const cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(199.5f, 149.5f), 1.5 * k, 1.0);
+      cv::Mat img;
+      cv::warpAffine(texture, img, M, texture.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+      add_noise(img, rng, noise);
+      RgbdFrame fr;
+      fr.t = k * 33'333'333LL;
+      fr.color = img;
+      const FrameObservations obs = tracker.track(fr);
+      r.lost += obs.stats.anchor_lost;
+      r.missed += obs.stats.anchor_missed;
+      r.reanchored += obs.stats.reanchored;
+      for (const PointObservation& p : obs.points) {
+        EXPECT_TRUE(p.anchor.has_value());
+        if (!p.anchor) continue;
+        EXPECT_EQ(p.anchor->valid && !p.anchor_lost, p.anchor->valid);
+        if (p.anchor->valid) {
+          ++r.valid;
+          EXPECT_EQ(p.anchor->pixel, p.pixel);  // the track's own pixel in this mode
+        }
+        r.later_epoch += k == kFrames - 1 && p.anchor->epoch > 0;
+      }
+    }
+    return r;
+  };
+  const Result plain = run(false, 0), again = run(true, 0), tolerant = run(false, 3);
+  std::printf("anchors lost: %d (%d re-taken with reanchor, %d tracks on a later anchor at the end); with 3 misses "
+              "allowed %d lost, %d missed frames\n",
+              plain.lost, again.reanchored, again.later_epoch, tolerant.lost, tolerant.missed);
+  EXPECT_EQ(plain.reanchored, 0);
+  EXPECT_GE(again.reanchored, 20);
+  EXPECT_GE(again.later_epoch, 20);
+  EXPECT_GT(tolerant.missed, 0);
+  EXPECT_LT(tolerant.lost, plain.lost);
+}
+
 // KLT's frame-to-frame step on a pure sub-pixel translation: no shortfall. On rendered images
 // the mean step error is -0.018 px against 0.55 px of motion (`bench_nees_rendered
 // --depth-check 1`); this shows that it is not KLT's step falling short, by the attenuation of a

@@ -134,9 +134,9 @@ struct TrackerOptions {
   /// 5-7) but the rendered NEES stays 11.0 / 2.1, the MSCKF's tracks drifting still (README,
   /// "Consistency").
   bool anchor_klt_pixel = false;
-  /// With anchor_klt_pixel: frames in a row the alignment (or the crease check) may miss before
-  /// the anchor is lost; in a missed frame the anchor moves by KLT's step, unaligned, and its
-  /// SLAM point is not updated. 0 = lost at the first miss. Count.
+  /// With reference_anchor: frames in a row the alignment (or, with anchor_klt_pixel, the crease
+  /// check) may miss before the anchor is lost; in a missed frame the anchor moves by KLT's step,
+  /// unaligned, and its SLAM point is not updated. 0 = lost at the first miss. Count.
   int anchor_misses = 0;
   /// With reference_anchor: a track without an anchor takes a new one, the window at its KLT
   /// pixel (off a crease), the frame after it lost the last, so it may become a SLAM point again
@@ -188,7 +188,7 @@ struct TrackerOptions {
     v("reference_scale", reference_scale, "reference_similarity: estimate the window's scale too (false: rotation and shift)");
     v("reference_anchor", reference_anchor, "align tracks to their first window; one it loses goes on unanchored, no SLAM point");
     v("anchor_klt_pixel", anchor_klt_pixel, "reference_anchor: tracks keep KLT's pixel, the aligned pixel serves the SLAM points only");
-    v("anchor_misses", anchor_misses, "anchor_klt_pixel: alignment misses in a row before the anchor is lost, count");
+    v("anchor_misses", anchor_misses, "reference_anchor: alignment misses in a row before the anchor is lost, count");
     v("reanchor", reanchor, "reference_anchor: a track without an anchor takes a new one at its pixel");
     v("anchor_max_age", anchor_max_age, "anchor_klt_pixel: an anchor this old is given up (0 = no limit), frames");
     v("crease_anchor_only", crease_anchor_only, "anchor_klt_pixel: a crease loses the anchor only (false: ends the track)");
