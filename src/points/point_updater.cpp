@@ -315,7 +315,7 @@ int clones_seen(const State& state, const FeatureTrack& track) {
   return n;
 }
 
-/// Clones of the window over which `track` has held its current anchor (anchor carried apart).
+/// Clones of the window over which `track` has held its current anchor (PointObservation::anchor).
 int clones_anchored(const State& state, const FeatureTrack& track) {
   const PointObservation& last = track.observations.back();
   if (!last.anchor || last.anchor_lost) return 0;
@@ -331,8 +331,8 @@ int clones_anchored(const State& state, const FeatureTrack& track) {
 
 FeatureTrack PointUpdater::slam_view(const FeatureTrack& track) {
   if (track.observations.empty() || !track.observations.back().anchor) return track;
-  // The tracker carries the anchor apart from KLT's pixel (TrackerOptions::anchor_klt_pixel):
-  // the SLAM point is the current anchor's, seen where that anchor was aligned.
+  // The tracker holds tracks to anchors (TrackerOptions::reference_anchor; with anchor_klt_pixel
+  // apart from KLT's pixel): the SLAM point is the current anchor's, seen where it was aligned.
   FeatureTrack out;
   out.id = track.id;
   const std::uint32_t epoch = track.observations.back().anchor->epoch;
@@ -400,8 +400,8 @@ void PointUpdater::choose_tracks(const State& state, const FrameObservations& fr
       continue;
     }
     const int n = clones_seen(state, track);
-    // Anchors carried apart: what counts is how many clones the current anchor spans (the frames
-    // its alignment missed included).
+    // With anchors (PointObservation::anchor): what counts is how many clones the current anchor
+    // spans (the frames its alignment missed included).
     const bool separate = track.observations.back().anchor.has_value();
     const int n_slam = separate ? clones_anchored(state, track) : n;
     if (options_.use_slam && n_slam >= options_.slam_track_length && !unanchored.count(id))
@@ -431,8 +431,8 @@ void PointUpdater::marginalize_lost_slam(State& state, const FrameObservations& 
   // point too: its pixel error adds up from frame to frame, which the SLAM update, using every
   // frame's pixel as if its error were new, would take for information. Its track starts over
   // as an MSCKF track.
-  // With the anchor carried apart from KLT's pixel, a SLAM point is its anchor's: it ends with
-  // that anchor, and its track goes on as an MSCKF track from this frame.
+  // With anchors (PointObservation::anchor), a SLAM point is its anchor's: it ends with that
+  // anchor (a new one after reanchor included), and its track goes on as an MSCKF track.
   std::set<FeatureId> seen;
   for (const PointObservation& o : frame.points) {
     if (o.anchor_lost) continue;
@@ -498,8 +498,8 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
   const double reach = -std::sqrt(chi2_threshold(2)) * pixel_sigma();
   for (const PointObservation& frame_o : frame.points) {
     if (!slam_.count(frame_o.id)) continue;
-    // Anchor carried apart: the SLAM point is seen at its anchor's pixel, and not at all in a
-    // frame where the alignment missed it.
+    // With anchors: the SLAM point is seen at its anchor's pixel, and not at all in a frame
+    // where the alignment missed it.
     PointObservation o = frame_o;
     if (frame_o.anchor) {
       if (!frame_o.anchor->valid) continue;

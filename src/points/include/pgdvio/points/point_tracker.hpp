@@ -32,9 +32,9 @@ struct PointObservation {
   /// one no longer matches it: its pixel follows frame-to-frame KLT, whose error adds up along
   /// the track, so it is not kept as a SLAM point (PointUpdater).
   bool anchor_lost = false;
-  /// Where the track's first window (its anchor) is seen this frame, when the tracker carries it
-  /// apart from KLT's pixel (TrackerOptions::anchor_klt_pixel): the SLAM point is observed here,
-  /// the MSCKF at `pixel`.
+  /// Where the track's first window (its anchor) is seen this frame (TrackerOptions::
+  /// reference_anchor): the SLAM point is observed here. With anchor_klt_pixel it is apart from
+  /// `pixel`, where the MSCKF sees the track; else it is `pixel` while the anchor holds.
   struct Anchor {
     bool valid = false;  ///< aligned this frame (false: a missed frame, or no anchor)
     Eigen::Vector2d pixel = Eigen::Vector2d::Zero();

@@ -170,9 +170,9 @@ class PointUpdater {
                      const Vec3& p_FinG_lin, double depth, int row, int clone_col, int calib_col,
                      System& sys) const;
 
-  /// The observations a SLAM point of `track` is made of: all of them, or, when the tracker
-  /// carries the anchor apart from KLT's pixel (PointObservation::anchor), those aligned to the
-  /// track's current anchor, at the anchor's pixel and depth (none while it has no anchor).
+  /// The observations a SLAM point of `track` is made of: all of them, or, with anchors
+  /// (PointObservation::anchor), those aligned to the track's current anchor, at the anchor's
+  /// pixel and depth (none while it has no anchor).
   static FeatureTrack slam_view(const FeatureTrack& track);
 
   PointUpdaterOptions options_;
@@ -180,7 +180,7 @@ class PointUpdater {
   TriangulationOptions tri_;       ///< options_.triangulation with the σ in use this frame
   FeatureDatabase db_;
   std::set<FeatureId> slam_;
-  std::map<FeatureId, std::uint32_t> slam_epoch_;  ///< the anchor each SLAM point was promoted from (anchor carried apart)
+  std::map<FeatureId, std::uint32_t> slam_epoch_;  ///< the anchor each SLAM point was promoted from (PointObservation::anchor)
   std::map<int, double> chi2_table_;
 };
 
