@@ -329,11 +329,12 @@ int clones_anchored(const State& state, const FeatureTrack& track) {
 
 }  // namespace
 
-FeatureTrack PointUpdater::slam_view(const FeatureTrack& track) {
+const FeatureTrack& PointUpdater::slam_view(const FeatureTrack& track, FeatureTrack& scratch) {
   if (track.observations.empty() || !track.observations.back().anchor) return track;
   // The tracker holds tracks to anchors (TrackerOptions::reference_anchor; with anchor_klt_pixel
   // apart from KLT's pixel): the SLAM point is the current anchor's, seen where it was aligned.
-  FeatureTrack out;
+  FeatureTrack& out = scratch;
+  out = FeatureTrack{};
   out.id = track.id;
   const std::uint32_t epoch = track.observations.back().anchor->epoch;
   if (track.observations.back().anchor_lost) return out;
@@ -414,9 +415,10 @@ void PointUpdater::choose_tracks(const State& state, const FrameObservations& fr
   // A candidate is promoted only if its own views pin the point down (well_constrained); the
   // others, like those beyond the cap, stay MSCKF tracks.
   const int free_slots = options_.max_slam_points - static_cast<int>(slam_.size());
+  FeatureTrack view;  // slam_view's scratch, used with anchors only
   for (const auto& [n, id] : promotable) {
     const FeatureTrack& track = *db_.find(id);
-    if (static_cast<int>(promote_ids.size()) < free_slots && well_constrained(state, slam_view(track))) {
+    if (static_cast<int>(promote_ids.size()) < free_slots && well_constrained(state, slam_view(track, view))) {
       promote_ids.push_back(id);
     } else {
       if (static_cast<int>(promote_ids.size()) < free_slots) ++s.slam_not_constrained;
@@ -608,10 +610,11 @@ bool PointUpdater::well_constrained(const State& state, const FeatureTrack& trac
 
 void PointUpdater::promote(State& state, const std::vector<FeatureId>& ids, PointUpdateStats& s) {
   const double sigma2 = pixel_sigma() * pixel_sigma();
+  FeatureTrack view;  // slam_view's scratch, used with anchors only
   for (FeatureId id : ids) {
     System sys;
     PointUpdateStats scratch;  // a failed promotion is not an MSCKF failure
-    const FeatureTrack track = slam_view(*db_.find(id));
+    const FeatureTrack& track = slam_view(*db_.find(id), view);
     if (!linearize_track(state, track, sys, scratch)) {
       ++s.slam_add_failed;
       continue;

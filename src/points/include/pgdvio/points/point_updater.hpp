@@ -172,8 +172,9 @@ class PointUpdater {
 
   /// The observations a SLAM point of `track` is made of: all of them, or, with anchors
   /// (PointObservation::anchor), those aligned to the track's current anchor, at the anchor's
-  /// pixel and depth (none while it has no anchor).
-  static FeatureTrack slam_view(const FeatureTrack& track);
+  /// pixel and depth (none while it has no anchor). Without anchors that is `track` itself, not a
+  /// copy; otherwise the view is built in `scratch` and returned from there.
+  static const FeatureTrack& slam_view(const FeatureTrack& track, FeatureTrack& scratch);
 
   PointUpdaterOptions options_;
   NoiseEstimator noise_;
