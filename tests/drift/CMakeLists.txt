@@ -16,4 +16,6 @@ target_link_libraries(plane_history PRIVATE pgdvio::estimator pgdvio::eval pgdvi
 # (The top CMakeLists.txt sets Python3_EXECUTABLE to Debian's python3.)
 if(Python3_EXECUTABLE)
   add_test(NAME drift.height_oracle COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_height_oracle.py)
+  # start_frame_errors.py against an estimate with known position and yaw error rates.
+  add_test(NAME drift.start_frame_errors COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_start_frame_errors.py)
 endif()
