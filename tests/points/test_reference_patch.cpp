@@ -145,6 +145,22 @@ void add_noise(cv::Mat& img, std::mt19937& rng, std::normal_distribution<float>&
   f.convertTo(img, CV_8UC1);
 }
 
+/// The turning image's map at frame k: 1.5 deg of roll a frame about the 400 x 300 image's centre.
+cv::Mat roll(int k) { return cv::getRotationMatrix2D(cv::Point2f(199.5f, 149.5f), 1.5 * k, 1.0); }
+
+/// Frame k (30 Hz) of the turning image: `texture` moved by M, plus a draw of `noise` per pixel
+/// when given.
+RgbdFrame rolled_frame(const cv::Mat& texture, const cv::Mat& M, int k, std::mt19937* rng = nullptr,
+                       std::normal_distribution<float>* noise = nullptr) {
+  cv::Mat img;
+  cv::warpAffine(texture, img, M, texture.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+  if (rng && noise) add_noise(img, *rng, *noise);
+  RgbdFrame f;
+  f.t = k * 33'333'333LL;
+  f.color = img;
+  return f;
+}
+
 /// `p` moved by the 2 x 3 affine map M (as cv::warpAffine moves image content).
 Eigen::Vector2d affine(const cv::Mat& M, const Eigen::Vector2d& p) {
   return {M.at<double>(0, 0) * p.x() + M.at<double>(0, 1) * p.y() + M.at<double>(0, 2),
@@ -311,12 +327,7 @@ TEST(PointTracker, ReferenceAnchorKeepsTheTracksItLosesAndMarksThem) {
     std::map<FeatureId, bool> first;
     Count c;
     for (int k = 0; k < kFrames; ++k) {
-      const cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(199.5f, 149.5f), 1.5 * k, 1.0);
-      cv::Mat img;
-      cv::warpAffine(texture, img, M, texture.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
-      RgbdFrame f;
-      f.t = k * 33'333'333LL;
-      f.color = img;
+      const RgbdFrame f = rolled_frame(texture, roll(k), k);
       const FrameObservations obs = tracker.track(f);
       for (const PointObservation& p : obs.points) {
         if (k == 0) first[p.id] = true;
@@ -369,13 +380,8 @@ TEST(PointTracker, ReferenceSimilarityKeepsTracksThroughARoll) {
     std::mt19937 rng(2);
     std::normal_distribution<float> noise(0.0f, 2.0f);
     for (int k = 0; k < kFrames; ++k) {
-      const cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(199.5f, 149.5f), 1.5 * k, 1.0);
-      cv::Mat img;
-      cv::warpAffine(texture, img, M, texture.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
-      add_noise(img, rng, noise);
-      RgbdFrame fr;
-      fr.t = k * 33'333'333LL;
-      fr.color = img;
+      const cv::Mat M = roll(k);
+      const RgbdFrame fr = rolled_frame(texture, M, k, &rng, &noise);
       for (const PointObservation& p : tracker.track(fr).points) {
         if (k == 0) first[p.id] = p.pixel;
         if (k != kFrames - 1) continue;
@@ -432,13 +438,8 @@ TEST(PointTracker, AnchorKeptApartFromKltsPixel) {
     std::mt19937 rng(2);
     std::normal_distribution<float> noise(0.0f, 2.0f);
     for (int k = 0; k < kFrames; ++k) {
-      const cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(199.5f, 149.5f), 1.5 * k, 1.0);
-      cv::Mat img;
-      cv::warpAffine(texture, img, M, texture.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
-      add_noise(img, rng, noise);
-      RgbdFrame fr;
-      fr.t = k * 33'333'333LL;
-      fr.color = img;
+      const cv::Mat M = roll(k);
+      const RgbdFrame fr = rolled_frame(texture, M, k, &rng, &noise);
       const FrameObservations obs = tracker.track(fr);
       r.lost_events += obs.stats.anchor_lost;
       for (const PointObservation& p : obs.points) {
@@ -498,14 +499,7 @@ TEST(PointTracker, ReferenceAnchorTakesANewAnchorAndToleratesMisses) {
     std::mt19937 rng(2);
     std::normal_distribution<float> noise(0.0f, 2.0f);
     for (int k = 0; k < kFrames; ++k) {
-      const cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(199.5f, 149.5f), 1.5 * k, 1.0);
-      cv::Mat img;
-      cv::warpAffine(texture, img, M, texture.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
-      add_noise(img, rng, noise);
-      RgbdFrame fr;
-      fr.t = k * 33'333'333LL;
-      fr.color = img;
-      const FrameObservations obs = tracker.track(fr);
+      const FrameObservations obs = tracker.track(rolled_frame(texture, roll(k), k, &rng, &noise));
       r.lost += obs.stats.anchor_lost;
       r.missed += obs.stats.anchor_missed;
       r.reanchored += obs.stats.reanchored;

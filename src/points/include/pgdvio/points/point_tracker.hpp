@@ -57,8 +57,8 @@ struct TrackerStats {
   int lost_reference = 0;   ///< no longer matching the patch of their first sighting
   int anchor_lost = 0;      ///< tracks that stopped matching it this frame and go on unanchored (reference_anchor)
   int lost_crease = 0;      ///< their window came to span two surfaces (max_window_crease)
-  int anchor_missed = 0;    ///< anchor_klt_pixel: anchored tracks the alignment (or crease check) missed this frame
-  int reanchored = 0;       ///< anchor_klt_pixel: tracks that took a new anchor (reanchor)
+  int anchor_missed = 0;    ///< reference_anchor: anchored tracks the alignment (or crease check) missed this frame
+  int reanchored = 0;       ///< reference_anchor: tracks that took a new anchor (reanchor)
   int detected = 0;         ///< new corners added
   int depth_valid = 0;      ///< observations with a valid depth
   int depth_missing = 0;    ///< no depth (0 / NaN / outside the image)
