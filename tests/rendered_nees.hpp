@@ -17,6 +17,7 @@
 #include <ostream>
 #include <random>
 #include <string>
+#include <utility>
 
 #include <Eigen/Cholesky>
 
@@ -80,8 +81,11 @@ inline void install_oracle(const OracleOptions& a, const EstimatorOptions& opts,
   auto frame_of = std::make_shared<std::map<Timestamp, std::size_t>>();
   for (std::size_t k = 0; k < simulation.frame_count(); ++k) (*frame_of)[simulation.frame_stamp(k)] = k;
   auto point = std::make_shared<std::map<FeatureId, Vec3>>();
+  // With the tracker's anchors (TrackerOptions::reference_anchor) the SLAM point is the anchor's:
+  // the surface point under the first pixel of each anchor (track id, epoch).
+  auto anchor_point = std::make_shared<std::map<std::pair<FeatureId, std::uint32_t>, Vec3>>();
   auto rng = std::make_shared<std::mt19937_64>(static_cast<std::uint64_t>(seed) * 7919u + 17u);
-  est.set_observation_hook([a, &opts, &simulation, &est, frame_of, point, rng](FrameObservations& obs) {
+  est.set_observation_hook([a, &opts, &simulation, &est, frame_of, point, anchor_point, rng](FrameObservations& obs) {
     const auto k = frame_of->find(obs.t);
     if (k == frame_of->end()) return;
     const sim::CameraMotion c = simulation.camera_at_frame(k->second);
@@ -98,16 +102,31 @@ inline void install_oracle(const OracleOptions& a, const EstimatorOptions& opts,
         if (!hit) continue;
         f = point->emplace(o.id, hit->p).first;
       }
-      if (ns_to_seconds(obs.t) < a.from || ns_to_seconds(obs.t) > a.to) continue;
-      const Vec3 p_C = c.R_CtoG.transpose() * (f->second - c.p_CinG);
-      const auto q = cam.project(p_C);
-      if (!q) continue;
-      if (a.pixel >= 0.0) {
-        o.pixel = *q + a.pixel * Vec2(n01(*rng), n01(*rng));
-        o.uv_norm = cam.undistort(o.pixel);
+      std::map<std::pair<FeatureId, std::uint32_t>, Vec3>::iterator fa = anchor_point->end();
+      if (o.anchor && o.anchor->valid) {
+        const std::pair<FeatureId, std::uint32_t> key{o.id, o.anchor->epoch};
+        fa = anchor_point->find(key);
+        if (fa == anchor_point->end()) {
+          const Vec2& uv = o.anchor->uv_norm;
+          if (const auto hit = simulation.geometry().cast(c.p_CinG, c.R_CtoG * Vec3(uv.x(), uv.y(), 1.0)))
+            fa = anchor_point->emplace(key, hit->p).first;
+        }
       }
-      if (a.depth >= 0.0 && o.has_depth())
-        o.depth = p_C.z() + a.depth * depth_sigma(p_C.z(), opts.points.triangulation) * n01(*rng);
+      if (ns_to_seconds(obs.t) < a.from || ns_to_seconds(obs.t) > a.to) continue;
+      // Replaces one measurement (pixel, normalized coordinates, depth) by the truth of p_G.
+      const auto replace = [&](const Vec3& p_G, Vec2& pixel, Vec2& uv_norm, double& depth) {
+        const Vec3 p_C = c.R_CtoG.transpose() * (p_G - c.p_CinG);
+        const auto q = cam.project(p_C);
+        if (!q) return;
+        if (a.pixel >= 0.0) {
+          pixel = *q + a.pixel * Vec2(n01(*rng), n01(*rng));
+          uv_norm = cam.undistort(pixel);
+        }
+        if (a.depth >= 0.0 && depth > 0.0)
+          depth = p_C.z() + a.depth * depth_sigma(p_C.z(), opts.points.triangulation) * n01(*rng);
+      };
+      replace(f->second, o.pixel, o.uv_norm, o.depth);
+      if (fa != anchor_point->end()) replace(fa->second, o.anchor->pixel, o.anchor->uv_norm, o.anchor->depth);
     }
   });
 }
