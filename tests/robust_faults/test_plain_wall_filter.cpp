@@ -16,6 +16,8 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <string>
+#include <vector>
 
 #include "pgdvio/estimator/estimator_options.hpp"
 #include "pgdvio/imu/propagator.hpp"
@@ -24,6 +26,7 @@
 #include "pgdvio/sim/features.hpp"
 #include "pgdvio/sim/simulation.hpp"
 #include "pgdvio/state/state.hpp"
+#include "fault_runs.hpp"
 #include "plain_wall_scene.hpp"
 #include "sim_observations.hpp"
 #include "sim_truth.hpp"
@@ -37,17 +40,19 @@ struct BlankRun {
   double max_nees_v = 0.0;   ///< largest NEES of the velocity (3 dof) in the 2 s after the return
   double max_nees_ba = 0.0;  ///< the same for the accelerometer bias
   double final_error = 0.0;  ///< IMU position error at the last frame, m
+  double ate = 0.0;          ///< RMSE of the IMU positions after se3 alignment (as the fault tests), m
 };
 
 double nees(const Vec3& e, const MatX& P, int offset) { return e.dot(P.block<3, 3>(offset, offset).ldlt().solve(e)); }
 
-BlankRun run_seed(std::int64_t seed) {
+/// `wall`: the far wall's texture, "plain" (the fault) or "noise" (the clean run).
+BlankRun run_seed(std::int64_t seed, const std::string& wall = "plain") {
   sim::SimulationOverrides o;
   o.seed = seed;
   o.duration = 20.0;
   o.width = 320;
   o.height = 240;
-  const sim::Simulation simulation(testing::wall_room("plain"), o);
+  const sim::Simulation simulation(testing::wall_room(wall), o);
   sim::FeatureOptions fo;
   fo.plain_density = 0.0;  // a corner detector finds nothing on a uniform surface
   const sim::FeatureSimulator feats(simulation, fo);
@@ -66,6 +71,7 @@ BlankRun run_seed(std::int64_t seed) {
   PointUpdater updater{uopt};
 
   BlankRun out;
+  std::vector<Vec3> est, gt;
   bool started = false;
   double last_update = -1.0;
   for (std::size_t k = 0; k < feats.frame_count(); ++k) {
@@ -115,7 +121,10 @@ BlankRun run_seed(std::int64_t seed) {
       out.max_nees_ba = std::max(out.max_nees_ba, nees(truth.ba - state.imu().ba, P, state.imu_ba_var().offset));
     }
     out.final_error = (truth.p_IinG - state.imu().p_IinG).norm();
+    est.push_back(state.imu().p_IinG);
+    gt.push_back(truth.p_IinG);
   }
+  out.ate = testing::rmse_ate(est, gt);
   return out;
 }
 
@@ -136,6 +145,28 @@ TEST(PlainWallFilter, BridgesTheBlankConsistentlyOnExactTracks) {
     // And the whole 20 s end within a few centimetres (rendered, default tracker: 0.15 m on seed 1).
     EXPECT_LT(r.final_error, 0.05) << "seed " << seed;
   }
+}
+
+// What the blank itself costs, with a front end that makes no error: the same drive, the far
+// wall plain or textured, on exact tracks (seeds 1-5, as the fault test's median). Measured:
+// plain 0.0079 / 0.0148 / 0.0090 / 0.0043 / 0.0092 m, textured 0.0031 / 0.0025 / 0.0023 /
+// 0.0030 / 0.0028 m, medians 0.0090 / 0.0028 m (3.2x). So the 2x-of-clean bound of
+// Faults.DISABLED_FacingAPlainWall cannot hold in `points` mode against a clean run this good:
+// 2.7-3.0 s of IMU alone and a 90 deg turn cost more than a textured run's whole error. What a
+// perfect front end would leave is still below 2x the rendered clean runs (0.0093 m with the
+// default tracker, 0.0062 m with the anchored one: 0.0186 / 0.0124 m). docs/robustness.md.
+TEST(PlainWallFilter, AteRatioOnExactTracks) {
+  std::vector<double> plain, noise;
+  for (std::int64_t seed : {1, 2, 3, 4, 5}) {
+    plain.push_back(run_seed(seed, "plain").ate);
+    noise.push_back(run_seed(seed, "noise").ate);
+    std::printf("seed %ld: ATE plain %.4f m, textured %.4f m\n", static_cast<long>(seed), plain.back(), noise.back());
+  }
+  std::printf("median plain %.4f m, textured %.4f m, ratio %.2f\n", testing::median(plain), testing::median(noise),
+              testing::median(plain) / testing::median(noise));
+  // Within 2x of the rendered clean runs (above), and more than 2x of the exact textured ones.
+  EXPECT_LT(testing::median(plain), 0.0124);
+  EXPECT_GT(testing::median(plain), 2.0 * testing::median(noise));
 }
 
 }  // namespace
