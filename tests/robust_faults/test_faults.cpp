@@ -104,7 +104,9 @@ TEST(Faults, MovingPersonSizedBox) {
 // 1-5; both cost TUM fr1/rpy, and neither a noise-scaled nor a depth-edge-sparing form of the
 // check kept fr1/rpy's figures, so the defaults stay and the test stays disabled. Run it with
 // --gtest_also_run_disabled_tests. What the error is made of: docs/robustness.md and
-// plain_wall_diag.cpp.
+// plain_wall_diag.cpp. The anchored tracker (next test) in `points` mode gives 3.4x: with the
+// truth for its tracks still 2.8x, because its crease check ends the corner tracks the approach
+// needs; and even exact tracks give 3.2x of an exact clean run (test_plain_wall_filter.cpp).
 TEST(Faults, DISABLED_FacingAPlainWall) {
   testing::FaultRunSetup setup;
   setup.duration = 20.0;
@@ -113,6 +115,27 @@ TEST(Faults, DISABLED_FacingAPlainWall) {
   const auto runs = expect_survives("3 s facing a plain wall", clean, faulty, {1, 2, 3}, setup);
   // The wall took the features away for at least 2.5 s.
   for (const auto& r : runs) EXPECT_GE(r.health.imu_only_longest_s, 2.5);
+}
+
+// The same fault survived, by a configuration that is not the default: `planes` mode (the blank
+// wall is a plane, which observes the distance to it and the yaw through the featureless stretch)
+// with the tracker's anchored similarity alignment (tracker.reference_anchor,
+// reference_similarity, max_window_crease 0.03, reanchor, anchor_misses 3), which ends the floor
+// tracks that slid along the corner and holds the rest to their first window. Seeds 1-5
+// (docs/robustness.md, "The plain wall survived"): median 0.0061 -> 0.0092 m, 1.5x; over seeds
+// 1-3 1.2x. With the default tracker `planes` mode gives 4.7x, and `points` mode with this
+// tracker 3.4x (5.3x by default), so neither part alone holds it.
+TEST(Faults, FacingAPlainWallInPlanesModeWithAnchoredTracks) {
+  testing::FaultRunSetup setup;
+  setup.duration = 20.0;
+  setup.options.mode = "planes";
+  TrackerOptions& t = setup.options.tracker;
+  t.reference_anchor = t.reference_similarity = t.reanchor = true;
+  t.max_window_crease = 0.03;
+  t.anchor_misses = 3;
+  sim::Scene clean = testing::wall_room("noise"), faulty = testing::wall_room("plain");
+  clean.sensors.camera.area_samples = faulty.sensors.camera.area_samples = 4;
+  expect_survives("3 s facing a plain wall (planes, anchored tracks)", clean, faulty, {1, 2, 3, 4, 5}, setup);
 }
 
 // Tracking truly lost: the lens covered for 5 s (black frames without depth). After
