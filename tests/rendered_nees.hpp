@@ -11,6 +11,7 @@
 // of position and orientation (IMU frame, the filter's error convention).
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -43,6 +44,9 @@ struct OracleOptions {
   /// Only the observations of frames stamped within [from, to] (s) are replaced; a track's point
   /// is still the one under its first pixel, also when that came before `from`.
   double from = -INFINITY, to = INFINITY;
+  /// When set, only the tracks (or anchors) whose first surface point, in the scene's frame
+  /// (the simulator's world frame plus its origin_shift), it accepts.
+  std::function<bool(const Vec3&)> where;
 };
 
 struct RenderedNeesResult {
@@ -125,8 +129,10 @@ inline void install_oracle(const OracleOptions& a, const EstimatorOptions& opts,
         if (a.depth >= 0.0 && depth > 0.0)
           depth = p_C.z() + a.depth * depth_sigma(p_C.z(), opts.points.triangulation) * n01(*rng);
       };
-      replace(f->second, o.pixel, o.uv_norm, o.depth);
-      if (fa != anchor_point->end()) replace(fa->second, o.anchor->pixel, o.anchor->uv_norm, o.anchor->depth);
+      const auto where = [&](const Vec3& p_G) { return !a.where || a.where(p_G + simulation.origin_shift()); };
+      if (where(f->second)) replace(f->second, o.pixel, o.uv_norm, o.depth);
+      if (fa != anchor_point->end() && where(fa->second))
+        replace(fa->second, o.anchor->pixel, o.anchor->uv_norm, o.anchor->depth);
     }
   });
 }

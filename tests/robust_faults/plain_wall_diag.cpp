@@ -20,7 +20,9 @@
 // area_samples=N renders both walls with N texture samples per pixel (sensors.camera.area_samples).
 // oracle_pixel=S, oracle_depth=F (with oracle_from=T0, oracle_to=T1, oracle_tracks=all|slam|msckf):
 // the true pixel (plus white noise of S px) or depth (plus F x the depth model's sigma) of each
-// track's first surface point in place of the tracker's, on the frames within [T0, T1] s.
+// track's first surface point in place of the tracker's, on the frames within [T0, T1] s;
+// oracle_min_x=X: only for the tracks whose first surface point has x >= X (the plain wall is at
+// x = 10 m, so e.g. 9.7 takes the floor/wall corner's tracks and the wall's).
 //
 // tracks: the same tracker the estimator runs (its options as given; the true motion for its
 // rolling-shutter and depth-time compensation, which are off or unused on these images). Each track's first pixel is cast into the scene from the true camera;
@@ -331,6 +333,11 @@ int main(int argc, char** argv) {
       else if (key == "tracks") oracle.tracks = value;
       else if (key == "from") oracle.from = std::stod(value);
       else if (key == "to") oracle.to = std::stod(value);
+      else if (key == "min_x") {
+        // Only the tracks that start on a surface point this near the plain wall (x = 10 m), or on it.
+        const double x = std::stod(value);
+        oracle.where = [x](const Vec3& p) { return p.x() >= x; };
+      }
       else {
         std::fprintf(stderr, "unknown option '%s'\n", argv[i]);
         return 2;
