@@ -107,6 +107,8 @@ TEST(Faults, MovingPersonSizedBox) {
 // plain_wall_diag.cpp. The anchored tracker (next test) in `points` mode gives 3.4x: with the
 // truth for its tracks still 2.8x, because its crease check ends the corner tracks the approach
 // needs; and even exact tracks give 3.2x of an exact clean run (test_plain_wall_filter.cpp).
+// With the default tracker, the truth for the tracks starting within 0.3 m of the plain wall
+// alone gives 1.14x: the fix is a tracker that observes those where their surface point is.
 TEST(Faults, DISABLED_FacingAPlainWall) {
   testing::FaultRunSetup setup;
   setup.duration = 20.0;
