@@ -153,6 +153,23 @@ struct UpdateBatch {
 
 }  // namespace
 
+InnovationBiasTest::InnovationBiasTest(int window, double confidence)
+    : window_(window), threshold_(boost::math::quantile(boost::math::chi_squared(2), confidence)) {
+  PGDVIO_ASSERT(window > 0 && confidence > 0.0 && confidence < 1.0);
+}
+
+bool InnovationBiasTest::add(const Vec2& w) {
+  w_.push_back(w);
+  if (static_cast<int>(w_.size()) > window_) w_.pop_front();
+  sum_ = Vec2::Zero();
+  for (const Vec2& x : w_) sum_ += x;
+  return static_cast<int>(w_.size()) == window_ && statistic() > threshold_;
+}
+
+double InnovationBiasTest::statistic() const {
+  return w_.empty() ? 0.0 : sum_.squaredNorm() / static_cast<double>(w_.size());
+}
+
 PointUpdater::PointUpdater(const PointUpdaterOptions& options)
     : options_(options), noise_(options.noise), tri_(options.triangulation) {
   PGDVIO_ASSERT(options_.min_track_length >= 2 && options_.pixel_sigma > 0.0);
@@ -169,14 +186,17 @@ double PointUpdater::chi2_threshold(int dof) {
   return options_.chi2_multiplier * it->second;
 }
 
-bool PointUpdater::gate(const State& state, const System& sys, PointUpdateStats& s) {
+MatX PointUpdater::innovation_covariance(const State& state, const System& sys) const {
   // S = H P_vv Hᵀ + σ² I over the feature's own variables only: much cheaper than going
   // through the full covariance, and the gate runs once per feature.
-  const double sigma2 = pixel_sigma() * pixel_sigma();
   const MatX P = state.covariance_of(sys.vars);
   MatX S = sys.H_x * P.selfadjointView<Eigen::Lower>() * sys.H_x.transpose();
-  S.diagonal().array() += sigma2;
-  const Eigen::LLT<MatX> llt(S);
+  S.diagonal().array() += pixel_sigma() * pixel_sigma();
+  return S;
+}
+
+bool PointUpdater::gate(const State& state, const System& sys, PointUpdateStats& s) {
+  const Eigen::LLT<MatX> llt(innovation_covariance(state, sys));
   if (llt.info() != Eigen::Success) return false;
   const double chi2 = sys.r.dot(llt.solve(sys.r));
   const int dof = static_cast<int>(sys.r.size());
@@ -450,6 +470,7 @@ void PointUpdater::marginalize_lost_slam(State& state, const FrameObservations& 
     if (state.point(static_cast<long>(*it))) state.marginalize_point(static_cast<long>(*it));
     db_.erase(*it);
     slam_epoch_.erase(*it);
+    slam_bias_.erase(*it);
     ++s.slam_lost;
     it = slam_.erase(it);
   }
@@ -496,7 +517,7 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
   // numerically singular (twin-rooms at 320x240, docs/robustness.md). Such a point is
   // marginalized and its track starts over. The image is widened by the gate's reach for the
   // pixel noise alone: a prediction that far beyond the border may still be a feature at the border.
-  std::vector<FeatureId> out_of_view;
+  std::vector<FeatureId> out_of_view, biased;
   const double reach = -std::sqrt(chi2_threshold(2)) * pixel_sigma();
   for (const PointObservation& frame_o : frame.points) {
     if (!slam_.count(frame_o.id)) continue;
@@ -546,17 +567,37 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
       ++s.slam_rejected;
       continue;
     }
+    if (options_.slam_bias_window > 0 && bias_test(state, o.id, sys)) {
+      biased.push_back(o.id);
+      continue;
+    }
     batch.add(std::move(sys.H_x), std::move(sys.r), std::move(sys.vars));
   }
   s.slam_updated = batch.size();
   s.rows += batch.apply(state, pixel_sigma() * pixel_sigma());
-  for (FeatureId id : out_of_view) {
-    state.marginalize_point(static_cast<long>(id));
-    db_.erase(id);
-    slam_.erase(id);
-    slam_epoch_.erase(id);
-    ++s.slam_out_of_view;
-  }
+  // A biased point ends as one out of view does: its track starts over as an MSCKF track.
+  const auto end = [&](const std::vector<FeatureId>& ids, int& count) {
+    for (FeatureId id : ids) {
+      state.marginalize_point(static_cast<long>(id));
+      db_.erase(id);
+      slam_.erase(id);
+      slam_epoch_.erase(id);
+      slam_bias_.erase(id);
+      ++count;
+    }
+  };
+  end(out_of_view, s.slam_out_of_view);
+  end(biased, s.slam_biased);
+}
+
+bool PointUpdater::bias_test(const State& state, FeatureId id, const System& sys) {
+  // The pixel rows' prior innovation covariance S = H P Hᵀ + σ²I, and w = L⁻¹ r with S = L Lᵀ.
+  const Eigen::Matrix2d S = innovation_covariance(state, sys).topLeftCorner<2, 2>();
+  const Eigen::LLT<Eigen::Matrix2d> llt(S);
+  if (llt.info() != Eigen::Success) return false;
+  const Vec2 w = llt.matrixL().solve(Vec2(sys.r.head<2>()));
+  auto it = slam_bias_.try_emplace(id, options_.slam_bias_window, options_.slam_bias_confidence).first;
+  return it->second.add(w);
 }
 
 void PointUpdater::refresh_noise() {

@@ -116,6 +116,7 @@ struct RunResult {
   int slam_added = 0, msckf_used = 0;
   int slam_added_late = 0, msckf_used_late = 0;  // from anchor_lost_from on
   int slam_lost = 0;
+  int slam_updates = 0, slam_biased = 0;
   std::size_t slam_at_end = 0;  // SLAM points in the state after the last frame
   double final_pose_trace = 0.0;  // trace of the last frame's 6-dof pose covariance
 };
@@ -131,12 +132,16 @@ struct AnchorPlan {
   int lost_from = -1;
   int reanchor_at = -1;
   int miss_every = 0;
+  /// The anchor's pixel is off by k times this along x in frame k: a track that slides by a
+  /// constant step per update.
+  double drift_step_px = 0.0;
 };
 
 /// `anchor_lost_from` >= 0: every observation from that frame on is marked as no longer held to
 /// its track's first window (PointObservation::anchor_lost).
 void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, RunResult& out,
-         double slam_drift_px = 0.0, int anchor_lost_from = -1, const AnchorPlan& plan = {}) {
+         double slam_drift_px = 0.0, int anchor_lost_from = -1, const AnchorPlan& plan = {},
+         int slam_bias_window = 0) {
   if (plan.on) anchor_lost_from = plan.lost_from >= 0 ? plan.lost_from : plan.reanchor_at;
   std::normal_distribution<double> jitter(0.0, plan.klt_jitter_px > 0.0 ? plan.klt_jitter_px : 1.0);
   std::mt19937 jitter_rng(seed + 1000);  // apart, so the other noise is the same with and without
@@ -159,6 +164,7 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
   PointUpdaterOptions po;
   po.triangulation.use_depth = with_depth;
   po.slam_drift_px = slam_drift_px;
+  po.slam_bias_window = slam_bias_window;
   PointUpdater updater(po);
   Propagator prop(s.calib.imu, s.calib.gravity);
   for (const ImuSample& m : synthesize_imu(s.calib, rng)) prop.feed(m);
@@ -173,8 +179,8 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
       for (PointObservation& o : obs.points) {
         PointObservation::Anchor a;
         a.valid = !(plan.miss_every > 0 && k % plan.miss_every == plan.miss_every - 1);
-        a.pixel = o.pixel;
-        a.uv_norm = o.uv_norm;
+        a.pixel = o.pixel + Vec2(plan.drift_step_px * k, 0.0);
+        a.uv_norm = s.calib.camera.undistort(a.pixel);
         a.depth = o.depth;
         a.epoch = plan.reanchor_at >= 0 && k >= plan.reanchor_at ? 1 : 0;
         if (plan.lost_from >= 0 && k >= plan.lost_from) {
@@ -198,6 +204,8 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
       out.slam_added += st.slam_added;
       out.msckf_used += st.msckf_used;
       out.slam_lost += st.slam_lost;
+      out.slam_updates += st.slam_updated;
+      out.slam_biased += st.slam_biased;
       if (anchor_lost_from >= 0 && k >= anchor_lost_from) {
         out.slam_added_late += st.slam_added;
         out.msckf_used_late += st.msckf_used;
@@ -320,6 +328,62 @@ TEST(PointUpdater, SlamPointsAreSeenAtTheirAnchorAndEndWithIt) {
                 "lost %d, re-anchored: %d lost, %d added late; misses: %zu at the end\n",
                 seed, exact.slam_added, jittered.slam_added, exact.rms_pos, jittered.rms_pos, none.rms_pos,
                 lost.slam_lost, reanchored.slam_lost, reanchored.slam_added_late, missing.slam_at_end);
+  }
+}
+
+TEST(InnovationBiasTest, DropsAConstantStepWithinABoundAndKeepsWhiteNoise) {
+  constexpr int kWindow = 30;
+  constexpr double kConfidence = 0.99;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  // White N(0, I) innovations: once the window is full, each update is one test at the
+  // quantile's level, so about 1 % of them fail.
+  long tests = 0, failed = 0;
+  for (int point = 0; point < 1000; ++point) {
+    InnovationBiasTest t(kWindow, kConfidence);
+    for (int k = 0; k < 100; ++k) {
+      const bool biased = t.add(Vec2(n01(rng), n01(rng)));
+      if (k + 1 >= kWindow) {
+        ++tests;
+        failed += biased;
+      } else {
+        EXPECT_FALSE(biased);  // no verdict before the window is full
+      }
+    }
+  }
+  const double rate = static_cast<double>(failed) / static_cast<double>(tests);
+  EXPECT_GT(rate, 0.005);
+  EXPECT_LT(rate, 0.015);
+  // A track that slides by a constant step (0.1 sigma per update on x): its innovations' mean
+  // grows, and the test fails on the update its window fills or soon after, for every seed.
+  for (int point = 0; point < 200; ++point) {
+    InnovationBiasTest t(kWindow, kConfidence);
+    int dropped_at = -1;
+    for (int k = 0; k < 200 && dropped_at < 0; ++k)
+      if (t.add(Vec2(n01(rng) + 0.1 * k, n01(rng)))) dropped_at = k;
+    EXPECT_GE(dropped_at, kWindow - 1);
+    EXPECT_LE(dropped_at, kWindow + 5) << "point " << point;
+  }
+}
+
+TEST(PointUpdater, SlamPointsThatSlideAreDroppedAndConsistentOnesKept) {
+  // slam_bias_window: SLAM points whose anchor slides 0.3 px per frame are marginalized by the
+  // bias test; with the same observations undisturbed few tests fail.
+  for (int seed = 0; seed < 3; ++seed) {
+    RunResult white, sliding, off;
+    run(seed, true, true, false, white, 0.0, -1, {true}, 10);
+    run(seed, true, true, false, sliding, 0.0, -1, {true, 0.0, -1, -1, 0, 0.3}, 10);
+    run(seed, true, true, false, off, 0.0, -1, {true, 0.0, -1, -1, 0, 0.3}, 0);
+    EXPECT_EQ(off.slam_biased, 0);
+    EXPECT_GT(white.slam_updates, 500) << "seed " << seed;
+    EXPECT_LE(white.slam_biased, 0.02 * white.slam_updates) << "seed " << seed;
+    EXPECT_GT(sliding.slam_added, 20) << "seed " << seed;
+    EXPECT_GE(sliding.slam_biased, sliding.slam_added / 2) << "seed " << seed;
+    EXPECT_LT(sliding.slam_at_end, off.slam_at_end) << "seed " << seed;
+    std::printf("seed %d: white %d of %d updates dropped; sliding %d of %d SLAM points dropped, %zu left "
+                "(%zu without the test)\n",
+                seed, white.slam_biased, white.slam_updates, sliding.slam_biased, sliding.slam_added,
+                sliding.slam_at_end, off.slam_at_end);
   }
 }
 

@@ -11,6 +11,7 @@
 //   // per frame, after the clone for frame.t exists in the state:
 //   PointUpdateStats s = updater.update(state, tracker.track(rgbd), clone_to_marginalize);
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <set>
@@ -69,6 +70,17 @@ struct PointUpdaterOptions {
   /// 0 = a fixed point (default: 0.5 brings the rendered-image NEES from 61.7 / 14.7 to 22.3 /
   /// 8.1 but costs TUM fr1/rpy 0.0159 -> 0.0188 m; README, NEES).
   double slam_drift_px = 0.0;
+  /// A SLAM point whose track slides (KLT following a crease, a depth error that holds from
+  /// frame to frame) is seen with a bias: its innovations, whitened by their covariance
+  /// S = H P Hᵀ + σ²I, have a mean, where a consistent point's are white. Over its last this many
+  /// updates, a SLAM point whose sum of whitened pixel innovations w has |Σw|²/n above the χ²₂
+  /// quantile slam_bias_confidence is marginalized and its track starts over. S is the prior
+  /// innovation covariance (before this frame's update, the point's own state included): the one
+  /// for which a consistent filter's innovations are white and independent over time; the
+  /// posterior residual would be shrunk by the update and correlated with it. Updates, 0 = off
+  /// (docs/config.md for the measured figures).
+  int slam_bias_window = 0;
+  double slam_bias_confidence = 0.99;  ///< χ²₂ quantile of the bias test above
 
   template <class V>
   void visit(V& v) {
@@ -88,7 +100,28 @@ struct PointUpdaterOptions {
     v("mono_slam_max_relative_sigma", mono_slam_max_relative_sigma,
       "the same without depth in triangulation (mono) (0 = off), unitless");
     v("slam_drift_px", slam_drift_px, "random-walk drift of a SLAM point's track per frame, pixels (0 = fixed)");
+    v("slam_bias_window", slam_bias_window,
+      "SLAM updates over which a point's whitened innovations are tested for a mean (0 = off), count");
+    v("slam_bias_confidence", slam_bias_confidence, "chi2_2 quantile of that test");
   }
+};
+
+/// The bias test of PointUpdaterOptions::slam_bias_window for one SLAM point: the last `window`
+/// whitened innovations (each N(0, I₂) for a consistent point); biased() when their sum's
+/// |Σw|²/window exceeds the χ²₂ quantile `confidence`. A sliding window: once full, each new
+/// innovation is a test, so over m updates a white point fails about m·(1 - confidence) of them.
+class InnovationBiasTest {
+ public:
+  InnovationBiasTest(int window, double confidence);
+  /// Adds w and says whether the window is full and its mean is biased.
+  bool add(const Vec2& w);
+  double statistic() const;  ///< |Σw|²/n over the window (0 while empty)
+
+ private:
+  int window_;
+  double threshold_;
+  std::deque<Vec2> w_;
+  Vec2 sum_ = Vec2::Zero();
 };
 
 /// What one update did (counters for the run summary).
@@ -104,6 +137,7 @@ struct PointUpdateStats {
   int slam_add_failed = 0;        ///< promotions refused (triangulation or gate)
   int slam_not_constrained = 0;   ///< candidates left to the MSCKF: too little parallax, no depth
   int slam_lost = 0;              ///< SLAM points marginalized because their track ended
+  int slam_biased = 0;            ///< SLAM points marginalized by the bias test (slam_bias_window)
   int slam_out_of_view = 0;       ///< SLAM points marginalized because the estimate puts them out of the image
   int depth_outliers = 0;         ///< depths dropped as inconsistent with their track
   int rows = 0;                   ///< measurement rows in the EKF updates after compression
@@ -148,7 +182,11 @@ class PointUpdater {
   void promote(State& state, const std::vector<FeatureId>& ids, PointUpdateStats& s);
   bool linearize_track(const State& state, const FeatureTrack& track, System& out,
                        PointUpdateStats& s, bool sample = false);
+  /// S = H P Hᵀ + σ²I of sys's rows, over its own variables (prior: before this frame's update).
+  MatX innovation_covariance(const State& state, const System& sys) const;
   bool gate(const State& state, const System& sys, PointUpdateStats& s);
+  /// The bias test (options_.slam_bias_window) of SLAM point id with this frame's rows sys.
+  bool bias_test(const State& state, FeatureId id, const System& sys);
   /// Whether the track's own views pin the point down (slam_max_relative_sigma, or
   /// mono_slam_max_relative_sigma without depth in triangulation).
   bool well_constrained(const State& state, const FeatureTrack& track) const;
@@ -183,6 +221,7 @@ class PointUpdater {
   std::set<FeatureId> slam_;
   std::map<FeatureId, std::uint32_t> slam_epoch_;  ///< the anchor each SLAM point was promoted from (PointObservation::anchor)
   std::map<int, double> chi2_table_;
+  std::map<FeatureId, InnovationBiasTest> slam_bias_;  ///< per SLAM point, with slam_bias_window
 };
 
 }  // namespace pgdvio
