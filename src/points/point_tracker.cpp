@@ -118,7 +118,9 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
       ++stats.lost_fb;
       continue;
     }
-    if (crease_ends_track() && window_spans_a_crease(depth, cur_pts[i])) {
+    const double crease = window_crease(depth, cur_pts[i]);
+    const bool on_crease = is_crease(crease);
+    if (on_crease && crease_ends_track(crease)) {
       ++stats.lost_crease;
       continue;
     }
@@ -132,8 +134,10 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
     }
     const bool was_lost = live_[i].anchor_lost;
     bool anchor_lost = was_lost, missed = false;
+    // crease_end_px: a window across a crease that goes on is a miss of the anchor.
+    const bool anchor_on_crease = options_.reference_anchor && !anchor_lost && on_crease;
     if ((options_.reference_align || (options_.reference_anchor && !anchor_lost)) &&
-        !align_to_reference(gray, live_[i], cur_pts[i])) {
+        (anchor_on_crease || !align_to_reference(gray, live_[i], cur_pts[i]))) {
       if (options_.reference_align) {
         ++stats.lost_reference;
         continue;
@@ -270,8 +274,8 @@ std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<
 // A plane n·X = d seen by a pinhole has 1/z = (n·(x, y, 1))/d, affine in the pixel: a line along
 // any image row or column. A window across a crease (a floor meeting a blank wall) or a depth
 // edge breaks it; KLT there follows the crease, which moves unlike the point.
-bool PointTracker::window_spans_a_crease(const cv::Mat& depth, const cv::Point2f& pixel) const {
-  if (options_.max_window_crease <= 0.0 || depth.empty()) return false;
+double PointTracker::window_crease(const cv::Mat& depth, const cv::Point2f& pixel) const {
+  if (options_.max_window_crease <= 0.0 || depth.empty()) return 0.0;
   PGDVIO_ASSERT(depth.type() == CV_32FC1);
   const int r = options_.klt_window / 2;
   const int u = static_cast<int>(std::lround(pixel.x)), v = static_cast<int>(std::lround(pixel.y));
@@ -284,6 +288,7 @@ bool PointTracker::window_spans_a_crease(const cv::Mat& depth, const cv::Point2f
     w = 1.0 / z;
     return true;
   };
+  double largest = 0.0;
   for (int along_column = 0; along_column < 2; ++along_column) {
     // Least-squares line w = offset + slope · k, then its largest misfit.
     int count = 0;
@@ -299,11 +304,17 @@ bool PointTracker::window_spans_a_crease(const cv::Mat& depth, const cv::Point2f
     if (count < 5) continue;  // too little depth to tell
     const double n = count;
     const double slope = (n * stw - st * sw) / (n * stt - st * st), offset = (sw - slope * st) / n;
-    const double limit = options_.max_window_crease * sw / n;
+    const double mean = sw / n;
     for (int k = -r; k <= r; ++k)
-      if (inverse_depth(along_column, k, w) && std::abs(w - offset - slope * k) > limit) return true;
+      if (inverse_depth(along_column, k, w)) largest = std::max(largest, std::abs(w - offset - slope * k) / mean);
   }
-  return false;
+  return largest;
+}
+
+bool PointTracker::crease_ends_track(double misfit) const {
+  if (separate_anchor()) return !options_.crease_anchor_only;
+  if (options_.reference_anchor && options_.crease_end_px > 0.0) return misfit * camera_.fx > options_.crease_end_px;
+  return true;
 }
 
 void PointTracker::detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoint>* ahead, const cv::Mat& depth,
@@ -339,8 +350,9 @@ void PointTracker::detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoin
       const int u = static_cast<int>(k.pt.x), v = static_cast<int>(k.pt.y);
       if (free.at<uchar>(v, u) == 0) continue;
       // With anchor_klt_pixel such a corner is taken, unanchored: the MSCKF may use it.
-      const bool crease = window_spans_a_crease(depth, k.pt);
-      if (crease && crease_ends_track()) continue;
+      const double misfit = window_crease(depth, k.pt);
+      const bool crease = is_crease(misfit);
+      if (crease && crease_ends_track(misfit)) continue;
       int& in_cell = per_cell[static_cast<size_t>(cell_of(k.pt))];
       if (pass == 0 && in_cell >= cap) continue;
       ++in_cell;

@@ -604,5 +604,65 @@ TEST(PointTracker, StepHasNoShortfallOnASubPixelTranslation) {
     }
 }
 
+// crease_end_px in reference_anchor's own mode: the texture slides 0.5 px a frame to the right
+// over a depth image that stays put, two planes meeting in a vertical crease at x = 200 (inverse
+// depth 0.5 + 0.01 |x - 200| per m: a window centred on it has a misfit of 0.069, times the
+// 300 px focal 21 px). Ending tracks at the crease (crease_end_px 0) loses every track that
+// comes to it; with a bound of 25 px, above 21 px, they all go on, the crease missing and then
+// losing their anchors instead. The bound is on the misfit times the focal length: at twice the
+// focal (41 px) 25 px ends the same tracks as no bound, 50 px none.
+TEST(PointTracker, CreaseEndsTheTrackOnlyAboveItsBoundInPixels) {
+  const cv::Mat texture = blobs(17, 440, 300);
+  cv::Mat depth(300, 400, CV_32FC1);
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) depth.at<float>(y, x) = static_cast<float>(1.0 / (0.5 + 0.01 * std::abs(x - 200)));
+  constexpr int kFrames = 40;
+  struct Result {
+    int lost_crease = 0, missed = 0, lost = 0, unanchored_at_crease = 0, at_crease = 0;
+  };
+  const auto run = [&](double focal, double crease_end_px) {
+    CameraModel cam = camera_400x300();
+    cam.fx = cam.fy = focal;
+    TrackerOptions o;
+    o.reference_anchor = true;
+    o.max_window_crease = 0.03;
+    o.crease_end_px = crease_end_px;
+    o.anchor_misses = 3;
+    o.use_ransac = false;
+    PointTracker tracker(cam, o);
+    Result r;
+    for (int k = 0; k < kFrames; ++k) {
+      RgbdFrame f = rolled_frame(texture, (cv::Mat_<double>(2, 3) << 1, 0, 0.5 * k - 20, 0, 1, 0), k);
+      f.color = f.color(cv::Rect(0, 0, 400, 300)).clone();
+      f.depth = depth;
+      const FrameObservations obs = tracker.track(f);
+      r.lost_crease += obs.stats.lost_crease;
+      r.missed += obs.stats.anchor_missed;
+      r.lost += obs.stats.anchor_lost;
+      for (const PointObservation& p : obs.points) {
+        if (std::abs(p.pixel.x() - 200.0) > 1.5) continue;
+        ++r.at_crease;
+        r.unanchored_at_crease += p.anchor_lost;
+      }
+    }
+    return r;
+  };
+  const Result ends = run(300, 0.0), goes_on = run(300, 25.0), twice = run(600, 25.0), twice_bound = run(600, 50.0);
+  std::printf("lost at the crease / anchor misses / anchors lost / observations on the crease (unanchored): "
+              "ending %d / %d / %d / %d (%d); bound 25 px %d / %d / %d / %d (%d); f 600, 25 px %d lost; 50 px %d lost\n",
+              ends.lost_crease, ends.missed, ends.lost, ends.at_crease, ends.unanchored_at_crease, goes_on.lost_crease,
+              goes_on.missed, goes_on.lost, goes_on.at_crease, goes_on.unanchored_at_crease, twice.lost_crease,
+              twice_bound.lost_crease);
+  EXPECT_GE(ends.lost_crease, 5);
+  EXPECT_EQ(ends.at_crease, 0);  // refused as corners and ended as tracks
+  EXPECT_EQ(goes_on.lost_crease, 0);
+  EXPECT_GE(goes_on.missed, 3 * ends.lost_crease);
+  EXPECT_GE(goes_on.lost, ends.lost_crease);
+  EXPECT_GE(goes_on.at_crease, 20);
+  EXPECT_GE(goes_on.unanchored_at_crease, goes_on.at_crease / 2);  // 3 misses, then lost
+  EXPECT_EQ(twice.lost_crease, ends.lost_crease);
+  EXPECT_EQ(twice_bound.lost_crease, 0);
+}
+
 }  // namespace
 }  // namespace pgdvio

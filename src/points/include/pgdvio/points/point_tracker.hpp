@@ -149,6 +149,16 @@ struct TrackerOptions {
   /// anchor only (the track goes on for the MSCKF, and such a corner is taken unanchored); false,
   /// it ends the track and refuses the corner as without anchor_klt_pixel.
   bool crease_anchor_only = true;
+  /// With reference_anchor's own mode (no anchor_klt_pixel) and max_window_crease: a window
+  /// across a crease ends the track only when its misfit (the relative one of max_window_crease)
+  /// times the focal length is above this; below, the crease is a miss of the anchor
+  /// (anchor_misses; lost after too many), the track goes on with KLT's pixel for the MSCKF, and
+  /// such a corner is taken unanchored. The two tests ask different things: whether the window is
+  /// one surface, so that it may serve as the anchor's template, is a matter of geometry alone
+  /// (max_window_crease, unitless); how far KLT slides along the crease, against the filter's
+  /// pixel σ, grows with the misfit times the focal length (pixels). 0 = off: the crease ends
+  /// the track. Pixels.
+  double crease_end_px = 0.0;
   /// Refuse a corner, and end a track, whose KLT window spans two surfaces: along the window's
   /// middle row and column the inverse depth of one plane is a straight line (pinhole), and the
   /// largest departure from the line fitted to it, over the mean inverse depth, is above this
@@ -192,6 +202,7 @@ struct TrackerOptions {
     v("reanchor", reanchor, "reference_anchor: a track without an anchor takes a new one at its pixel");
     v("anchor_max_age", anchor_max_age, "anchor_klt_pixel: an anchor this old is given up (0 = no limit), frames");
     v("crease_anchor_only", crease_anchor_only, "anchor_klt_pixel: a crease loses the anchor only (false: ends the track)");
+    v("crease_end_px", crease_end_px, "reference_anchor's own mode: crease misfit times focal that ends a track, else an anchor miss (0 = off), pixels");
     v("max_window_crease", max_window_crease,
       "largest relative misfit of inverse depth to a line across the KLT window (0 = off), unitless");
     v.section("depth", depth);
@@ -254,16 +265,24 @@ class PointTracker {
   bool separate_anchor() const { return options_.reference_anchor && options_.anchor_klt_pixel; }
   /// reanchor: gives a track without an anchor a new one, the window at its pixel (off a crease).
   void take_new_anchor(const cv::Mat& gray, const cv::Mat& depth, Live& live, TrackerStats& stats) const;
-  /// Whether a window across a crease ends the track (else, with separate_anchor, its anchor).
-  bool crease_ends_track() const { return !separate_anchor() || !options_.crease_anchor_only; }
+  /// Whether a window across a crease of relative misfit `misfit` ends the track (else its
+  /// anchor: with separate_anchor, or crease_end_px in the own mode).
+  bool crease_ends_track(double misfit) const;
   /// anchor_klt_pixel: moves the track's anchor by KLT's step `step`, aligns it, loses it after
   /// too many misses, or takes a new one (reanchor).
   void follow_anchor(const cv::Mat& gray, const cv::Mat& depth, Live& live, const cv::Point2f& step,
                      TrackerStats& stats) const;
   void track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, const cv::Mat& depth,
                       TrackerStats& stats);
+  /// The KLT window's largest misfit of inverse depth to a line at `pixel`, over the mean
+  /// inverse depth (0 with max_window_crease off or too little depth); above max_window_crease it
+  /// spans two surfaces of `depth`.
+  double window_crease(const cv::Mat& depth, const cv::Point2f& pixel) const;
   /// Whether the KLT window at `pixel` spans two surfaces of `depth` (max_window_crease).
-  bool window_spans_a_crease(const cv::Mat& depth, const cv::Point2f& pixel) const;
+  bool window_spans_a_crease(const cv::Mat& depth, const cv::Point2f& pixel) const {
+    return is_crease(window_crease(depth, pixel));
+  }
+  bool is_crease(double misfit) const { return options_.max_window_crease > 0.0 && misfit > options_.max_window_crease; }
   /// Moves `pixel` onto the best match of the track's first window (and `live.warp` to the
   /// window's new warp, started from the last one); false: the track ends.
   bool align_to_reference(const cv::Mat& gray, Live& live, cv::Point2f& pixel) const;
