@@ -275,7 +275,7 @@ std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<
 // any image row or column. A window across a crease (a floor meeting a blank wall) or a depth
 // edge breaks it; KLT there follows the crease, which moves unlike the point.
 double PointTracker::window_crease(const cv::Mat& depth, const cv::Point2f& pixel) const {
-  if (options_.max_window_crease <= 0.0 || depth.empty()) return 0.0;
+  if ((options_.max_window_crease <= 0.0 && options_.max_window_crease_px <= 0.0) || depth.empty()) return 0.0;
   PGDVIO_ASSERT(depth.type() == CV_32FC1);
   const int r = options_.klt_window / 2;
   const int u = static_cast<int>(std::lround(pixel.x)), v = static_cast<int>(std::lround(pixel.y));

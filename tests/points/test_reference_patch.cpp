@@ -610,7 +610,8 @@ TEST(PointTracker, StepHasNoShortfallOnASubPixelTranslation) {
 // 300 px focal 21 px). Ending tracks at the crease (crease_end_px 0) loses every track that
 // comes to it; with a bound of 25 px, above 21 px, they all go on, the crease missing and then
 // losing their anchors instead. The bound is on the misfit times the focal length: at twice the
-// focal (41 px) 25 px ends the same tracks as no bound, 50 px none.
+// focal (41 px) 25 px ends the same tracks as no bound, 50 px none. max_window_crease_px bounds
+// the misfit times the focal length alike.
 TEST(PointTracker, CreaseEndsTheTrackOnlyAboveItsBoundInPixels) {
   const cv::Mat texture = blobs(17, 440, 300);
   cv::Mat depth(300, 400, CV_32FC1);
@@ -618,14 +619,15 @@ TEST(PointTracker, CreaseEndsTheTrackOnlyAboveItsBoundInPixels) {
     for (int x = 0; x < depth.cols; ++x) depth.at<float>(y, x) = static_cast<float>(1.0 / (0.5 + 0.01 * std::abs(x - 200)));
   constexpr int kFrames = 40;
   struct Result {
-    int lost_crease = 0, missed = 0, lost = 0, unanchored_at_crease = 0, at_crease = 0;
+    int lost_crease = 0, missed = 0, lost = 0, unanchored_at_crease = 0, at_crease = 0, near = 0;
   };
-  const auto run = [&](double focal, double crease_end_px) {
+  const auto run = [&](double focal, double crease_end_px, double crease = 0.03, double crease_px = 0.0) {
     CameraModel cam = camera_400x300();
     cam.fx = cam.fy = focal;
     TrackerOptions o;
     o.reference_anchor = true;
-    o.max_window_crease = 0.03;
+    o.max_window_crease = crease;
+    o.max_window_crease_px = crease_px;
     o.crease_end_px = crease_end_px;
     o.anchor_misses = 3;
     o.use_ransac = false;
@@ -640,6 +642,7 @@ TEST(PointTracker, CreaseEndsTheTrackOnlyAboveItsBoundInPixels) {
       r.missed += obs.stats.anchor_missed;
       r.lost += obs.stats.anchor_lost;
       for (const PointObservation& p : obs.points) {
+        r.near += std::abs(p.pixel.x() - 200.0) <= 5.0;
         if (std::abs(p.pixel.x() - 200.0) > 1.5) continue;
         ++r.at_crease;
         r.unanchored_at_crease += p.anchor_lost;
@@ -648,6 +651,8 @@ TEST(PointTracker, CreaseEndsTheTrackOnlyAboveItsBoundInPixels) {
     return r;
   };
   const Result ends = run(300, 0.0), goes_on = run(300, 25.0), twice = run(600, 25.0), twice_bound = run(600, 50.0);
+  // max_window_crease_px alone: 18 px is 0.03 at a 600 px focal and 0.06 at 300 px.
+  const Result px_600 = run(600, 0.0, 0.0, 18.0), px_300 = run(300, 0.0, 0.0, 18.0), loose = run(300, 0.0, 0.06);
   std::printf("lost at the crease / anchor misses / anchors lost / observations on the crease (unanchored): "
               "ending %d / %d / %d / %d (%d); bound 25 px %d / %d / %d / %d (%d); f 600, 25 px %d lost; 50 px %d lost\n",
               ends.lost_crease, ends.missed, ends.lost, ends.at_crease, ends.unanchored_at_crease, goes_on.lost_crease,
@@ -662,6 +667,13 @@ TEST(PointTracker, CreaseEndsTheTrackOnlyAboveItsBoundInPixels) {
   EXPECT_GE(goes_on.unanchored_at_crease, goes_on.at_crease / 2);  // 3 misses, then lost
   EXPECT_EQ(twice.lost_crease, ends.lost_crease);
   EXPECT_EQ(twice_bound.lost_crease, 0);
+  std::printf("observations within 5 px of the crease: 0.03 %d, 0.06 %d; 18 px at f 300 %d, at f 600 %d\n", ends.near,
+              loose.near, px_300.near, px_600.near);
+  EXPECT_EQ(px_600.near, ends.near);
+  EXPECT_EQ(px_600.lost_crease, ends.lost_crease);
+  EXPECT_EQ(px_300.near, loose.near);
+  EXPECT_EQ(px_300.lost_crease, loose.lost_crease);
+  EXPECT_GT(loose.near, ends.near);
 }
 
 }  // namespace

@@ -149,9 +149,9 @@ struct TrackerOptions {
   /// anchor only (the track goes on for the MSCKF, and such a corner is taken unanchored); false,
   /// it ends the track and refuses the corner as without anchor_klt_pixel.
   bool crease_anchor_only = true;
-  /// With reference_anchor's own mode (no anchor_klt_pixel) and max_window_crease: a window
-  /// across a crease ends the track only when its misfit (the relative one of max_window_crease)
-  /// times the focal length is above this; below, the crease is a miss of the anchor
+  /// With reference_anchor's own mode (no anchor_klt_pixel): a window across a crease
+  /// (max_window_crease or max_window_crease_px) ends the track only when its misfit (the
+  /// relative one of max_window_crease) times the focal length is above this; below, the crease is a miss of the anchor
   /// (anchor_misses; lost after too many), the track goes on with KLT's pixel for the MSCKF, and
   /// such a corner is taken unanchored. The two tests ask different things: whether the window is
   /// one surface, so that it may serve as the anchor's template, is a matter of geometry alone
@@ -166,6 +166,14 @@ struct TrackerOptions {
   /// plain-wall fault's approach (docs/robustness.md) 0.03 removes every track that slides along
   /// the floor/wall corner, but on TUM fr1/rpy it costs ATE (0.0170 m against 0.0154 m).
   double max_window_crease = 0.0;
+  /// max_window_crease in pixels: a window spans a crease when its misfit times the focal length
+  /// is above this (0: the unitless max_window_crease decides). What a crease does to a track, KLT
+  /// sliding along it or the anchor's template aligning off the point, is a shift in pixels that
+  /// grows with the misfit times the focal length, against pixel-sized bounds (the filter's σ, the
+  /// anchor's sub-pixel hold); a unitless bound that fits one focal length is too tight at a
+  /// shorter one, where the fixed window takes in more of the scene (README, "Consistency").
+  /// Pixels.
+  double max_window_crease_px = 0.0;
   DepthLookupOptions depth;      ///< per-feature depth look-up
   /// Rolling shutter: time from the first to the last image row, s (0: global shutter). Each
   /// feature is moved to where it would be seen at the middle row's time, by the rotation the
@@ -205,6 +213,8 @@ struct TrackerOptions {
     v("crease_end_px", crease_end_px, "reference_anchor's own mode: crease misfit times focal that ends a track, else an anchor miss (0 = off), pixels");
     v("max_window_crease", max_window_crease,
       "largest relative misfit of inverse depth to a line across the KLT window (0 = off), unitless");
+    v("max_window_crease_px", max_window_crease_px,
+      "max_window_crease as misfit times focal length (0 = the unitless bound decides), pixels");
     v.section("depth", depth);
     v("rolling_shutter_readout", rolling_shutter_readout, "first-to-last row time of a rolling shutter, s (0 = global)");
     v("compensate_depth_time", compensate_depth_time, "move depth captured apart from colour by the IMU motion");
@@ -275,14 +285,17 @@ class PointTracker {
   void track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, const cv::Mat& depth,
                       TrackerStats& stats);
   /// The KLT window's largest misfit of inverse depth to a line at `pixel`, over the mean
-  /// inverse depth (0 with max_window_crease off or too little depth); above max_window_crease it
-  /// spans two surfaces of `depth`.
+  /// inverse depth (0 with the crease check off or too little depth); above max_window_crease (or
+  /// max_window_crease_px) it spans two surfaces of `depth`.
   double window_crease(const cv::Mat& depth, const cv::Point2f& pixel) const;
   /// Whether the KLT window at `pixel` spans two surfaces of `depth` (max_window_crease).
   bool window_spans_a_crease(const cv::Mat& depth, const cv::Point2f& pixel) const {
     return is_crease(window_crease(depth, pixel));
   }
-  bool is_crease(double misfit) const { return options_.max_window_crease > 0.0 && misfit > options_.max_window_crease; }
+  bool is_crease(double misfit) const {
+    if (options_.max_window_crease_px > 0.0) return misfit * camera_.fx > options_.max_window_crease_px;
+    return options_.max_window_crease > 0.0 && misfit > options_.max_window_crease;
+  }
   /// Moves `pixel` onto the best match of the track's first window (and `live.warp` to the
   /// window's new warp, started from the last one); false: the track ends.
   bool align_to_reference(const cv::Mat& gray, Live& live, cv::Point2f& pixel) const;
