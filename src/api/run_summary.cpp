@@ -140,6 +140,7 @@ nlohmann::json run_summary(const Odometry& odometry, const RunSummaryInfo& info)
         {"slam_points_final", st ? st->points().size() : 0},
         {"slam_updates", s.slam_updates},
         {"slam_out_of_view", s.slam_out_of_view},
+        {"slam_biased", s.slam_biased},
         {"updates_rejected", s.updates_rejected},
         {"no_triangulation", s.no_triangulation},
         {"planes_extracted", s.planes_extracted},

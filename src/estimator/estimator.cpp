@@ -372,6 +372,7 @@ PointUpdateStats Estimator::update_points(const FrameObservations& obs) {
   stats_.points_slam += s.slam_added;
   stats_.slam_updates += s.slam_updated;
   stats_.slam_out_of_view += s.slam_out_of_view;
+  stats_.slam_biased += s.slam_biased;
   stats_.updates_rejected += s.msckf_rejected + s.slam_rejected;
   stats_.no_triangulation += s.msckf_no_triangulation;
   for (double v : s.chi2_accepted) health_.chi2_accepted.add(v);

@@ -39,6 +39,27 @@ std::vector<std::vector<double>> read_rows(const std::string& p) {
   return rows;
 }
 
+// The SLAM bias test (estimator.points.slam_bias_window) is off by default and drops nothing;
+// on, it drops the SLAM points of this rendered drive whose innovations have a mean (office, 8 s,
+// 320x240: 0 by default; with a 5-update window some, see summary.json's landmarks.slam_biased).
+TEST(CliRun, SlamBiasTestIsCountedInTheSummary) {
+  const TempDir tmp;
+  const std::string seq = tmp.path() + "/seq", config = tmp.path() + "/bias.yaml";
+  ASSERT_EQ(run_pgdvio("simulate --scene " + std::string(PGDVIO_SOURCE_DIR) +
+                       "/scenes/office.yaml --duration 8 --width 320 --height 240 --out " + seq),
+            0);
+  {
+    std::ofstream f(config);
+    f << "dataset:\n  format: cid_sims\nestimator:\n  points:\n    slam_bias_window: 5\n";
+  }
+  ASSERT_EQ(run_pgdvio("run --quiet --dataset " + seq + " --out " + tmp.path() + "/off"), 0);
+  ASSERT_EQ(run_pgdvio("run --quiet --dataset " + seq + " --config " + config + " --out " + tmp.path() + "/on"), 0);
+  const auto off = nlohmann::json::parse(read_text(tmp.path() + "/off/summary.json"));
+  const auto on = nlohmann::json::parse(read_text(tmp.path() + "/on/summary.json"));
+  EXPECT_EQ(off["landmarks"]["slam_biased"].get<long>(), 0) << off["landmarks"].dump();
+  EXPECT_GT(on["landmarks"]["slam_biased"].get<long>(), 0) << on["landmarks"].dump();
+}
+
 TEST(CliRun, SimulatedOfficeDriveEndToEnd) {
   const TempDir tmp;
   const std::string seq = tmp.path() + "/seq";

@@ -55,6 +55,7 @@ struct EstimatorStats {
   long points_slam = 0;           ///< SLAM points added to the state
   long slam_updates = 0;          ///< SLAM point observations used
   long slam_out_of_view = 0;      ///< SLAM points dropped: the estimate put them out of the image
+  long slam_biased = 0;           ///< SLAM points dropped by the bias test (estimator.points.slam_bias_window)
   long updates_rejected = 0;      ///< MSCKF features and SLAM observations rejected by the chi² gate
   long no_triangulation = 0;      ///< MSCKF features whose triangulation failed
   long depth_valid = 0;           ///< observations with valid depth
