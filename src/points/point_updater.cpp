@@ -161,13 +161,14 @@ InnovationBiasTest::InnovationBiasTest(int window, double confidence)
 bool InnovationBiasTest::add(const Vec2& w) {
   w_.push_back(w);
   if (static_cast<int>(w_.size()) > window_) w_.pop_front();
-  sum_ = Vec2::Zero();
-  for (const Vec2& x : w_) sum_ += x;
   return static_cast<int>(w_.size()) == window_ && statistic() > threshold_;
 }
 
 double InnovationBiasTest::statistic() const {
-  return w_.empty() ? 0.0 : sum_.squaredNorm() / static_cast<double>(w_.size());
+  if (w_.empty()) return 0.0;
+  Vec2 sum = Vec2::Zero();
+  for (const Vec2& x : w_) sum += x;
+  return sum.squaredNorm() / static_cast<double>(w_.size());
 }
 
 PointUpdater::PointUpdater(const PointUpdaterOptions& options)
@@ -196,10 +197,14 @@ MatX PointUpdater::innovation_covariance(const State& state, const System& sys) 
 }
 
 bool PointUpdater::gate(const State& state, const System& sys, PointUpdateStats& s) {
-  const Eigen::LLT<MatX> llt(innovation_covariance(state, sys));
+  return gate(innovation_covariance(state, sys), sys.r, s);
+}
+
+bool PointUpdater::gate(const MatX& S, const VecX& r, PointUpdateStats& s) {
+  const Eigen::LLT<MatX> llt(S);
   if (llt.info() != Eigen::Success) return false;
-  const double chi2 = sys.r.dot(llt.solve(sys.r));
-  const int dof = static_cast<int>(sys.r.size());
+  const double chi2 = r.dot(llt.solve(r));
+  const int dof = static_cast<int>(r.size());
   const bool pass = chi2 <= chi2_threshold(dof);
   (pass ? s.chi2_accepted : s.chi2_rejected).push_back(chi2 / dof);
   return pass;
@@ -347,6 +352,15 @@ int clones_anchored(const State& state, const FeatureTrack& track) {
   return n;
 }
 
+/// `o` as its SLAM point sees it: at its anchor's pixel and depth (PointObservation::anchor).
+PointObservation at_anchor(const PointObservation& o) {
+  PointObservation a = o;
+  a.pixel = o.anchor->pixel;
+  a.uv_norm = o.anchor->uv_norm;
+  a.depth = o.anchor->depth;
+  return a;
+}
+
 }  // namespace
 
 const FeatureTrack& PointUpdater::slam_view(const FeatureTrack& track, FeatureTrack& scratch) {
@@ -361,12 +375,8 @@ const FeatureTrack& PointUpdater::slam_view(const FeatureTrack& track, FeatureTr
   for (size_t i = 0; i < track.size(); ++i) {
     const PointObservation& o = track.observations[i];
     if (!o.anchor || !o.anchor->valid || o.anchor->epoch != epoch || o.anchor_lost) continue;
-    PointObservation a = o;
-    a.pixel = o.anchor->pixel;
-    a.uv_norm = o.anchor->uv_norm;
-    a.depth = o.anchor->depth;
     out.times.push_back(track.times[i]);
-    out.observations.push_back(a);
+    out.observations.push_back(at_anchor(o));
   }
   return out;
 }
@@ -523,13 +533,8 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
     if (!slam_.count(frame_o.id)) continue;
     // With anchors: the SLAM point is seen at its anchor's pixel, and not at all in a frame
     // where the alignment missed it.
-    PointObservation o = frame_o;
-    if (frame_o.anchor) {
-      if (!frame_o.anchor->valid) continue;
-      o.pixel = frame_o.anchor->pixel;
-      o.uv_norm = frame_o.anchor->uv_norm;
-      o.depth = frame_o.anchor->depth;
-    }
+    if (frame_o.anchor && !frame_o.anchor->valid) continue;
+    const PointObservation o = frame_o.anchor ? at_anchor(frame_o) : frame_o;
     const SlamPoint* p = state.point(static_cast<long>(o.id));
     if (!p) continue;
     System sys;
@@ -563,11 +568,12 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
       add_depth_row(state, *clone, p->p_FinG, p->p_FinG_lin, o.depth, 2, 0, 6, sys);
       sys.H_x.bottomRightCorner<1, 3>() = sys.H_f.row(2);
     }
-    if (!gate(state, sys, s)) {
+    const MatX S = innovation_covariance(state, sys);  // the gate's, and the bias test's
+    if (!gate(S, sys.r, s)) {
       ++s.slam_rejected;
       continue;
     }
-    if (options_.slam_bias_window > 0 && bias_test(state, o.id, sys)) {
+    if (options_.slam_bias_window > 0 && bias_test(o.id, S, sys.r)) {
       biased.push_back(o.id);
       continue;
     }
@@ -590,12 +596,11 @@ void PointUpdater::slam_update(State& state, const FrameObservations& frame, Poi
   end(biased, s.slam_biased);
 }
 
-bool PointUpdater::bias_test(const State& state, FeatureId id, const System& sys) {
-  // The pixel rows' prior innovation covariance S = H P Hᵀ + σ²I, and w = L⁻¹ r with S = L Lᵀ.
-  const Eigen::Matrix2d S = innovation_covariance(state, sys).topLeftCorner<2, 2>();
-  const Eigen::LLT<Eigen::Matrix2d> llt(S);
+bool PointUpdater::bias_test(FeatureId id, const MatX& S, const VecX& r) {
+  // The pixel rows of the prior innovation covariance S = H P Hᵀ + σ²I, and w = L⁻¹ r with S = L Lᵀ.
+  const Eigen::LLT<Eigen::Matrix2d> llt(Eigen::Matrix2d(S.topLeftCorner<2, 2>()));
   if (llt.info() != Eigen::Success) return false;
-  const Vec2 w = llt.matrixL().solve(Vec2(sys.r.head<2>()));
+  const Vec2 w = llt.matrixL().solve(Vec2(r.head<2>()));
   auto it = slam_bias_.try_emplace(id, options_.slam_bias_window, options_.slam_bias_confidence).first;
   return it->second.add(w);
 }

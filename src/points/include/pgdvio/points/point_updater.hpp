@@ -121,7 +121,6 @@ class InnovationBiasTest {
   int window_;
   double threshold_;
   std::deque<Vec2> w_;
-  Vec2 sum_ = Vec2::Zero();
 };
 
 /// What one update did (counters for the run summary).
@@ -185,8 +184,11 @@ class PointUpdater {
   /// S = H P Hᵀ + σ²I of sys's rows, over its own variables (prior: before this frame's update).
   MatX innovation_covariance(const State& state, const System& sys) const;
   bool gate(const State& state, const System& sys, PointUpdateStats& s);
-  /// The bias test (options_.slam_bias_window) of SLAM point id with this frame's rows sys.
-  bool bias_test(const State& state, FeatureId id, const System& sys);
+  /// The χ² gate of residual r with its innovation covariance S.
+  bool gate(const MatX& S, const VecX& r, PointUpdateStats& s);
+  /// The bias test (options_.slam_bias_window) of SLAM point id with this frame's residual r and
+  /// its innovation covariance S (pixel rows first).
+  bool bias_test(FeatureId id, const MatX& S, const VecX& r);
   /// Whether the track's own views pin the point down (slam_max_relative_sigma, or
   /// mono_slam_max_relative_sigma without depth in triangulation).
   bool well_constrained(const State& state, const FeatureTrack& track) const;
