@@ -338,7 +338,10 @@ FrameMotion Estimator::frame_motion(Timestamp t_cam) const {
   const Mat3& R_ItoC = state_ ? state_->R_ItoC() : calib_.R_ItoC;
   if (state_) w -= state_->imu().bg;
   m.omega_C = R_ItoC * w;
-  if (state_) m.v_C = R_ItoC * (state_->imu().R_GtoI * state_->imu().v_IinG);
+  if (state_) {
+    m.v_C = R_ItoC * (state_->imu().R_GtoI * state_->imu().v_IinG);
+    m.has_velocity = true;
+  }
   return m;
 }
 
