@@ -75,7 +75,8 @@ FrameObservations PointTracker::track(const RgbdFrame& frame, const FrameMotion*
   const cv::Mat gray = image ? image->gray : to_gray(frame.color);
   std::vector<cv::Mat> pyramid = image ? image->pyramid : klt_pyramid(gray, options_);
   out.stats.pyramid_ms = thread_cpu_ms() - t0;
-  if (!prev_pyramid_.empty() && !live_.empty()) track_existing(gray, pyramid, frame.depth, out.stats);
+  const double dt = prev_t_ != 0 ? ns_to_seconds(frame.t - prev_t_) : 0.0;
+  if (!prev_pyramid_.empty() && !live_.empty()) track_existing(gray, pyramid, frame.depth, motion, dt, out.stats);
   out.stats.tracked = static_cast<int>(live_.size());
   t0 = thread_cpu_ms();
   detect_new(gray, image ? &image->corners : nullptr, frame.depth, out.stats);
@@ -84,11 +85,13 @@ FrameObservations PointTracker::track(const RgbdFrame& frame, const FrameMotion*
   read_depth(frame, motion, out);
   out.stats.depth_ms = thread_cpu_ms() - t0;
   prev_pyramid_ = std::move(pyramid);
+  prev_t_ = frame.t;
+  prev_motion_ = motion ? std::optional<FrameMotion>(*motion) : std::nullopt;
   return out;
 }
 
 void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, const cv::Mat& depth,
-                                  TrackerStats& stats) {
+                                  const FrameMotion* motion, double dt, TrackerStats& stats) {
   std::vector<cv::Point2f> prev_pts, cur_pts;
   prev_pts.reserve(live_.size());
   for (const Live& l : live_) prev_pts.push_back(l.pixel);
@@ -133,6 +136,7 @@ void PointTracker::track_existing(const cv::Mat& gray, const std::vector<cv::Mat
       continue;
     }
     const bool was_lost = live_[i].anchor_lost;
+    if (options_.scale_prior && !was_lost) advance_scale_track(depth, live_[i], cur_pts[i], motion, dt);
     bool anchor_lost = was_lost, missed = false;
     // crease_end_px: a window across a crease that goes on is a miss of the anchor.
     const bool anchor_on_crease = options_.reference_anchor && !anchor_lost && on_crease;
@@ -220,6 +224,7 @@ void PointTracker::take_new_anchor(const cv::Mat& gray, const cv::Mat& depth, Li
   l.anchor_misses = 0;
   l.anchor_age = 0;
   l.warp = Eigen::Matrix2d::Identity();
+  if (options_.scale_prior) start_scale_track(depth, l, l.pixel);
   ++l.anchor_epoch;
   ++stats.reanchored;
 }
@@ -228,8 +233,13 @@ bool PointTracker::align_to_reference(const cv::Mat& gray, Live& live, cv::Point
   if (!live.reference.valid()) return true;  // no texture to align on: KLT's pixel as it is
   const ReferenceAlignOptions o{options_.klt_iterations, options_.klt_epsilon, options_.reference_scale};
   const bool similarity = options_.reference_similarity && live.reference.similarity_valid();
+  // scale_prior: the predicted scale is the start (the last warp's turn kept) and the prior.
+  const std::optional<ScalePrior> prior =
+      similarity && options_.scale_prior && options_.reference_scale ? predicted_scale(live) : std::nullopt;
+  SimilarityWarp guess{to_eigen(pixel), live.warp};
+  if (prior) guess.A *= std::exp(prior->log_scale) / guess.scale();
   const std::optional<ReferenceAlignment> a =
-      similarity ? live.reference.align_similarity(gray, {to_eigen(pixel), live.warp}, o)
+      similarity ? live.reference.align_similarity(gray, guess, o, prior ? &*prior : nullptr)
                  : live.reference.align(gray, to_eigen(pixel), o);
   if (!a || a->ncc < options_.reference_min_ncc || (a->pixel - to_eigen(pixel)).norm() > options_.reference_max_shift ||
       !camera_.in_image(a->pixel))
@@ -237,6 +247,129 @@ bool PointTracker::align_to_reference(const cv::Mat& gray, Live& live, cv::Point
   pixel = cv::Point2f(static_cast<float>(a->pixel.x()), static_cast<float>(a->pixel.y()));
   live.warp = a->A;
   return true;
+}
+
+void PointTracker::start_scale_track(const cv::Mat& depth, Live& l, const cv::Point2f& pixel) const {
+  Live::ScaleTrack& st = l.scale_track;
+  st = Live::ScaleTrack{};
+  const std::optional<Eigen::Vector2d> n = camera_.try_undistort(to_eigen(pixel));
+  if (!n) return;
+  st.valid = true;
+  st.ray = Eigen::Vector3d(n->x(), n->y(), 1.0);
+  if (const std::optional<Eigen::Vector3d> q = window_plane(depth, pixel)) {
+    st.plane_known = true;
+    st.q = *q;
+  }
+}
+
+void PointTracker::advance_scale_track(const cv::Mat& depth, Live& l, const cv::Point2f& pixel, const FrameMotion* m,
+                                       double dt) const {
+  Live::ScaleTrack& st = l.scale_track;
+  if (!st.valid) return;
+  if (!m || !m->has_velocity || !(dt > 0.0)) {
+    st.valid = false;  // the motion since the anchor is not known: no prior until the next anchor
+    return;
+  }
+  // A static point seen from a camera moving at v_C, turning at ω_C (both in {C}):
+  // X_k = Exp(ω dt)ᵀ (X_{k−1} − v dt). ω the mean of the two frames' rates; v the filter's
+  // latest velocity (the last frame's).
+  const Eigen::Vector3d w = prev_motion_ ? 0.5 * (prev_motion_->omega_C + m->omega_C) : m->omega_C;
+  const Eigen::Matrix3d E = exp_so3(w * dt).transpose();
+  st.R = E * st.R;
+  st.t = E * (st.t - m->v_C * dt);
+  st.age += dt;
+  // Depth in this frame's window: its plane qₖᵀ X_k = 1 is qₖᵀ (R X_a + t) = 1 in the anchor's frame.
+  if (const std::optional<Eigen::Vector3d> qk = window_plane(depth, pixel)) {
+    const double den = 1.0 - qk->dot(st.t);
+    if (den > 1e-3) {
+      st.q = st.R.transpose() * *qk / den;
+      st.plane_known = true;
+    }
+  }
+}
+
+std::optional<ScalePrior> PointTracker::predicted_scale(const Live& l) const {
+  const Live::ScaleTrack& st = l.scale_track;
+  if (!st.valid) return std::nullopt;
+  // The plane's homography H = R + t qᵀ takes the anchor's normalized coordinates to this
+  // frame's; its Jacobian at the anchor's ray, in pixels, is the window's linear warp, and the
+  // similarity nearest to it (the mean of its rotation-like part) gives the scale.
+  auto log_scale = [&](const Eigen::Vector3d& t, const Eigen::Vector3d& q) -> std::optional<double> {
+    const Eigen::Matrix3d H = st.R + t * q.transpose();
+    const Eigen::Vector3d y = H * st.ray;
+    if (!(y.z() > 1e-6)) return std::nullopt;
+    Eigen::Matrix<double, 2, 3> P;
+    P << 1.0, 0.0, -y.x() / y.z(), 0.0, 1.0, -y.y() / y.z();
+    Eigen::Matrix2d J = (P * H.leftCols<2>()) / y.z();
+    J(0, 1) *= camera_.fx / camera_.fy;  // diag(fx, fy) J diag(1/fx, 1/fy)
+    J(1, 0) *= camera_.fy / camera_.fx;
+    const double a = 0.5 * (J(0, 0) + J(1, 1)), b = 0.5 * (J(1, 0) - J(0, 1));
+    const double s = std::hypot(a, b);
+    if (!(s > 0.0)) return std::nullopt;
+    return std::log(s);
+  };
+  // Without depth yet: a fronto-parallel surface of inverse depth uniform in [0, 1 / max_depth].
+  const double rho_far = options_.depth.max_depth > 0.0 ? 1.0 / options_.depth.max_depth : 0.0;
+  const Eigen::Vector3d q = st.plane_known ? st.q : Eigen::Vector3d(0.0, 0.0, 0.5 * rho_far);
+  const std::optional<double> mu = log_scale(st.t, q);
+  if (!mu) return std::nullopt;
+  double var = options_.scale_prior_sigma * options_.scale_prior_sigma;
+  // The velocity's error, σ_v per axis over the anchor's age, and the surface's.
+  const double sigma_t = options_.scale_prior_velocity_sigma * st.age;
+  for (int k = 0; k < 3; ++k) {
+    const std::optional<double> d = log_scale(st.t + sigma_t * Eigen::Vector3d::Unit(k), q);
+    if (!d) return std::nullopt;
+    var += (*d - *mu) * (*d - *mu);
+  }
+  if (st.plane_known) {
+    constexpr double kPlaneRelativeError = 0.1;  // the fitted plane's n / d, relative
+    const std::optional<double> d = log_scale(st.t, (1.0 + kPlaneRelativeError) * q);
+    if (!d) return std::nullopt;
+    var += (*d - *mu) * (*d - *mu);
+  } else {
+    const std::optional<double> near = log_scale(st.t, Eigen::Vector3d(0.0, 0.0, rho_far));
+    const std::optional<double> far = log_scale(st.t, Eigen::Vector3d::Zero());
+    if (!near || !far) return std::nullopt;
+    var += (*near - *far) * (*near - *far) / 12.0;  // a uniform's variance
+  }
+  return ScalePrior{*mu, std::sqrt(var)};
+}
+
+std::optional<Eigen::Vector3d> PointTracker::window_plane(const cv::Mat& depth, const cv::Point2f& pixel) const {
+  if (depth.empty()) return std::nullopt;
+  PGDVIO_ASSERT(depth.type() == CV_32FC1);
+  const int r = options_.klt_window / 2;
+  const int u = static_cast<int>(std::lround(pixel.x)), v = static_cast<int>(std::lround(pixel.y));
+  // Least squares ρ = c₀ + c₁ du + c₂ dv over the window's valid depths (pixel offsets).
+  Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  double rr = 0.0;
+  int count = 0;
+  for (int dv = -r; dv <= r; ++dv)
+    for (int du = -r; du <= r; ++du) {
+      const int x = u + du, y = v + dv;
+      if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
+      const float z = depth.at<float>(y, x);
+      if (!(z >= options_.depth.min_depth && z <= options_.depth.max_depth) || !std::isfinite(z)) continue;
+      const Eigen::Vector3d a(1.0, du, dv);
+      const double rho = 1.0 / z;
+      N += a * a.transpose();
+      rhs += a * rho;
+      rr += rho * rho;
+      ++count;
+    }
+  const int side = 2 * r + 1;
+  if (2 * count < side * side) return std::nullopt;  // at least half the window
+  const Eigen::Vector3d c = N.ldlt().solve(rhs);
+  if (!(c(0) > 0.0) || !c.allFinite()) return std::nullopt;
+  // One plane: its residual's RMS within 5 % of the inverse depth at the centre.
+  const double sse = std::max(0.0, rr - 2.0 * c.dot(rhs) + c.dot(N * c));
+  if (std::sqrt(sse / count) > 0.05 * c(0)) return std::nullopt;
+  const std::optional<Eigen::Vector2d> n = camera_.try_undistort(Eigen::Vector2d(u, v));
+  if (!n) return std::nullopt;
+  // In normalized coordinates (x, y): du = fx (x − x₀), dv = fy (y − y₀).
+  const double qx = c(1) * camera_.fx, qy = c(2) * camera_.fy;
+  return Eigen::Vector3d(qx, qy, c(0) - qx * n->x() - qy * n->y());
 }
 
 std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<Eigen::Vector2d>& prev,
@@ -367,6 +500,7 @@ void PointTracker::detect_new(const cv::Mat& gray, const std::vector<cv::KeyPoin
       l.reference = std::move(reference);
       l.anchor_lost = anchor_lost;
       l.anchor_aligned = !anchor_lost;
+      if (options_.scale_prior && !anchor_lost) start_scale_track(depth, l, k.pt);
       live_.push_back(std::move(l));
       cv::circle(free, k.pt, radius, cv::Scalar(0), cv::FILLED);
     }

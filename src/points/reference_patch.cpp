@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -173,7 +174,8 @@ std::optional<ReferenceAlignment> ReferencePatch::align(const cv::Mat& gray, con
 }
 
 std::optional<ReferenceAlignment> ReferencePatch::align_similarity(const cv::Mat& gray, const SimilarityWarp& guess,
-                                                                   const ReferenceAlignOptions& options) const {
+                                                                   const ReferenceAlignOptions& options,
+                                                                   const ScalePrior* prior) const {
   if (!valid() || !similarity_ok_) return std::nullopt;
   const int side = 2 * half_ + 1, n = side * side;
   SimilarityWarp W = guess;
@@ -194,11 +196,13 @@ std::optional<ReferenceAlignment> ReferencePatch::align_similarity(const cv::Mat
     double mean = 0.0, gain = 0.0;
     if (!photometric(w, mean, gain, ncc)) return std::nullopt;
     Eigen::Vector4d b = Eigen::Vector4d::Zero();
+    double r2 = 0.0;  // the residual's sum of squares (ScalePrior)
     for (int y = 0; y < side; ++y) {
       const double oy = y - half_;
       for (int x = 0; x < side; ++x) {
         const int i = y * side + x;
         const double r = gain * (w[i] - mean) - values_[i];
+        r2 += r * r;
         const double ox = x - half_, gxr = gx_[i] * r, gyr = gy_[i] * r;
         b(0) += gxr;
         b(1) += gyr;
@@ -210,7 +214,10 @@ std::optional<ReferenceAlignment> ReferencePatch::align_similarity(const cv::Mat
     // its inverse: W ← W ∘ W(Δp)⁻¹.
     Eigen::Vector4d dp;
     SimilarityWarp step;
-    if (options.estimate_scale) {
+    if (options.estimate_scale && prior) {
+      dp = scale_prior_step(b, r2, W.scale(), *prior);
+      step = SimilarityWarp::from_params(dp);
+    } else if (options.estimate_scale) {
       dp = H4_inv_ * b;
       step = SimilarityWarp::from_params(dp);
     } else {
@@ -228,6 +235,21 @@ std::optional<ReferenceAlignment> ReferencePatch::align_similarity(const cv::Mat
     if (moved < options.epsilon) break;
   }
   return ReferenceAlignment{W.c, ncc, W.A};
+}
+
+Eigen::Vector4d ReferencePatch::scale_prior_step(const Eigen::Vector4d& b, double r2, double scale,
+                                                 const ScalePrior& prior) const {
+  // Σ (sd·Δp − r)² / σ_I² + (log s_W − a − μ)² / σ², with a ≈ the step's log scale (the window's
+  // warp composes the step's inverse), times σ_I²: (H + λ e₂e₂ᵀ) Δp = b + λ (log s_W − μ) e₂, λ =
+  // σ_I² / σ². σ_I² is the window's residual variance, at least 1 grey level².
+  const int n = static_cast<int>(values_.size());
+  const double var_image = std::max(1.0, r2 / std::max(1, n - 4));
+  const double lambda = var_image / (prior.sigma * prior.sigma);
+  Eigen::Matrix4d H = H4_;
+  Eigen::Vector4d rhs = b;
+  H(2, 2) += lambda;
+  rhs(2) += lambda * (std::log(scale) - prior.log_scale);
+  return H.ldlt().solve(rhs);
 }
 
 }  // namespace pgdvio

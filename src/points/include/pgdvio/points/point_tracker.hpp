@@ -83,6 +83,8 @@ struct FrameObservations {
 struct FrameMotion {
   Eigen::Vector3d omega_C = Eigen::Vector3d::Zero();  ///< angular rate of {C}, in {C}, rad/s
   Eigen::Vector3d v_C = Eigen::Vector3d::Zero();      ///< velocity of {C}'s origin, in {C}, m/s
+  /// v_C is an estimate (false before the filter is initialized: v_C is then zero, not known).
+  bool has_velocity = false;
 };
 
 struct TrackerOptions {
@@ -174,6 +176,25 @@ struct TrackerOptions {
   /// shorter one, where the fixed window takes in more of the scene (README, "Consistency").
   /// Pixels.
   double max_window_crease_px = 0.0;
+  /// With reference_similarity (and the scale estimated): predict each anchored window's scale
+  /// against its first look from the depth and the camera's motion, and align with it as the
+  /// start and as a Gaussian prior on log(scale) (ScalePrior). The motion from the anchor's frame
+  /// is integrated from FrameMotion (gyroscope rate, the filter's velocity); the surface is the
+  /// plane fitted to the inverse depth over the KLT window, at the anchor or, moved back to the
+  /// anchor's frame, at the latest frame with depth there; the predicted warp is that plane's
+  /// homography at the point, its scale the similarity's. A track with no depth seen yet is
+  /// taken as a fronto-parallel surface beyond depth.max_depth (what a sensor that returns depth
+  /// up to there says of it), its inverse depth uniform in [0, 1 / max_depth]. Needs the motion
+  /// (track() without it, or before the filter has a velocity: no prior). Off (README,
+  /// "Consistency").
+  bool scale_prior = false;
+  /// scale_prior: the σ of log(scale) that remains with the surface and motion known (the
+  /// similarity fitted to a perspective warp, depth noise), unitless; the prior's σ adds what the
+  /// velocity's error and an unknown surface contribute.
+  double scale_prior_sigma = 0.03;
+  /// scale_prior: the error of the filter's velocity, per axis, m/s; the motion from the
+  /// anchor's frame is then off by this times the anchor's age.
+  double scale_prior_velocity_sigma = 0.05;
   DepthLookupOptions depth;      ///< per-feature depth look-up
   /// Rolling shutter: time from the first to the last image row, s (0: global shutter). Each
   /// feature is moved to where it would be seen at the middle row's time, by the rotation the
@@ -215,6 +236,9 @@ struct TrackerOptions {
       "largest relative misfit of inverse depth to a line across the KLT window (0 = off), unitless");
     v("max_window_crease_px", max_window_crease_px,
       "max_window_crease as misfit times focal length (0 = the unitless bound decides), pixels");
+    v("scale_prior", scale_prior, "reference_similarity: align with a prior on the scale predicted from depth and IMU motion");
+    v("scale_prior_sigma", scale_prior_sigma, "scale_prior: sigma of log(scale) with surface and motion known, unitless");
+    v("scale_prior_velocity_sigma", scale_prior_velocity_sigma, "scale_prior: error of the filter's velocity per axis, m/s");
     v.section("depth", depth);
     v("rolling_shutter_readout", rolling_shutter_readout, "first-to-last row time of a rolling shutter, s (0 = global)");
     v("compensate_depth_time", compensate_depth_time, "move depth captured apart from colour by the IMU motion");
@@ -271,7 +295,30 @@ class PointTracker {
     int anchor_misses = 0;
     int anchor_age = 0;
     std::uint32_t anchor_epoch = 0;
+    /// scale_prior: the camera's motion from the anchor's frame, X_now = R X_anchor + t, and the
+    /// anchor's surface.
+    struct ScaleTrack {
+      bool valid = false;       ///< the motion is known since the anchor (a velocity every frame)
+      Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+      Eigen::Vector3d t = Eigen::Vector3d::Zero();  ///< metres
+      double age = 0.0;         ///< seconds since the anchor
+      Eigen::Vector3d ray = Eigen::Vector3d::UnitZ();  ///< the anchor's bearing (x, y, 1), normalized coordinates
+      bool plane_known = false;
+      Eigen::Vector3d q = Eigen::Vector3d::Zero();  ///< the surface as qᵀX = 1 in the anchor's frame (n / d), 1/m
+    } scale_track;
   };
+  /// scale_prior: starts the track's motion and surface at a new anchor seen at `pixel`.
+  void start_scale_track(const cv::Mat& depth, Live& live, const cv::Point2f& pixel) const;
+  /// scale_prior: moves the motion on by the frame's (m, the last frame's m_prev, dt s apart)
+  /// and re-seats the surface where the window at `pixel` has depth.
+  void advance_scale_track(const cv::Mat& depth, Live& live, const cv::Point2f& pixel, const FrameMotion* m,
+                           double dt) const;
+  /// scale_prior: the window's predicted log(scale) against its anchor and its σ; nullopt without
+  /// a known motion.
+  std::optional<ScalePrior> predicted_scale(const Live& live) const;
+  /// The plane qᵀX = 1 (normalized coordinates times depth) fitted to the inverse depth over the
+  /// KLT window at `pixel`; nullopt where too little of it has depth or it is not one plane.
+  std::optional<Eigen::Vector3d> window_plane(const cv::Mat& depth, const cv::Point2f& pixel) const;
   bool separate_anchor() const { return options_.reference_anchor && options_.anchor_klt_pixel; }
   /// reanchor: gives a track without an anchor a new one, the window at its pixel (off a crease).
   void take_new_anchor(const cv::Mat& gray, const cv::Mat& depth, Live& live, TrackerStats& stats) const;
@@ -283,7 +330,7 @@ class PointTracker {
   void follow_anchor(const cv::Mat& gray, const cv::Mat& depth, Live& live, const cv::Point2f& step,
                      TrackerStats& stats) const;
   void track_existing(const cv::Mat& gray, const std::vector<cv::Mat>& pyramid, const cv::Mat& depth,
-                      TrackerStats& stats);
+                      const FrameMotion* motion, double dt, TrackerStats& stats);
   /// The KLT window's largest misfit of inverse depth to a line at `pixel`, over the mean
   /// inverse depth (0 with the crease check off or too little depth); above max_window_crease (or
   /// max_window_crease_px) it spans two surfaces of `depth`.
@@ -313,6 +360,8 @@ class PointTracker {
   CameraModel camera_;
   TrackerOptions options_;
   std::vector<cv::Mat> prev_pyramid_;
+  Timestamp prev_t_ = 0;            ///< the last frame's time (scale_prior)
+  std::optional<FrameMotion> prev_motion_;  ///< its motion
   std::vector<Live> live_;
   FeatureId next_id_ = 0;
 };

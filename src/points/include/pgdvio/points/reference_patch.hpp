@@ -30,6 +30,16 @@ struct ReferenceAlignOptions {
   bool estimate_scale = true;
 };
 
+/// A Gaussian prior on the log of the similarity's scale (align_similarity): a scale predicted
+/// from elsewhere (the depth and the camera's motion), which a textured window can still pull away
+/// from but a weak one cannot slide along. It enters the Gauss-Newton normal equations with the
+/// image term weighted by the window's own residual variance (at least 1 grey level²), so a
+/// window that matches badly leans on the prior more.
+struct ScalePrior {
+  double log_scale = 0.0;  ///< predicted log(scale), unitless
+  double sigma = 0.0;      ///< its standard deviation, unitless (> 0)
+};
+
 struct ReferenceAlignment {
   Eigen::Vector2d pixel;    ///< the aligned pixel
   double ncc = 0.0;         ///< zero-mean normalized correlation of the patches there, [-1, 1]
@@ -79,14 +89,20 @@ class ReferencePatch {
   /// warp); the template's offset x is sought at result.pixel + result.A x. nullopt when a
   /// sample leaves the image, the scale leaves [1/2, 2], or the window's texture cannot pin a
   /// rotation and scale down (similarity_valid() false; align() may still work).
+  /// `prior` (optional, with options.estimate_scale): a Gaussian prior on the scale (ScalePrior).
   std::optional<ReferenceAlignment> align_similarity(const cv::Mat& gray, const SimilarityWarp& guess,
-                                                     const ReferenceAlignOptions& options = {}) const;
+                                                     const ReferenceAlignOptions& options = {},
+                                                     const ScalePrior* prior = nullptr) const;
   bool similarity_valid() const { return similarity_ok_; }
 
  private:
   /// The window `w`'s mean, the gain that scales it to the template's contrast, and their
   /// correlation; false for a flat window.
   bool photometric(const std::vector<float>& w, double& mean, double& gain, double& ncc) const;
+
+  /// The Gauss-Newton step of align_similarity with `prior` on the scale: b the image term's
+  /// right-hand side, r2 the residual's sum of squares, `scale` the window's current scale.
+  Eigen::Vector4d scale_prior_step(const Eigen::Vector4d& b, double r2, double scale, const ScalePrior& prior) const;
 
   int half_ = 0;
   std::vector<float> values_;      ///< template minus its mean, row-major
