@@ -75,7 +75,7 @@ FrameObservations PointTracker::track(const RgbdFrame& frame, const FrameMotion*
   const cv::Mat gray = image ? image->gray : to_gray(frame.color);
   std::vector<cv::Mat> pyramid = image ? image->pyramid : klt_pyramid(gray, options_);
   out.stats.pyramid_ms = thread_cpu_ms() - t0;
-  const double dt = prev_t_ != 0 ? ns_to_seconds(frame.t - prev_t_) : 0.0;
+  const double dt = prev_t_ ? ns_to_seconds(frame.t - *prev_t_) : 0.0;
   if (!prev_pyramid_.empty() && !live_.empty()) track_existing(gray, pyramid, frame.depth, motion, dt, out.stats);
   out.stats.tracked = static_cast<int>(live_.size());
   t0 = thread_cpu_ms();
@@ -256,10 +256,9 @@ void PointTracker::start_scale_track(const cv::Mat& depth, Live& l, const cv::Po
   if (!n) return;
   st.valid = true;
   st.ray = Eigen::Vector3d(n->x(), n->y(), 1.0);
-  if (const std::optional<Eigen::Vector3d> q = window_plane(depth, pixel)) {
-    st.plane_known = true;
-    st.q = *q;
-  }
+  if (depth.empty()) return;
+  const DepthSample d = lookup_depth(depth, to_eigen(pixel), options_.depth);
+  if (d.status == DepthStatus::kValid) st.inverse_depth = 1.0 / d.depth;
 }
 
 void PointTracker::advance_scale_track(const cv::Mat& depth, Live& l, const cv::Point2f& pixel, const FrameMotion* m,
@@ -278,22 +277,24 @@ void PointTracker::advance_scale_track(const cv::Mat& depth, Live& l, const cv::
   st.R = E * st.R;
   st.t = E * (st.t - m->v_C * dt);
   st.age += dt;
-  // Depth in this frame's window: its plane qₖᵀ X_k = 1 is qₖᵀ (R X_a + t) = 1 in the anchor's frame.
-  if (const std::optional<Eigen::Vector3d> qk = window_plane(depth, pixel)) {
-    const double den = 1.0 - qk->dot(st.t);
-    if (den > 1e-3) {
-      st.q = st.R.transpose() * *qk / den;
-      st.plane_known = true;
-    }
-  }
+  // Depth at the point in this frame, z_k = (R ray z_a + t)_z: the anchor's depth z_a from it.
+  if (depth.empty()) return;
+  const DepthSample d = lookup_depth(depth, to_eigen(pixel), options_.depth);
+  const double along = (st.R * st.ray).z();
+  if (d.status == DepthStatus::kValid && along > 1e-3 && d.depth - st.t.z() > 1e-3)
+    st.inverse_depth = along / (d.depth - st.t.z());
 }
 
 std::optional<ScalePrior> PointTracker::predicted_scale(const Live& l) const {
   const Live::ScaleTrack& st = l.scale_track;
   if (!st.valid) return std::nullopt;
-  // The plane's homography H = R + t qᵀ takes the anchor's normalized coordinates to this
-  // frame's; its Jacobian at the anchor's ray, in pixels, is the window's linear warp, and the
-  // similarity nearest to it (the mean of its rotation-like part) gives the scale.
+  // The window is taken as the plane through the point facing the anchor's camera, qᵀX = 1 with
+  // q = (0, 0, 1 / z_a). Its homography H = R + t qᵀ takes the anchor's normalized coordinates to
+  // this frame's; its Jacobian at the anchor's ray, in pixels, is the window's linear warp, and
+  // the similarity nearest to it (the mean of its rotation-like part) gives the scale: z_a / z_k
+  // for a motion along the axis, the turn's perspective scaling as well. (The plane fitted to the
+  // window's depth, tilted, predicts 0.06 more log(scale) than the image alignment and the depth
+  // ratio agree on; README, "Consistency".)
   auto log_scale = [&](const Eigen::Vector3d& t, const Eigen::Vector3d& q) -> std::optional<double> {
     const Eigen::Matrix3d H = st.R + t * q.transpose();
     const Eigen::Vector3d y = H * st.ray;
@@ -310,7 +311,8 @@ std::optional<ScalePrior> PointTracker::predicted_scale(const Live& l) const {
   };
   // Without depth yet: a fronto-parallel surface of inverse depth uniform in [0, 1 / max_depth].
   const double rho_far = options_.depth.max_depth > 0.0 ? 1.0 / options_.depth.max_depth : 0.0;
-  const Eigen::Vector3d q = st.plane_known ? st.q : Eigen::Vector3d(0.0, 0.0, 0.5 * rho_far);
+  const bool known = st.inverse_depth > 0.0;
+  const Eigen::Vector3d q(0.0, 0.0, known ? st.inverse_depth : 0.5 * rho_far);
   const std::optional<double> mu = log_scale(st.t, q);
   if (!mu) return std::nullopt;
   double var = options_.scale_prior_sigma * options_.scale_prior_sigma;
@@ -321,9 +323,9 @@ std::optional<ScalePrior> PointTracker::predicted_scale(const Live& l) const {
     if (!d) return std::nullopt;
     var += (*d - *mu) * (*d - *mu);
   }
-  if (st.plane_known) {
-    constexpr double kPlaneRelativeError = 0.1;  // the fitted plane's n / d, relative
-    const std::optional<double> d = log_scale(st.t, (1.0 + kPlaneRelativeError) * q);
+  if (known) {
+    constexpr double kDepthRelativeError = 0.05;  // the anchor's depth, relative
+    const std::optional<double> d = log_scale(st.t, (1.0 + kDepthRelativeError) * q);
     if (!d) return std::nullopt;
     var += (*d - *mu) * (*d - *mu);
   } else {
@@ -333,43 +335,6 @@ std::optional<ScalePrior> PointTracker::predicted_scale(const Live& l) const {
     var += (*near - *far) * (*near - *far) / 12.0;  // a uniform's variance
   }
   return ScalePrior{*mu, std::sqrt(var)};
-}
-
-std::optional<Eigen::Vector3d> PointTracker::window_plane(const cv::Mat& depth, const cv::Point2f& pixel) const {
-  if (depth.empty()) return std::nullopt;
-  PGDVIO_ASSERT(depth.type() == CV_32FC1);
-  const int r = options_.klt_window / 2;
-  const int u = static_cast<int>(std::lround(pixel.x)), v = static_cast<int>(std::lround(pixel.y));
-  // Least squares ρ = c₀ + c₁ du + c₂ dv over the window's valid depths (pixel offsets).
-  Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  double rr = 0.0;
-  int count = 0;
-  for (int dv = -r; dv <= r; ++dv)
-    for (int du = -r; du <= r; ++du) {
-      const int x = u + du, y = v + dv;
-      if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
-      const float z = depth.at<float>(y, x);
-      if (!(z >= options_.depth.min_depth && z <= options_.depth.max_depth) || !std::isfinite(z)) continue;
-      const Eigen::Vector3d a(1.0, du, dv);
-      const double rho = 1.0 / z;
-      N += a * a.transpose();
-      rhs += a * rho;
-      rr += rho * rho;
-      ++count;
-    }
-  const int side = 2 * r + 1;
-  if (2 * count < side * side) return std::nullopt;  // at least half the window
-  const Eigen::Vector3d c = N.ldlt().solve(rhs);
-  if (!(c(0) > 0.0) || !c.allFinite()) return std::nullopt;
-  // One plane: its residual's RMS within 5 % of the inverse depth at the centre.
-  const double sse = std::max(0.0, rr - 2.0 * c.dot(rhs) + c.dot(N * c));
-  if (std::sqrt(sse / count) > 0.05 * c(0)) return std::nullopt;
-  const std::optional<Eigen::Vector2d> n = camera_.try_undistort(Eigen::Vector2d(u, v));
-  if (!n) return std::nullopt;
-  // In normalized coordinates (x, y): du = fx (x − x₀), dv = fy (y − y₀).
-  const double qx = c(1) * camera_.fx, qy = c(2) * camera_.fy;
-  return Eigen::Vector3d(qx, qy, c(0) - qx * n->x() - qy * n->y());
 }
 
 std::vector<bool> epipolar_inliers(const CameraModel& camera, const std::vector<Eigen::Vector2d>& prev,

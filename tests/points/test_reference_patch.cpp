@@ -527,6 +527,59 @@ TEST(PointTracker, ReferenceAnchorTakesANewAnchorAndToleratesMisses) {
   EXPECT_LT(tolerant.lost, plain.lost);
 }
 
+// ScalePrior: the second image is the first scaled by 1.15 about a point, under heavy noise
+// (σ 25 grey levels), and the alignment starts at scale 1 (the last frame's). From the image alone
+// the noise lets the windows' scale wander; with a prior at the true scale (σ 0.02, what
+// scale_prior predicts from the depth and the motion) it holds, the centre as well.
+TEST(ReferencePatch, ScalePriorHoldsTheScaleOfANoisyWindow) {
+  const cv::Mat a = blobs(3, 320, 240);
+  const double scale = 1.15;
+  const cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(160.0f, 120.0f), 0.0, scale);
+  cv::Mat b;
+  cv::warpAffine(a, b, M, a.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+  std::mt19937 rng(11);
+  std::normal_distribution<float> noise(0.0f, 25.0f);
+  add_noise(b, rng, noise);
+  std::vector<cv::KeyPoint> corners;
+  cv::FAST(a, corners, 20, true);
+  const ScalePrior prior{std::log(scale), 0.02};
+  std::vector<double> err_with, err_without;
+  double sum2_with = 0.0, sum2_without = 0.0;
+  for (const cv::KeyPoint& c : corners) {
+    const Eigen::Vector2d p(std::round(c.pt.x), std::round(c.pt.y));
+    const Eigen::Vector2d q = affine(M, p);
+    if ((p - Eigen::Vector2d(160, 120)).norm() > 80 || q.x() < 30 || q.y() < 30 || q.x() > a.cols - 30 ||
+        q.y() > a.rows - 30)
+      continue;
+    const ReferencePatch ref(a, p, 7);
+    if (!ref.valid() || !ref.similarity_valid()) continue;
+    const SimilarityWarp start{q + Eigen::Vector2d(0.4, -0.3), Eigen::Matrix2d::Identity()};
+    const auto with = ref.align_similarity(b, start, {}, &prior);
+    const auto without = ref.align_similarity(b, start);
+    if (!with || !without) continue;
+    err_with.push_back(std::abs(std::log(std::hypot(with->A(0, 0), with->A(1, 0)) / scale)));
+    err_without.push_back(std::abs(std::log(std::hypot(without->A(0, 0), without->A(1, 0)) / scale)));
+    sum2_with += (with->pixel - q).squaredNorm();
+    sum2_without += (without->pixel - q).squaredNorm();
+  }
+  const int n = static_cast<int>(err_with.size());
+  ASSERT_GT(n, 30);
+  const double with_med = median(err_with), without_med = median(err_without);
+  std::sort(err_with.begin(), err_with.end());
+  std::sort(err_without.begin(), err_without.end());
+  const double with_p90 = err_with[n * 9 / 10], without_p90 = err_without[n * 9 / 10];
+  std::printf("x%.2f under noise, %d windows: |log scale error| median / p90 with the prior %.4f / %.4f, without "
+              "%.4f / %.4f; pixel RMS %.3f / %.3f px\n",
+              scale, n, with_med, with_p90, without_med, without_p90, std::sqrt(sum2_with / n),
+              std::sqrt(sum2_without / n));
+  // Measured: with 0.0108 / 0.0219, without 0.0333 / 0.1147. With the prior the error is no wider
+  // than the prior's own σ (its 90th percentile within 1.645 σ); without, four times that.
+  EXPECT_LT(with_p90, 1.645 * prior.sigma);
+  EXPECT_GT(without_p90, 3.0 * with_p90);
+  EXPECT_LT(std::sqrt(sum2_with / n), std::sqrt(sum2_without / n));
+}
+
+
 // KLT's frame-to-frame step on a pure sub-pixel translation: no shortfall. On rendered images
 // the mean step error is -0.018 px against 0.55 px of motion (`bench_nees_rendered
 // --depth-check 1`); this shows that it is not KLT's step falling short, by the attenuation of a

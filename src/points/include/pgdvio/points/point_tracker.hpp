@@ -179,10 +179,11 @@ struct TrackerOptions {
   /// With reference_similarity (and the scale estimated): predict each anchored window's scale
   /// against its first look from the depth and the camera's motion, and align with it as the
   /// start and as a Gaussian prior on log(scale) (ScalePrior). The motion from the anchor's frame
-  /// is integrated from FrameMotion (gyroscope rate, the filter's velocity); the surface is the
-  /// plane fitted to the inverse depth over the KLT window, at the anchor or, moved back to the
-  /// anchor's frame, at the latest frame with depth there; the predicted warp is that plane's
-  /// homography at the point, its scale the similarity's. A track with no depth seen yet is
+  /// is integrated from FrameMotion (gyroscope rate, the filter's velocity); the point's depth in
+  /// the anchor's frame is read there or, moved back by that motion, at the latest frame with a
+  /// depth at the point; the predicted warp is the homography of the plane through the point
+  /// facing the anchor's camera, its scale the similarity's (the depth ratio z_anchor / z_now for
+  /// a motion along the axis). A track with no depth seen yet is
   /// taken as a fronto-parallel surface beyond depth.max_depth (what a sensor that returns depth
   /// up to there says of it), its inverse depth uniform in [0, 1 / max_depth]. Needs the motion
   /// (track() without it, or before the filter has a velocity: no prior). Off (README,
@@ -303,22 +304,19 @@ class PointTracker {
       Eigen::Vector3d t = Eigen::Vector3d::Zero();  ///< metres
       double age = 0.0;         ///< seconds since the anchor
       Eigen::Vector3d ray = Eigen::Vector3d::UnitZ();  ///< the anchor's bearing (x, y, 1), normalized coordinates
-      bool plane_known = false;
-      Eigen::Vector3d q = Eigen::Vector3d::Zero();  ///< the surface as qᵀX = 1 in the anchor's frame (n / d), 1/m
+      double inverse_depth = 0.0;  ///< the point's in the anchor's frame, 1/m (0: no depth seen yet)
     } scale_track;
   };
   /// scale_prior: starts the track's motion and surface at a new anchor seen at `pixel`.
   void start_scale_track(const cv::Mat& depth, Live& live, const cv::Point2f& pixel) const;
-  /// scale_prior: moves the motion on by the frame's (m, the last frame's m_prev, dt s apart)
-  /// and re-seats the surface where the window at `pixel` has depth.
+  /// scale_prior: moves the motion on by the frame's (m, dt s after the last frame) and re-seats
+  /// the anchor's depth where the point, at `pixel`, has one.
   void advance_scale_track(const cv::Mat& depth, Live& live, const cv::Point2f& pixel, const FrameMotion* m,
                            double dt) const;
   /// scale_prior: the window's predicted log(scale) against its anchor and its σ; nullopt without
   /// a known motion.
   std::optional<ScalePrior> predicted_scale(const Live& live) const;
-  /// The plane qᵀX = 1 (normalized coordinates times depth) fitted to the inverse depth over the
-  /// KLT window at `pixel`; nullopt where too little of it has depth or it is not one plane.
-  std::optional<Eigen::Vector3d> window_plane(const cv::Mat& depth, const cv::Point2f& pixel) const;
+
   bool separate_anchor() const { return options_.reference_anchor && options_.anchor_klt_pixel; }
   /// reanchor: gives a track without an anchor a new one, the window at its pixel (off a crease).
   void take_new_anchor(const cv::Mat& gray, const cv::Mat& depth, Live& live, TrackerStats& stats) const;
@@ -360,7 +358,7 @@ class PointTracker {
   CameraModel camera_;
   TrackerOptions options_;
   std::vector<cv::Mat> prev_pyramid_;
-  Timestamp prev_t_ = 0;            ///< the last frame's time (scale_prior)
+  std::optional<Timestamp> prev_t_;         ///< the last frame's time (scale_prior)
   std::optional<FrameMotion> prev_motion_;  ///< its motion
   std::vector<Live> live_;
   FeatureId next_id_ = 0;
