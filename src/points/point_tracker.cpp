@@ -259,6 +259,7 @@ void PointTracker::start_scale_track(const cv::Mat& depth, Live& l, const cv::Po
   if (depth.empty()) return;
   const DepthSample d = lookup_depth(depth, to_eigen(pixel), options_.depth);
   if (d.status == DepthStatus::kValid) st.inverse_depth = 1.0 / d.depth;
+  st.depth_edge = d.status == DepthStatus::kDiscontinuous;
 }
 
 void PointTracker::advance_scale_track(const cv::Mat& depth, Live& l, const cv::Point2f& pixel, const FrameMotion* m,
@@ -283,6 +284,7 @@ void PointTracker::advance_scale_track(const cv::Mat& depth, Live& l, const cv::
   const double along = (st.R * st.ray).z();
   if (d.status == DepthStatus::kValid && along > 1e-3 && d.depth - st.t.z() > 1e-3)
     st.inverse_depth = along / (d.depth - st.t.z());
+  st.depth_edge = st.depth_edge || d.status == DepthStatus::kDiscontinuous;
 }
 
 std::optional<ScalePrior> PointTracker::predicted_scale(const Live& l) const {
@@ -312,6 +314,8 @@ std::optional<ScalePrior> PointTracker::predicted_scale(const Live& l) const {
   // Without depth yet: a fronto-parallel surface of inverse depth uniform in [0, 1 / max_depth].
   const double rho_far = options_.depth.max_depth > 0.0 ? 1.0 / options_.depth.max_depth : 0.0;
   const bool known = st.inverse_depth > 0.0;
+  // On a depth edge with no depth of its own the point may be on the near surface: not far.
+  if (!known && st.depth_edge) return std::nullopt;
   const Eigen::Vector3d q(0.0, 0.0, known ? st.inverse_depth : 0.5 * rho_far);
   const std::optional<double> mu = log_scale(st.t, q);
   if (!mu) return std::nullopt;

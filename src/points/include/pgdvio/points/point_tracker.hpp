@@ -185,7 +185,8 @@ struct TrackerOptions {
   /// facing the anchor's camera, its scale the similarity's (the depth ratio z_anchor / z_now for
   /// a motion along the axis). A track with no depth seen yet is
   /// taken as a fronto-parallel surface beyond depth.max_depth (what a sensor that returns depth
-  /// up to there says of it), its inverse depth uniform in [0, 1 / max_depth]. Needs the motion
+  /// up to there says of it), its inverse depth uniform in [0, 1 / max_depth]; one whose look-up
+  /// found a depth edge instead (it may lie on the near side) has no prior until it has a depth. Needs the motion
   /// (track() without it, or before the filter has a velocity: no prior). Off (README,
   /// "Consistency").
   bool scale_prior = false;
@@ -305,6 +306,7 @@ class PointTracker {
       double age = 0.0;         ///< seconds since the anchor
       Eigen::Vector3d ray = Eigen::Vector3d::UnitZ();  ///< the anchor's bearing (x, y, 1), normalized coordinates
       double inverse_depth = 0.0;  ///< the point's in the anchor's frame, 1/m (0: no depth seen yet)
+      bool depth_edge = false;     ///< its depth look-up found a depth edge (two surfaces) in some frame
     } scale_track;
   };
   /// scale_prior: starts the track's motion and surface at a new anchor seen at `pixel`.
