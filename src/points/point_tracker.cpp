@@ -315,7 +315,7 @@ std::optional<ScalePrior> PointTracker::predicted_scale(const Live& l) const {
   const double rho_far = options_.depth.max_depth > 0.0 ? 1.0 / options_.depth.max_depth : 0.0;
   const bool known = st.inverse_depth > 0.0;
   // On a depth edge with no depth of its own the point may be on the near surface: not far.
-  if (!known && st.depth_edge) return std::nullopt;
+  if (!known && (st.depth_edge || !options_.scale_prior_far)) return std::nullopt;
   const Eigen::Vector3d q(0.0, 0.0, known ? st.inverse_depth : 0.5 * rho_far);
   const std::optional<double> mu = log_scale(st.t, q);
   if (!mu) return std::nullopt;

@@ -194,6 +194,9 @@ struct TrackerOptions {
   /// similarity fitted to a perspective warp, depth noise), unitless; the prior's σ adds what the
   /// velocity's error and an unknown surface contribute.
   double scale_prior_sigma = 0.03;
+  /// scale_prior: a track with no depth seen yet (and no depth edge) is taken as beyond
+  /// depth.max_depth, as above; false: it has no prior until it has a depth.
+  bool scale_prior_far = true;
   /// scale_prior: the error of the filter's velocity, per axis, m/s; the motion from the
   /// anchor's frame is then off by this times the anchor's age.
   double scale_prior_velocity_sigma = 0.05;
@@ -240,6 +243,7 @@ struct TrackerOptions {
       "max_window_crease as misfit times focal length (0 = the unitless bound decides), pixels");
     v("scale_prior", scale_prior, "reference_similarity: align with a prior on the scale predicted from depth and IMU motion");
     v("scale_prior_sigma", scale_prior_sigma, "scale_prior: sigma of log(scale) with surface and motion known, unitless");
+    v("scale_prior_far", scale_prior_far, "scale_prior: a track without depth is taken as beyond depth.max_depth (false: no prior)");
     v("scale_prior_velocity_sigma", scale_prior_velocity_sigma, "scale_prior: error of the filter's velocity per axis, m/s");
     v.section("depth", depth);
     v("rolling_shutter_readout", rolling_shutter_readout, "first-to-last row time of a rolling shutter, s (0 = global)");
