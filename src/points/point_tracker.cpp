@@ -274,7 +274,7 @@ void PointTracker::advance_scale_track(const cv::Mat& depth, Live& l, const cv::
   // X_k = Exp(ω dt)ᵀ (X_{k−1} − v dt). ω the mean of the two frames' rates; v the filter's
   // latest velocity (the last frame's).
   const Eigen::Vector3d w = prev_motion_ ? 0.5 * (prev_motion_->omega_C + m->omega_C) : m->omega_C;
-  const Eigen::Matrix3d E = exp_so3(w * dt).transpose();
+  const Eigen::Matrix3d E = m->R_CtoClast ? Eigen::Matrix3d(m->R_CtoClast->transpose()) : exp_so3(w * dt).transpose();
   st.R = E * st.R;
   st.t = E * (st.t - m->v_C * dt);
   st.age += dt;

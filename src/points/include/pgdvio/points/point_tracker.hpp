@@ -85,6 +85,9 @@ struct FrameMotion {
   Eigen::Vector3d v_C = Eigen::Vector3d::Zero();      ///< velocity of {C}'s origin, in {C}, m/s
   /// v_C is an estimate (false before the filter is initialized: v_C is then zero, not known).
   bool has_velocity = false;
+  /// The gyroscope integrated from the last frame's time to this one's (less the bias): the
+  /// orientation of {C} now in {C} then (nullopt: not known, e.g. the first frame).
+  std::optional<Eigen::Matrix3d> R_CtoClast;
 };
 
 struct TrackerOptions {
