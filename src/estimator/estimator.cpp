@@ -188,6 +188,7 @@ std::optional<PoseEstimate> Estimator::process_frame(const RgbdFrame& frame) {
   auto t0 = std::chrono::steady_clock::now();
   if (state_ && options_.state.estimate_intrinsics) tracker_->set_camera(state_->camera());
   const FrameMotion motion = frame_motion(frame.t);
+  last_motion_t_ = frame.t + seconds_to_ns(state_ ? state_->time_offset() : ns_to_seconds(calib_.time_offset));
   // Work on the images alone may have been done ahead (frame_preparer.hpp): the same result.
   const PreparedFrame* ahead = frame.prepared.get();
   FrameObservations obs = tracker_->track(frame, &motion, ahead ? &ahead->image : nullptr);
@@ -341,6 +342,24 @@ FrameMotion Estimator::frame_motion(Timestamp t_cam) const {
   if (state_) {
     m.v_C = R_ItoC * (state_->imu().R_GtoI * state_->imu().v_IinG);
     m.has_velocity = true;
+  }
+  // The gyroscope integrated since the last frame (readings linear in between, less the bias).
+  if (last_motion_t_ && *last_motion_t_ < t) {
+    const Vec3 bg = state_ ? Vec3(state_->imu().bg) : Vec3::Zero();
+    const std::optional<ImuSample> first = propagator_.interpolate(*last_motion_t_);
+    if (first && at) {
+      Mat3 R_I = Mat3::Identity();
+      ImuSample prev = *first;
+      const auto step = [&](const ImuSample& next) {
+        const double h = ns_to_seconds(next.t - prev.t);
+        if (h > 0.0) R_I = R_I * exp_so3((0.5 * (prev.gyro + next.gyro) - bg) * h);
+        prev = next;
+      };
+      for (const ImuSample& s : buf)
+        if (s.t > *last_motion_t_ && s.t < t) step(s);
+      step(*at);
+      m.R_CtoClast = R_ItoC * R_I * R_ItoC.transpose();
+    }
   }
   return m;
 }

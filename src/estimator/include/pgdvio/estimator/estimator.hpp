@@ -177,6 +177,7 @@ class Estimator {
   HealthStats health_;
   Timestamp last_visual_update_ = -1;  // frame time of the last visual update
   Timestamp last_frame_ = -1;          // frame time of the last processed frame
+  std::optional<Timestamp> last_motion_t_;  // IMU time of the last frame_motion() (its gyro integral)
   bool imu_only_ = false;              // inside an IMU-only stretch
   bool imu_only_warned_ = false;       // the stretch was reported
   TimingStats timings_;
