@@ -182,16 +182,18 @@ struct TrackerOptions {
   /// With reference_similarity (and the scale estimated): predict each anchored window's scale
   /// against its first look from the depth and the camera's motion, and align with it as the
   /// start and as a Gaussian prior on log(scale) (ScalePrior). The motion from the anchor's frame
-  /// is integrated from FrameMotion (gyroscope rate, the filter's velocity); the point's depth in
-  /// the anchor's frame is read there or, moved back by that motion, at the latest frame with a
-  /// depth at the point; the predicted warp is the homography of the plane through the point
-  /// facing the anchor's camera, its scale the similarity's (the depth ratio z_anchor / z_now for
-  /// a motion along the axis). A track with no depth seen yet is
-  /// taken as a fronto-parallel surface beyond depth.max_depth (what a sensor that returns depth
-  /// up to there says of it), its inverse depth uniform in [0, 1 / max_depth]; one whose look-up
-  /// found a depth edge instead (it may lie on the near side) has no prior until it has a depth. Needs the motion
-  /// (track() without it, or before the filter has a velocity: no prior). Off (README,
-  /// "Consistency").
+  /// is integrated from FrameMotion (the gyroscope integrated between frames, R_CtoClast, else
+  /// the rate at the frame times; the filter's velocity); the point's depth in the anchor's frame
+  /// is read there or, moved back by that motion, at the latest frame with a depth at the point;
+  /// the predicted warp is the homography of the plane through the point facing the anchor's
+  /// camera, its scale the similarity's (the depth ratio z_anchor / z_now for a motion along the
+  /// axis). A track with no depth seen yet is taken as a fronto-parallel surface beyond
+  /// depth.max_depth (what a sensor that returns depth up to there says of it), its inverse depth
+  /// uniform in [0, 1 / max_depth]; one whose look-up found a depth edge instead (it may lie on
+  /// the near side) has no prior until it has a depth. Needs the motion (track() without it, or
+  /// before the filter has a velocity: no prior). Off: with orm2's options all seven simulated
+  /// scenes beat the default at 160x120 and 320x240, but on TUM fr1/rpy planes lose to points
+  /// and the rendered NEES is 6.87 / 2.16 (README, "Consistency").
   bool scale_prior = false;
   /// scale_prior: the σ of log(scale) that remains with the surface and motion known (the
   /// similarity fitted to a perspective warp, depth noise), unitless; the prior's σ adds what the
