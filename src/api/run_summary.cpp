@@ -74,7 +74,8 @@ nlohmann::json calibration_json(const State& st, const SensorCalibration& c0) {
       {"p_IinC_initial", {c0.p_IinC.x(), c0.p_IinC.y(), c0.p_IinC.z()}},
       {"q_ItoC_xyzw", {q.x(), q.y(), q.z(), q.w()}},
       {"R_ItoC_change_deg", rot_change_deg},
-      {"intrinsics", {st.camera().fx, st.camera().fy, st.camera().cx, st.camera().cy}}};
+      {"intrinsics", {st.camera().fx, st.camera().fy, st.camera().cx, st.camera().cy}},
+      {"depth_scale", st.depth_scale()}};
 }
 
 /// summary.json's `drift` (full mode): every applied detection with how much it moved the current

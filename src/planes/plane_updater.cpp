@@ -18,22 +18,31 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-/// The estimated camera-model variables a plane measurement depends on (intrinsics do not enter).
+/// The estimated calibration a plane measurement depends on: the extrinsics and the depth scale
+/// (intrinsics do not enter).
 std::vector<const Variable*> extrinsic_vars(const State& s) {
   std::vector<const Variable*> out;
-  for (const Variable* v : {&s.extrinsic_rot_var(), &s.extrinsic_pos_var()})
+  for (const Variable* v : {&s.extrinsic_rot_var(), &s.extrinsic_pos_var(), &s.depth_scale_var()})
     if (v->active()) out.push_back(v);
   return out;
 }
 
+int columns(const std::vector<const Variable*>& vars) {
+  int n = 0;
+  for (const Variable* v : vars) n += v->size;
+  return n;
+}
+
 /// A plane seen from clone `c` (Π_C and its hull in {C}) moved to {G} at the clone's estimate:
 /// into `Pi_G` (left as it is when the plane cannot be moved) and `hull_G`.
+/// Both are as the depth image reads them: divided by the depth scale first.
 void patch_in_global(const State& s, const Clone& c, const Vec3& Pi_C, const std::vector<Vec3>& hull_C,
                      Vec3& Pi_G, std::vector<Vec3>& hull_G) {
   const CameraPose cam = camera_pose(c.R_GtoI, c.p_IinG, s.R_ItoC(), s.p_IinC());
-  Pi_G = plane_in_global(c.R_GtoI, c.p_IinG, s.R_ItoC(), s.p_IinC(), Pi_C).value_or(Pi_G);
+  const double scale = s.depth_scale();
+  Pi_G = plane_in_global(c.R_GtoI, c.p_IinG, s.R_ItoC(), s.p_IinC(), Pi_C / scale).value_or(Pi_G);
   hull_G.clear();
-  for (const Vec3& x_C : hull_C) hull_G.push_back(cam.R_GtoC.transpose() * x_C + cam.p_CinG);
+  for (const Vec3& x_C : hull_C) hull_G.push_back(cam.R_GtoC.transpose() * (x_C / scale) + cam.p_CinG);
 }
 
 /// Where an observation lies, in {C}: the extractor's centroid of its points, else its hull's mean,
@@ -113,23 +122,30 @@ bool PlaneUpdater::linearize(const State& state, const PlaneLandmark* plane, con
   const Clone* c = state.clone_at(o.t);
   if (!c) return false;
   // Residual at the current estimate, Jacobians at the linearization points (first estimates).
+  // The depth image reads s Π_C with the depth scale s (1 unless estimated): d(s Π_C) = s dΠ_C + Π_C ds.
   const Vec3 z = predict_plane(c->R_GtoI, c->p_IinG, state.R_ItoC(), state.p_IinC(), Pi_G);
   PlaneMeasurementJacobians J;
-  predict_plane(c->R_GtoI_lin, c->p_IinG_lin, state.R_ItoC(), state.p_IinC(),
-                plane ? plane->Pi_G_lin : Pi_G, &J);
+  const Vec3 z_lin = predict_plane(c->R_GtoI_lin, c->p_IinG_lin, state.R_ItoC(), state.p_IinC(),
+                                   plane ? plane->Pi_G_lin : Pi_G, &J);
+  const double scale = state.depth_scale();
+  const Mat3 Ls = scale * o.L_inv;
   vars = {&c->var};
   const std::vector<const Variable*> ext = extrinsic_vars(state);
   vars.insert(vars.end(), ext.begin(), ext.end());
-  H_x = MatX::Zero(3, 6 + 3 * static_cast<int>(ext.size()));
-  H_x.leftCols<6>() = o.L_inv * J.d_pose;
+  H_x = MatX::Zero(3, 6 + columns(ext));
+  H_x.leftCols<6>() = Ls * J.d_pose;
   int col = 6;
   if (state.extrinsic_rot_var().active()) {
-    H_x.middleCols<3>(col) = o.L_inv * J.d_ext_rot;
+    H_x.middleCols<3>(col) = Ls * J.d_ext_rot;
     col += 3;
   }
-  if (state.extrinsic_pos_var().active()) H_x.middleCols<3>(col) = o.L_inv * J.d_ext_pos;
-  if (H_f) *H_f = o.L_inv * J.d_plane;
-  r = o.L_inv * (o.Pi_C - z);
+  if (state.extrinsic_pos_var().active()) {
+    H_x.middleCols<3>(col) = Ls * J.d_ext_pos;
+    col += 3;
+  }
+  if (state.depth_scale_var().active()) H_x.col(col) = o.L_inv * z_lin;
+  if (H_f) *H_f = Ls * J.d_plane;
+  r = o.L_inv * (o.Pi_C - scale * z);
   return true;
 }
 
@@ -175,7 +191,7 @@ bool PlaneUpdater::add_landmark(State& state, long id, const Candidate& c) {
   if (m == 0) return false;
   const std::vector<const Variable*> ext = extrinsic_vars(state);
   vars.insert(vars.end(), ext.begin(), ext.end());
-  const int ext_cols = 3 * static_cast<int>(ext.size());
+  const int ext_cols = columns(ext);
   MatX H_x = MatX::Zero(3 * m, 6 * m + ext_cols), H_f(3 * m, 3);
   VecX r(3 * m);
   for (int k = 0; k < m; ++k) {
@@ -239,13 +255,15 @@ PlaneUpdateStats PlaneUpdater::update(State& state, const std::vector<PlaneObser
       continue;
     }
     const auto o = prepare(p, t_clone);
-    const auto Pi_G = plane_in_global(clone->R_GtoI, clone->p_IinG, state.R_ItoC(), state.p_IinC(), p.Pi_C);
+    const double scale = state.depth_scale();  // the extractor's plane is as the depth image reads it
+    const auto Pi_G =
+        plane_in_global(clone->R_GtoI, clone->p_IinG, state.R_ItoC(), state.p_IinC(), p.Pi_C / scale);
     if (!o || !Pi_G) {
       ++s.degenerate;
       continue;
     }
     const CameraPose cam = camera_pose(clone->R_GtoI, clone->p_IinG, state.R_ItoC(), state.p_IinC());
-    const Vec3 at_G = cam.R_GtoC.transpose() * patch_point_in_camera(p) + cam.p_CinG;
+    const Vec3 at_G = cam.R_GtoC.transpose() * (patch_point_in_camera(p) / scale) + cam.p_CinG;
     const auto taken_already = [](const std::vector<long>& ids, long id) {
       return std::find(ids.begin(), ids.end(), id) != ids.end();
     };

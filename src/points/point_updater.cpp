@@ -28,9 +28,18 @@ namespace {
 /// The estimated camera-model variables, in a fixed order after the clone columns.
 std::vector<const Variable*> camera_vars(const State& s) {
   std::vector<const Variable*> out;
-  for (const Variable* v : {&s.extrinsic_rot_var(), &s.extrinsic_pos_var(), &s.intrinsics_var()})
+  for (const Variable* v : {&s.extrinsic_rot_var(), &s.extrinsic_pos_var(), &s.intrinsics_var(),
+                            &s.depth_scale_var()})
     if (v->active()) out.push_back(v);
   return out;
+}
+
+/// The depth scale's column in a row laid out as camera_vars from `calib_col` (it comes last).
+int depth_scale_col(const State& s, int calib_col) {
+  int c = calib_col;
+  for (const Variable* v : {&s.extrinsic_rot_var(), &s.extrinsic_pos_var(), &s.intrinsics_var()})
+    if (v->active()) c += v->size;
+  return c;
 }
 
 /// Writes one view's 2-row Jacobian: clone pose at `clone_col`, the camera variables after
@@ -228,7 +237,8 @@ std::vector<TriangulationView> PointUpdater::track_views(const State& state,
     // the pixel may have no inverse any more; that view is left out.
     const std::optional<Vec2> uv = cam.try_undistort(o.pixel);
     if (!uv) continue;
-    views.push_back({pose.R_GtoC, pose.p_CinG, *uv, o.depth});
+    // The depth image reads depth_scale() times the true depth: triangulate with the true one.
+    views.push_back({pose.R_GtoC, pose.p_CinG, *uv, o.depth / state.depth_scale()});
     if (clones) clones->push_back(c);
     if (pixels) pixels->push_back(o.pixel);
   }
@@ -306,7 +316,7 @@ bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track
   }
   for (size_t i = 0; i < depth_views.size(); ++i) {
     const int k = depth_views[i];
-    add_depth_row(state, *clones[k], *f, *f_lin, views[k].depth, 2 * m + static_cast<int>(i), 6 * k,
+    add_depth_row(state, *clones[k], *f, *f_lin, views[k].depth * state.depth_scale(), 2 * m + static_cast<int>(i), 6 * k,
                   6 * m, sys);
   }
   return true;
@@ -315,20 +325,25 @@ bool PointUpdater::linearize_track(const State& state, const FeatureTrack& track
 void PointUpdater::add_depth_row(const State& state, const Clone& clone, const Vec3& p_FinG,
                                  const Vec3& p_FinG_lin, double depth, int row, int clone_col,
                                  int calib_col, System& sys) const {
-  // Whitened so that every row of the system has the pixel noise σ².
+  // Whitened so that every row of the system has the pixel noise σ². The image reads `depth`,
+  // predicted as s z with the depth scale s (1 unless estimated): d(s z) = s dz + z ds.
   const double w = pixel_sigma() / depth_sigma(depth, tri_);
+  const double scale = state.depth_scale();
   PointDepthJacobians J;
   const double z = predict_depth(clone.R_GtoI, clone.p_IinG, state.R_ItoC(), state.p_IinC(), p_FinG);
-  predict_depth(clone.R_GtoI_lin, clone.p_IinG_lin, state.R_ItoC(), state.p_IinC(), p_FinG_lin, &J);
-  sys.r(row) = w * (depth - z);
-  sys.H_x.block<1, 6>(row, clone_col) = w * J.d_pose;
+  const double z_lin =
+      predict_depth(clone.R_GtoI_lin, clone.p_IinG_lin, state.R_ItoC(), state.p_IinC(), p_FinG_lin, &J);
+  sys.r(row) = w * (depth - scale * z);
+  const double ws = w * scale;
+  sys.H_x.block<1, 6>(row, clone_col) = ws * J.d_pose;
   int c = calib_col;
   if (state.extrinsic_rot_var().active()) {
-    sys.H_x.block<1, 3>(row, c) = w * J.d_ext_rot;
+    sys.H_x.block<1, 3>(row, c) = ws * J.d_ext_rot;
     c += 3;
   }
-  if (state.extrinsic_pos_var().active()) sys.H_x.block<1, 3>(row, c) = w * J.d_ext_pos;
-  sys.H_f.row(row) = w * J.d_feature;
+  if (state.extrinsic_pos_var().active()) sys.H_x.block<1, 3>(row, c) = ws * J.d_ext_pos;
+  if (state.depth_scale_var().active()) sys.H_x(row, depth_scale_col(state, calib_col)) = w * z_lin;
+  sys.H_f.row(row) = ws * J.d_feature;
 }
 
 namespace {

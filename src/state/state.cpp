@@ -72,6 +72,7 @@ void State::init_calibration_covariance() {
         VecX::Constant(CameraModel::kNumIntrinsics - 4, options_.sigma_distortion);
     add(calib_vars_[3], s);
   }
+  if (options_.estimate_depth_scale) add(calib_vars_[4], VecX::Constant(1, options_.sigma_depth_scale));
 }
 
 const Clone* State::clone_at(Timestamp t) const {
@@ -378,6 +379,7 @@ void State::apply_correction(const VecX& dx) {
   if (intrinsics_var().active())
     camera_.set_intrinsics(camera_.intrinsics() +
                            dx.segment<CameraModel::kNumIntrinsics>(intrinsics_var().offset));
+  if (depth_scale_var().active()) depth_scale_ += dx(depth_scale_var().offset);
   for (auto& [t, c] : clones_) {
     rot(c.R_GtoI, c.var);
     c.p_IinG += dx.segment<3>(c.var.offset + 3);

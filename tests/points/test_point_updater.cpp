@@ -119,6 +119,14 @@ struct RunResult {
   int slam_updates = 0, slam_biased = 0;
   std::size_t slam_at_end = 0;  // SLAM points in the state after the last frame
   double final_pose_trace = 0.0;  // trace of the last frame's 6-dof pose covariance
+  double depth_scale = 1.0, depth_scale_sigma = 0.0;  // the state's at the end
+};
+
+/// The depth images read (1 + error) times the true depth; `estimate`: the state estimates the
+/// scale (StateOptions::estimate_depth_scale).
+struct DepthScalePlan {
+  double error = 0.0;
+  bool estimate = false;
 };
 
 /// The tracker carries each track's anchor apart from KLT's pixel (TrackerOptions::
@@ -141,7 +149,7 @@ struct AnchorPlan {
 /// its track's first window (PointObservation::anchor_lost).
 void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, RunResult& out,
          double slam_drift_px = 0.0, int anchor_lost_from = -1, const AnchorPlan& plan = {},
-         int slam_bias_window = 0) {
+         int slam_bias_window = 0, const DepthScalePlan& depth_scale = {}) {
   if (plan.on) anchor_lost_from = plan.lost_from >= 0 ? plan.lost_from : plan.reanchor_at;
   std::normal_distribution<double> jitter(0.0, plan.klt_jitter_px > 0.0 ? plan.klt_jitter_px : 1.0);
   std::mt19937 jitter_rng(seed + 1000);  // apart, so the other noise is the same with and without
@@ -150,6 +158,7 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
   StateOptions so;
   so.estimate_extrinsics = estimate_extrinsics;
   so.estimate_time_offset = false;
+  so.estimate_depth_scale = depth_scale.estimate;
   State state(so, s.calib);
   ImuState imu;
   imu.R_GtoI = s.R_GtoI[0];
@@ -175,6 +184,7 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
       state.propagate(pr->x, pr->Phi, pr->Q);
     }
     FrameObservations obs = observe(s, k, rng, with_depth);
+    for (PointObservation& o : obs.points) o.depth *= 1.0 + depth_scale.error;
     if (plan.on) {
       for (PointObservation& o : obs.points) {
         PointObservation::Anchor a;
@@ -224,6 +234,9 @@ void run(int seed, bool do_update, bool with_depth, bool estimate_extrinsics, Ru
     out.final_pose_trace = P.trace();
   }
   out.slam_at_end = state.points().size();
+  out.depth_scale = state.depth_scale();
+  if (state.depth_scale_var().active())
+    out.depth_scale_sigma = std::sqrt(state.covariance()(state.depth_scale_var().offset, state.depth_scale_var().offset));
   out.rms_theta = std::sqrt(out.rms_theta / kFrames);
   out.rms_pos = std::sqrt(out.rms_pos / kFrames);
   out.rms_cross = std::sqrt(out.rms_cross / kFrames);
@@ -398,6 +411,29 @@ TEST(PointUpdater, DepthFusionBeatsMonoAndBothBeatDeadReckoning) {
               mono, none);
   EXPECT_LT(mono, 0.9 * none);
   EXPECT_LT(depth, 0.3 * mono);  // measured 0.16 with depth rows (0.71 with the 2D-only model)
+}
+
+// Depth that reads 3 % too far (a structured-light sensor's drifted calibration) scales the map
+// the depth rows tie the poses to; only the IMU holds the true scale. Over these 4 s of a
+// consumer-grade IMU the scale is weakly observable (its sigma falls from the prior's 0.02 to about
+// 0.014), so the estimate must move toward the error, by about half of it, and stay consistent;
+// held, it never moves. (The whole pipeline on 12 s of rendered images: Faults.DepthScaleErrorWithTheScaleEstimated.)
+TEST(PointUpdater, DepthScaleIsEstimatedOnlineAndMovesTowardTheError) {
+  for (int seed = 10; seed < 13; ++seed) {
+    RunResult held, estimated, clean_estimated;
+    run(seed, true, true, false, held, 0.0, -1, {}, 0, {0.03, false});
+    run(seed, true, true, false, estimated, 0.0, -1, {}, 0, {0.03, true});
+    run(seed, true, true, false, clean_estimated, 0.0, -1, {}, 0, {0.0, true});
+    std::printf("seed %d: 3%% scale error: rms position held %.4f m, estimated %.4f m (scale %.4f +- %.4f); "
+                "no error, estimated: %.4f m (scale %.4f +- %.4f)\n",
+                seed, held.rms_pos, estimated.rms_pos, estimated.depth_scale, estimated.depth_scale_sigma,
+                clean_estimated.rms_pos, clean_estimated.depth_scale, clean_estimated.depth_scale_sigma);
+    EXPECT_EQ(held.depth_scale, 1.0);
+    EXPECT_NEAR(estimated.depth_scale, 1.03, 3.0 * estimated.depth_scale_sigma);
+    EXPECT_NEAR(clean_estimated.depth_scale, 1.0, 3.0 * clean_estimated.depth_scale_sigma);
+    EXPECT_GT(estimated.depth_scale - clean_estimated.depth_scale, 0.01);  // measured 0.013-0.015
+    EXPECT_LT(estimated.depth_scale_sigma, 0.015);
+  }
 }
 
 TEST(PointUpdater, OnlineExtrinsicsStillConverge) {

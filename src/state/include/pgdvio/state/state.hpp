@@ -35,12 +35,18 @@ struct StateOptions {
   bool estimate_extrinsics = true;    ///< estimate R_ItoC, p_IinC online (else held fixed)
   bool estimate_time_offset = true;   ///< estimate the camera-IMU time offset online
   bool estimate_intrinsics = false;   ///< estimate λ (9 entries, pgdvio/core/camera.hpp) online
+  /// Estimate the depth camera's scale s online: a depth image reads s times the true depth
+  /// (structured-light and stereo sensors are off by 1-3 % when their calibration drifts). Depth
+  /// rows and plane measurements are predicted as s times the geometry; the IMU and the tracks'
+  /// parallax make s observable as soon as the camera translates.
+  bool estimate_depth_scale = false;
   double sigma_extrinsic_rot = 0.01;  ///< prior std of the extrinsic rotation, rad
   double sigma_extrinsic_pos = 0.01;  ///< prior std of the extrinsic translation, m
   double sigma_time_offset = 0.005;   ///< prior std of the time offset, s
   double sigma_focal = 1.0;           ///< prior std of fx, fy, px
   double sigma_center = 1.0;          ///< prior std of cx, cy, px
   double sigma_distortion = 0.005;    ///< prior std of each distortion coefficient, unitless
+  double sigma_depth_scale = 0.02;    ///< prior std of the depth scale s (estimate_depth_scale), unitless
   /// First-estimate Jacobians (FEJ): every Jacobian of the propagation and of the measurements
   /// is evaluated at the variable's first estimate (the propagated value for the IMU and clones,
   /// the initial value for landmarks) instead of the latest one. Evaluated at the latest values,
@@ -53,12 +59,14 @@ struct StateOptions {
     v("estimate_extrinsics", estimate_extrinsics, "estimate R_ItoC, p_IinC online");
     v("estimate_time_offset", estimate_time_offset, "estimate the camera-IMU time offset online");
     v("estimate_intrinsics", estimate_intrinsics, "estimate camera intrinsics online");
+    v("estimate_depth_scale", estimate_depth_scale, "estimate the depth image's scale error online");
     v("sigma_extrinsic_rot", sigma_extrinsic_rot, "prior std of extrinsic rotation, rad");
     v("sigma_extrinsic_pos", sigma_extrinsic_pos, "prior std of extrinsic translation, m");
     v("sigma_time_offset", sigma_time_offset, "prior std of the time offset, s");
     v("sigma_focal", sigma_focal, "prior std of fx, fy, px");
     v("sigma_center", sigma_center, "prior std of cx, cy, px");
     v("sigma_distortion", sigma_distortion, "prior std of distortion coefficients");
+    v("sigma_depth_scale", sigma_depth_scale, "prior std of the depth scale (estimate_depth_scale), unitless");
     v("first_estimate_jacobians", first_estimate_jacobians,
       "evaluate Jacobians at first estimates (FEJ), so global yaw and position stay unobservable");
   }
@@ -76,6 +84,7 @@ struct Variable {
     kExtrinsicPos,  ///< δp_IinC, 3
     kTimeOffset,    ///< δt_d, seconds, 1
     kIntrinsics,    ///< δλ, 9 (CameraModel::kNumIntrinsics)
+    kDepthScale,    ///< δs of the depth scale, 1
     kClone,         ///< [δθ, δp] of a cloned IMU pose, 6
     kPoint,         ///< δ ^G f, 3
     kPlane,         ///< δ ^G Π, 3
@@ -156,6 +165,9 @@ class State {
   /// t_imu = t_cam + time_offset, seconds (docs/conventions.md).
   double time_offset() const { return time_offset_; }
   const CameraModel& camera() const { return camera_; }
+  /// The depth images' scale: a depth image reads depth_scale() times the true depth (1 unless
+  /// StateOptions::estimate_depth_scale).
+  double depth_scale() const { return depth_scale_; }
   const StateOptions& options() const { return options_; }
 
   const std::map<Timestamp, Clone>& clones() const { return clones_; }
@@ -174,6 +186,7 @@ class State {
   const Variable& extrinsic_pos_var() const { return calib_vars_[1]; }
   const Variable& time_offset_var() const { return calib_vars_[2]; }
   const Variable& intrinsics_var() const { return calib_vars_[3]; }
+  const Variable& depth_scale_var() const { return calib_vars_[4]; }
 
   // ---- Covariance ------------------------------------------------------------------------------
   int dim() const { return static_cast<int>(P_.rows()); }
@@ -270,15 +283,17 @@ class State {
   Mat3 R_ItoC_ = Mat3::Identity();
   Vec3 p_IinC_ = Vec3::Zero();
   double time_offset_ = 0.0;
+  double depth_scale_ = 1.0;
   CameraModel camera_;
   Variable imu_vars_[4] = {{Variable::Kind::kImuPose, 6, 0},
                            {Variable::Kind::kImuVel, 3, 6},
                            {Variable::Kind::kImuBg, 3, 9},
                            {Variable::Kind::kImuBa, 3, 12}};
-  Variable calib_vars_[4] = {{Variable::Kind::kExtrinsicRot, 3},
+  Variable calib_vars_[5] = {{Variable::Kind::kExtrinsicRot, 3},
                              {Variable::Kind::kExtrinsicPos, 3},
                              {Variable::Kind::kTimeOffset, 1},
-                             {Variable::Kind::kIntrinsics, CameraModel::kNumIntrinsics}};
+                             {Variable::Kind::kIntrinsics, CameraModel::kNumIntrinsics},
+                             {Variable::Kind::kDepthScale, 1}};
   std::map<Timestamp, Clone> clones_;
   std::map<long, SlamPoint> points_;
   std::map<long, PlaneLandmark> planes_;
