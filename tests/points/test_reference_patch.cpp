@@ -10,6 +10,7 @@
 
 #include "pgdvio/points/point_tracker.hpp"
 #include "pgdvio/points/reference_patch.hpp"
+#include "plain_tracker.hpp"
 
 namespace pgdvio {
 namespace {
@@ -97,7 +98,7 @@ TEST(PointTracker, ReferenceAlignmentKeepsTheErrorOfLongTracksBounded) {
   const Eigen::Vector2d step(0.37, 0.23);
   constexpr int kFrames = 60;
   const auto run = [&](bool reference) {
-    TrackerOptions o;
+    TrackerOptions o = testing::plain_tracker();
     o.reference_align = reference;
     o.use_ransac = false;  // a pure translation: every match fits, and RANSAC needs no testing here
     PointTracker tracker(cam, o);
@@ -320,7 +321,7 @@ TEST(PointTracker, ReferenceAnchorKeepsTheTracksItLosesAndMarksThem) {
     int early_lost = 0, early = 0;        // their observations in frames 1-3
   };
   const auto run = [&](bool anchor) {
-    TrackerOptions o;
+    TrackerOptions o = testing::plain_tracker();
     (anchor ? o.reference_anchor : o.reference_align) = true;
     o.use_ransac = false;  // the rotation is no rigid 3D motion RANSAC would need to check here
     PointTracker tracker(cam, o);
@@ -426,7 +427,7 @@ TEST(PointTracker, AnchorKeptApartFromKltsPixel) {
     int lost_events = 0;
   };
   const auto run = [&](bool anchor, bool similarity, bool reanchor) {
-    TrackerOptions o;
+    TrackerOptions o = testing::plain_tracker();
     o.reference_anchor = o.anchor_klt_pixel = anchor;
     o.reference_similarity = similarity;
     o.reanchor = reanchor;
@@ -489,7 +490,7 @@ TEST(PointTracker, ReferenceAnchorTakesANewAnchorAndToleratesMisses) {
     int lost = 0, missed = 0, reanchored = 0, later_epoch = 0, valid = 0;
   };
   const auto run = [&](bool reanchor, int misses) {
-    TrackerOptions o;
+    TrackerOptions o = testing::plain_tracker();
     o.reference_anchor = true;
     o.reanchor = reanchor;
     o.anchor_misses = misses;

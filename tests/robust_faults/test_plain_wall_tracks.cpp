@@ -7,6 +7,7 @@
 
 #include <cstdio>
 
+#include "plain_tracker.hpp"
 #include "plain_wall_scene.hpp"
 #include "track_drift.hpp"
 
@@ -26,7 +27,7 @@ Drift approach_drift(double max_window_crease) {
   o.width = 320;
   o.height = 240;
   const sim::Simulation simulation(scene, o);
-  TrackerOptions options;
+  TrackerOptions options = testing::plain_tracker();  // the crease check alone
   options.max_window_crease = max_window_crease;
   Drift d;
   testing::walk_tracks(simulation, options, [&](double t, const FrameObservations&, const sim::CameraMotion&,
