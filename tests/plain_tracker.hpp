@@ -23,4 +23,15 @@ inline TrackerOptions plain_tracker(TrackerOptions o = {}) {
   return o;
 }
 
+/// The anchored tracker with both crease bounds in pixels (README, "Consistency": the rendered
+/// NEES 5.80 / 2.11, off by default since it loses figure-eight at 160x120).
+inline TrackerOptions anchored_tracker(TrackerOptions o = {}) {
+  o = plain_tracker(o);
+  o.reference_anchor = o.reference_similarity = o.reanchor = true;
+  o.anchor_misses = 3;
+  o.max_window_crease_px = 5.8;
+  o.crease_end_px = 15.0;
+  return o;
+}
+
 }  // namespace pgdvio::testing

@@ -2,6 +2,7 @@
 // `faults:` section (or a moving box, or the calibration perturbation) into the office drive's
 // first 12 s at 320x240, compared with the clean run on seeds 1-3.
 #include "fault_runs.hpp"
+#include "plain_tracker.hpp"
 #include "plain_wall_scene.hpp"
 
 #include "pgdvio/sim/scene.hpp"
@@ -49,6 +50,18 @@ TEST(Faults, FramesWithoutDepth) {
 
 TEST(Faults, DepthScaleError) {
   expect_survives("depth 3% too far", office(), office_with([](sim::Scene& s) { s.faults.depth_scale_error = 0.03; }));
+}
+
+// With the anchored tracker the clean run is 2.8x better (0.0066 against 0.0186 m) and a 3 %
+// depth scale error costs it 6.3x (0.0423 m): the tracks no longer drift, so the map the depth
+// scales is all that is left. Estimated online (estimator.state.estimate_depth_scale) the scale
+// is found (1.028-1.032 on seeds 1-3, 0.997-1.002 without the error) and the error is gone.
+TEST(Faults, DepthScaleErrorWithAnchoredTracksAndTheScaleEstimated) {
+  testing::FaultRunSetup setup;
+  setup.options.tracker = testing::anchored_tracker();
+  setup.options.state.estimate_depth_scale = true;
+  expect_survives("depth 3% too far (anchored tracks, scale estimated)", office(),
+                  office_with([](sim::Scene& s) { s.faults.depth_scale_error = 0.03; }), {1, 2, 3}, setup);
 }
 
 TEST(Faults, TimestampJitter) {
