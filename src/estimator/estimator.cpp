@@ -344,7 +344,7 @@ FrameMotion Estimator::frame_motion(Timestamp t_cam) const {
     m.has_velocity = true;
   }
   // The gyroscope integrated since the last frame (readings linear in between, less the bias).
-  if (last_motion_t_ && *last_motion_t_ < t) {
+  if (options_.tracker.scale_prior && last_motion_t_ && *last_motion_t_ < t) {  // its only reader
     const Vec3 bg = state_ ? Vec3(state_->imu().bg) : Vec3::Zero();
     const std::optional<ImuSample> first = propagator_.interpolate(*last_motion_t_);
     if (first && at) {

@@ -82,7 +82,9 @@ struct FrameObservations {
 /// taken at another time than the frame's (a rolling-shutter row, a depth image captured apart).
 struct FrameMotion {
   Eigen::Vector3d omega_C = Eigen::Vector3d::Zero();  ///< angular rate of {C}, in {C}, rad/s
-  Eigen::Vector3d v_C = Eigen::Vector3d::Zero();      ///< velocity of {C}'s origin, in {C}, m/s
+  /// The filter's velocity of {I}, turned into {C}, m/s: {C}'s origin moves by ω × p_CinI more,
+  /// which is left out (2.7 cm of lever arm in the simulated rig: 2.7 mm/s at 0.1 rad/s).
+  Eigen::Vector3d v_C = Eigen::Vector3d::Zero();
   /// v_C is an estimate (false before the filter is initialized: v_C is then zero, not known).
   bool has_velocity = false;
   /// The gyroscope integrated from the last frame's time to this one's (less the bias): the
