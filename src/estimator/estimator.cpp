@@ -345,19 +345,13 @@ FrameMotion Estimator::frame_motion(Timestamp t_cam) const {
   }
   // The gyroscope integrated since the last frame (readings linear in between, less the bias).
   if (options_.tracker.scale_prior && last_motion_t_ && *last_motion_t_ < t) {  // its only reader
-    const Vec3 bg = state_ ? Vec3(state_->imu().bg) : Vec3::Zero();
-    const std::optional<ImuSample> first = propagator_.interpolate(*last_motion_t_);
-    if (first && at) {
+    if (const auto r = propagator_.readings_between(*last_motion_t_, t)) {
+      const Vec3 bg = state_ ? Vec3(state_->imu().bg) : Vec3::Zero();
       Mat3 R_I = Mat3::Identity();
-      ImuSample prev = *first;
-      const auto step = [&](const ImuSample& next) {
-        const double h = ns_to_seconds(next.t - prev.t);
-        if (h > 0.0) R_I = R_I * exp_so3((0.5 * (prev.gyro + next.gyro) - bg) * h);
-        prev = next;
-      };
-      for (const ImuSample& s : buf)
-        if (s.t > *last_motion_t_ && s.t < t) step(s);
-      step(*at);
+      for (std::size_t i = 1; i < r->size(); ++i) {
+        const double h = ns_to_seconds((*r)[i].t - (*r)[i - 1].t);
+        if (h > 0.0) R_I = R_I * exp_so3((0.5 * ((*r)[i - 1].gyro + (*r)[i].gyro) - bg) * h);
+      }
       m.R_CtoClast = R_ItoC * R_I * R_ItoC.transpose();
     }
   }

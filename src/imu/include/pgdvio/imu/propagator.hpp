@@ -47,6 +47,9 @@ class Propagator {
 
   /// The reading at time t, linearly interpolated (nullopt outside the buffer).
   std::optional<ImuSample> interpolate(Timestamp t) const;
+  /// The readings from t0 to t1: interpolated at both ends, the buffer's own in between (nullopt
+  /// where the buffer does not cover [t0, t1]).
+  std::optional<std::vector<ImuSample>> readings_between(Timestamp t0, Timestamp t1) const;
 
   /// Mean and Φ over one interval of length dt with readings varying linearly from a to b.
   /// Exposed for tests. Φ, Q are skipped when the pointers are null.
@@ -54,8 +57,6 @@ class Propagator {
                            const ImuNoise* noise, Mat15* Phi, Mat15* Q);
 
  private:
-  std::optional<std::vector<ImuSample>> readings_between(Timestamp t0, Timestamp t1) const;
-
   ImuNoise noise_;
   double gravity_;
   std::deque<ImuSample> buffer_;
