@@ -214,11 +214,8 @@ std::optional<ReferenceAlignment> ReferencePatch::align_similarity(const cv::Mat
     // its inverse: W ← W ∘ W(Δp)⁻¹.
     Eigen::Vector4d dp;
     SimilarityWarp step;
-    if (options.estimate_scale && prior) {
-      dp = scale_prior_step(b, r2, W.scale(), *prior);
-      step = SimilarityWarp::from_params(dp);
-    } else if (options.estimate_scale) {
-      dp = H4_inv_ * b;
+    if (options.estimate_scale) {
+      dp = prior ? scale_prior_step(b, r2, W.scale(), *prior) : Eigen::Vector4d(H4_inv_ * b);
       step = SimilarityWarp::from_params(dp);
     } else {
       // Shift and rotation alone: the 3 x 3 normal equations without the scale's row and column,
