@@ -168,6 +168,26 @@ Eigen::Vector2d affine(const cv::Mat& M, const Eigen::Vector2d& p) {
           M.at<double>(1, 0) * p.x() + M.at<double>(1, 1) * p.y() + M.at<double>(1, 2)};
 }
 
+/// A FAST corner p of an image within `radius` of `centre`, and q = M p, where the warp M puts it
+/// in the second image: only those whose q lies 30 px inside that image.
+struct WarpedCorner {
+  Eigen::Vector2d p, q;
+};
+std::vector<WarpedCorner> warped_corners(const cv::Mat& a, const cv::Mat& M, const Eigen::Vector2d& centre,
+                                         double radius) {
+  std::vector<cv::KeyPoint> corners;
+  cv::FAST(a, corners, 20, true);
+  std::vector<WarpedCorner> out;
+  for (const cv::KeyPoint& c : corners) {
+    const Eigen::Vector2d p(std::round(c.pt.x), std::round(c.pt.y));
+    const Eigen::Vector2d q = affine(M, p);
+    if ((p - centre).norm() > radius || q.x() < 30 || q.y() < 30 || q.x() > a.cols - 30 || q.y() > a.rows - 30)
+      continue;
+    out.push_back({p, q});
+  }
+  return out;
+}
+
 double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
@@ -221,17 +241,10 @@ TEST(ReferencePatch, SimilarityAlignsAPatchRotated15DegAndScaled125) {
     cv::Mat b;
     cv::warpAffine(a, b, M, a.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
     b.convertTo(b, CV_8UC1, 0.8, 25.0);
-    std::vector<cv::KeyPoint> corners;
-    cv::FAST(a, corners, 20, true);
     int checked = 0, translational_ok = 0;
     double sum2 = 0.0, sum2_translational = 0.0, worst = 0.0;
     std::vector<double> angles, scales;
-    for (const cv::KeyPoint& c : corners) {
-      const Eigen::Vector2d p(std::round(c.pt.x), std::round(c.pt.y));
-      const Eigen::Vector2d q = affine(M, p);
-      if ((p - Eigen::Vector2d(150, 110)).norm() > 70 || q.x() < 30 || q.y() < 30 || q.x() > a.cols - 30 ||
-          q.y() > a.rows - 30)
-        continue;
+    for (const auto& [p, q] : warped_corners(a, M, Eigen::Vector2d(150, 110), 70)) {
       const ReferencePatch ref(a, p, 7);
       if (!ref.valid() || !ref.similarity_valid()) continue;
       const Eigen::Vector2d start = q + Eigen::Vector2d(0.6, -0.5);
@@ -541,17 +554,10 @@ TEST(ReferencePatch, ScalePriorHoldsTheScaleOfANoisyWindow) {
   std::mt19937 rng(11);
   std::normal_distribution<float> noise(0.0f, 25.0f);
   add_noise(b, rng, noise);
-  std::vector<cv::KeyPoint> corners;
-  cv::FAST(a, corners, 20, true);
   const ScalePrior prior{std::log(scale), 0.02};
   std::vector<double> err_with, err_without;
   double sum2_with = 0.0, sum2_without = 0.0;
-  for (const cv::KeyPoint& c : corners) {
-    const Eigen::Vector2d p(std::round(c.pt.x), std::round(c.pt.y));
-    const Eigen::Vector2d q = affine(M, p);
-    if ((p - Eigen::Vector2d(160, 120)).norm() > 80 || q.x() < 30 || q.y() < 30 || q.x() > a.cols - 30 ||
-        q.y() > a.rows - 30)
-      continue;
+  for (const auto& [p, q] : warped_corners(a, M, Eigen::Vector2d(160, 120), 80)) {
     const ReferencePatch ref(a, p, 7);
     if (!ref.valid() || !ref.similarity_valid()) continue;
     const SimilarityWarp start{q + Eigen::Vector2d(0.4, -0.3), Eigen::Matrix2d::Identity()};
